@@ -1,0 +1,25 @@
+# Perpendicular door pushes (plugins.door_push.DoorPushPlanner): Pinocchio IK, coal, toppra.
+_target_: plugins.door_push.DoorPushPlanner
+contact_distance: [0.08, 0.26]   # contact point: metres from the hinge along the door (the wrist overhangs the free edge beyond)
+contact_height: [0.10, 0.30]     # contact point: metres above the door's bottom edge
+approach_offset: 0.08            # pre-contact stand-off along the door normal (m)
+push_past: 0.01                  # the last waypoint pushes this far past the closed plane (m)
+approach_waypoints: 8
+insert_waypoints: 4
+push_waypoints: 24
+max_joint_jump: 0.3              # rad between consecutive waypoints
+max_attempts: 20                 # contact samples per hypothesis
+contact_links: [panda_hand, panda_leftfinger, panda_rightfinger]   # may touch the door
+velocity_scale: 0.5              # of the Panda's joint velocity limits
+acceleration_scale: 0.5          # of the Panda's joint acceleration limits
+paddle:
+  offset: 0.100                  # the pushing face's distance from the hand frame (m)
+  center: 0.02                   # its centre along the hand's z (m)
+controller:                      # waypoint tracking (plugins.door_push.policy.TrackingPolicy)
+  kp: 0.5
+  ki: 1.0
+  integral_limit: 0.05           # rad s
+  max_step: 0.1                  # rad per timestep
+  lead: 4                        # samples the reference may run ahead of the robot
+  window: 10                     # samples searched ahead when locating the robot
+  object_weight: 0.5             # weight of the door angle when locating the robot

@@ -1,0 +1,17 @@
+# The cabinet-door task (plugins.cabinet.CabinetDoorTask): geometry, nominal pose, randomisation.
+_target_: plugins.cabinet.CabinetDoorTask
+geometry:
+  depth: 0.40
+  width: 0.35
+  height: 0.80
+  door_bottom: 0.30
+  door_height: 0.50
+  door_thickness: 0.02
+# Cabinet frame (bottom centre of its front face) in the robot's base frame; yaw pi faces the robot.
+nominal_position: [0.50, -0.35, 0.0]
+nominal_yaw: 3.141592653589793   # pi
+uncertainty: 0.10            # half-width (m) of the uniform position error, on x, y and z independently
+friction: [0.02, 0.10]       # door hinge friction (N m), drawn uniformly per environment
+damping: [0.2, 1.0]          # door hinge damping (N m s/rad), drawn uniformly per environment
+success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
+initial_door_angle: 1.5707963267948966   # pi/2: wide open

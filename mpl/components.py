@@ -1,0 +1,33 @@
+"""Instantiate the configured plugins (Hydra ``_target_``) into one bundle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+
+from mpl.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
+
+
+@dataclass
+class Components:
+    task: Task
+    simulator: Simulator
+    planner: Planner
+    selector: Selector
+    switching: SwitchingRule
+
+
+def build_components(cfg: DictConfig) -> Components:
+    """The task is built first and handed to the simulator and planner, which share it."""
+    task = instantiate(cfg.task, _convert_="all")
+    simulator = instantiate(cfg.simulator, task=task, _convert_="all")
+    planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
+    return Components(
+        task=task,
+        simulator=simulator,
+        planner=planner,
+        selector=instantiate(cfg.selector, _convert_="all"),
+        switching=instantiate(cfg.switching, _convert_="all"),
+    )

@@ -1,0 +1,39 @@
+"""Algorithm 1, lines 2-7: build the plan ensemble."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mpl.interfaces import Goal, Planner, PlanningError, PlanPolicy, WorldState
+from mpl.rng import stream
+
+
+def create_ensemble(
+    planner: Planner,
+    estimate: WorldState,
+    goal: Goal,
+    size: int,
+    seed: tuple[int | str, ...],
+    max_hypotheses: int = 20,
+) -> list[PlanPolicy]:
+    """``size`` plans, each for its own world hypothesis drawn around ``estimate``.
+
+    Plan ``i`` uses its own random stream, so an ensemble of one is the first plan of an
+    ensemble of ten. A hypothesis for which the planner finds no path is replaced by a fresh
+    draw, up to ``max_hypotheses`` per plan.
+    """
+    if size < 1:
+        raise ValueError(f"ensemble.size must be >= 1, got {size}")
+    return [_plan_one(planner, estimate, goal, stream(*seed, i), max_hypotheses) for i in range(size)]
+
+
+def _plan_one(
+    planner: Planner, estimate: WorldState, goal: Goal, rng: np.random.Generator, max_hypotheses: int
+) -> PlanPolicy:
+    for _ in range(max_hypotheses):
+        hypothesis = planner.sample_world(estimate, rng)
+        try:
+            return planner.make_policy(planner.plan(hypothesis, goal, rng))
+        except PlanningError:
+            continue
+    raise PlanningError(f"no feasible plan for {max_hypotheses} world hypotheses (ensemble.max_hypotheses)")

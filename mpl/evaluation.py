@@ -1,0 +1,141 @@
+"""Run episodes of Algorithm 1 over a split's environments, in parallel worker processes."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import asdict, dataclass
+
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from mpl.components import Components, build_components
+from mpl.ensemble import create_ensemble
+from mpl.execution import Episode, run_episode
+from mpl.rng import environment_seed, stream
+
+SPLITS = ("train", "val", "test")
+
+
+@dataclass
+class EpisodeRecord:
+    """One row of the per-episode table."""
+
+    index: int
+    env_seed: int
+    success: bool
+    steps: int
+    distance_to_goal: float
+    n_switches: int
+    choices: str
+    switch_steps: str
+    planning_time: float
+    wall_time: float
+
+
+def split_root(cfg: DictConfig, split: str) -> int:
+    if split not in SPLITS:
+        raise ValueError(f"eval.split must be one of {list(SPLITS)}, got {split!r}")
+    roots = [int(cfg.seeds[s]) for s in SPLITS]
+    if len(set(roots)) != len(roots):
+        raise ValueError(f"seeds.train, seeds.val and seeds.test must differ, got {roots}")
+    return int(cfg.seeds[split])
+
+
+def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[EpisodeRecord, Episode]:
+    """Episode ``index`` of the configured split: fresh world, fresh ensemble, one run."""
+    start = time.perf_counter()
+    env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
+    sim = components.simulator
+    sim.reset(env_seed)
+    ensemble = create_ensemble(
+        components.planner,
+        sim.estimate(),
+        components.task.goal,
+        size=int(cfg.ensemble.size),
+        seed=(int(cfg.seed), env_seed, "ensemble"),
+        max_hypotheses=int(cfg.ensemble.max_hypotheses),
+    )
+    planning_time = time.perf_counter() - start
+    episode = run_episode(
+        sim,
+        ensemble,
+        components.selector,
+        components.switching,
+        components.task.goal,
+        max_steps=int(cfg.eval.max_steps),
+        rng=stream(int(cfg.seed), env_seed, "select"),
+        planner=components.planner,
+        history_length=getattr(components.selector, "history", 1),
+    )
+    record = EpisodeRecord(
+        index=index,
+        env_seed=env_seed,
+        success=episode.success,
+        steps=episode.steps,
+        distance_to_goal=episode.distance_to_goal,
+        n_switches=len(episode.segments) - 1,
+        choices=" ".join(map(str, episode.choices)),
+        switch_steps=" ".join(map(str, episode.switch_steps)),
+        planning_time=planning_time,
+        wall_time=time.perf_counter() - start,
+    )
+    return record, episode
+
+
+def resolve_workers(workers: int | None, n_tasks: int) -> int:
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"eval.workers must be null (all cores) or an integer >= 1, got {workers!r}")
+    return max(1, min(workers, n_tasks))
+
+
+_WORKER: tuple[Components, DictConfig] | None = None
+
+
+def _init_worker(cfg_dict: dict) -> None:
+    global _WORKER
+    cfg = OmegaConf.create(cfg_dict)
+    _WORKER = (build_components(cfg), cfg)
+
+
+def _run_in_worker(index: int) -> tuple[EpisodeRecord, Episode]:
+    assert _WORKER is not None
+    return run_one(_WORKER[0], _WORKER[1], index)
+
+
+def iter_episodes(
+    cfg: DictConfig, indices: Sequence[int], workers: int | None = None, desc: str = "episodes"
+) -> Iterator[tuple[EpisodeRecord, Episode]]:
+    """Episodes in index order. Each depends only on its index, so results do not depend on
+    ``workers``; worker processes are spawned fresh and build their own plugins."""
+    n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
+    bar = tqdm(total=len(indices), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
+    try:
+        if n == 1:
+            components = build_components(cfg)
+            for index in indices:
+                yield run_one(components, cfg, index)
+                bar.update()
+            return
+        cfg_dict = OmegaConf.to_container(cfg, resolve=True)
+        with mp.get_context("spawn").Pool(n, initializer=_init_worker, initargs=(cfg_dict,)) as pool:
+            for item in pool.imap(_run_in_worker, indices):
+                yield item
+                bar.update()
+    finally:
+        bar.close()
+
+
+def evaluate(cfg: DictConfig, desc: str = "episodes") -> list[EpisodeRecord]:
+    n_envs = cfg.eval.n_envs
+    if isinstance(n_envs, bool) or not isinstance(n_envs, int) or n_envs < 1:
+        raise ValueError(f"eval.n_envs must be an integer >= 1, got {n_envs!r}")
+    return [record for record, _ in iter_episodes(cfg, range(n_envs), desc=desc)]
+
+
+def record_rows(records: Sequence[EpisodeRecord]) -> list[dict]:
+    return [asdict(r) for r in records]

@@ -1,0 +1,96 @@
+"""Algorithm 1, lines 8-20: observe, choose the best plan, execute it while it makes progress."""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, Simulator, SwitchingRule
+
+
+@dataclass
+class Segment:
+    """One stretch of execution under one chosen plan."""
+
+    plan: int
+    start: int  # timestep at which the plan was chosen
+    end: int  # timestep at which it lost control (exclusive)
+    progress: float  # distance to goal covered meanwhile: the label a learned ``best`` regresses
+    score: float  # what the selector predicted for it
+
+
+@dataclass
+class Episode:
+    """What happened in one episode; ``observations`` has one row per timestep (15 numbers each)."""
+
+    success: bool
+    steps: int
+    distance_to_goal: float
+    segments: list[Segment]
+    observations: np.ndarray
+    info: dict = field(default_factory=dict)
+
+    @property
+    def choices(self) -> list[int]:
+        return [s.plan for s in self.segments]
+
+    @property
+    def switch_steps(self) -> list[int]:
+        return [s.start for s in self.segments]
+
+
+def run_episode(
+    sim: Simulator,
+    ensemble: Sequence[PlanPolicy],
+    selector: Selector,
+    rule: SwitchingRule,
+    goal: Goal,
+    max_steps: int,
+    rng: np.random.Generator,
+    planner: Planner | None = None,
+    history_length: int = 1,
+) -> Episode:
+    """Run one episode of Algorithm 1 in the simulator's current environment.
+
+    With a single plan and a rule with ``unstick_noise``, each re-selection after the first
+    executes a copy of the plan shifted by random end-effector noise (needs ``planner``).
+    """
+    if max_steps < 1:
+        raise ValueError(f"eval.max_steps must be >= 1, got {max_steps}")
+    ensemble = list(ensemble)
+    base_path = ensemble[0].path
+    obs = sim.observe()
+    trace = [obs.vector()]
+    history: deque[Observation] = deque([obs], maxlen=max(1, history_length))
+    segments: list[Segment] = []
+    policy: PlanPolicy | None = None
+    t = 0
+    while t < max_steps and not goal.reached(obs):
+        if segments and len(ensemble) == 1 and rule.unstick_noise > 0 and planner is not None:
+            ensemble[0] = planner.make_policy(planner.perturb(base_path, rule.unstick_noise, rng))
+        scores = np.asarray(selector.best(list(history), ensemble, rng), dtype=float)
+        choice = int(np.argmax(scores))
+        if ensemble[choice] is not policy:  # re-choosing the running plan keeps tracking it
+            policy = ensemble[choice]
+            policy.enter(obs)
+        rule.reset(obs, policy, goal)
+        start, start_distance = t, goal.distance(obs)
+        while t < max_steps:
+            sim.execute(policy.act(obs))
+            t += 1
+            obs = sim.observe()
+            trace.append(obs.vector())
+            history.append(obs)
+            if goal.reached(obs) or not rule.progress(obs, policy, goal):
+                break
+        segments.append(Segment(choice, start, t, start_distance - goal.distance(obs), float(scores[choice])))
+    return Episode(
+        success=goal.reached(obs),
+        steps=t,
+        distance_to_goal=goal.distance(obs),
+        segments=segments,
+        observations=np.array(trace),
+    )

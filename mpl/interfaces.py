@@ -1,0 +1,187 @@
+"""The method's vocabulary: observations, paths, and the interfaces of every swappable part.
+
+Nothing here knows which simulator, robot or planner runs. Plugins implement these Protocols
+and are wired in by Hydra (``conf/<group>/<option>.yaml`` with a ``_target_``).
+
+Names follow Algorithm 1 of the paper: ``observe``, ``execute``, ``sample_world``, ``plan``,
+``make_policy``, ``best`` and ``progress``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+#: Length of an end-effector pose: position (3) and unit quaternion (w, x, y, z).
+POSE_DIM = 7
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the robot observes each timestep: the paper's 15 numbers for the door task.
+
+    ``ee_pose`` is the end-effector position and quaternion (w, x, y, z, with w >= 0),
+    ``joints`` the arm's joint angles, ``object_joints`` the articulated object's joint values
+    (the door angle: 0 is closed, pi/2 is open).
+    """
+
+    ee_pose: np.ndarray
+    joints: np.ndarray
+    object_joints: np.ndarray
+
+    def vector(self) -> np.ndarray:
+        return np.concatenate([self.ee_pose, self.joints, self.object_joints])
+
+    @property
+    def dim(self) -> int:
+        return len(self.ee_pose) + len(self.joints) + len(self.object_joints)
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """A full world state: the robot's own (known) state plus the objects' (estimated) state.
+
+    ``objects`` is planner-specific (for the door task, a cabinet pose and geometry); the method
+    only passes it from ``sample_world`` to ``plan``.
+    """
+
+    joints: np.ndarray
+    object_joints: np.ndarray
+    objects: Any
+
+
+@dataclass(frozen=True)
+class Goal:
+    """Target values of the articulated object's joints and the tolerance that counts as reached."""
+
+    object_joints: np.ndarray
+    tolerance: float
+
+    def distance(self, obs: Observation) -> float:
+        """Distance to goal: for the door, the angle still to close (0 closed, pi/2 untouched)."""
+        return float(np.max(np.abs(obs.object_joints - self.object_joints)))
+
+    def reached(self, obs: Observation) -> bool:
+        return self.distance(obs) <= self.tolerance
+
+
+@dataclass(frozen=True)
+class Path:
+    """A geometric path: waypoints of robot joints, object joints and end-effector pose.
+
+    The first waypoint is the state the plan starts from; the last satisfies the goal in the
+    world the path was planned for. ``info`` holds planner metadata (hypothesis, contact).
+    """
+
+    joints: np.ndarray  # (N, n_joints)
+    object_joints: np.ndarray  # (N, n_object_joints)
+    ee_poses: np.ndarray  # (N, 7)
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        n = len(self.joints)
+        if n < 2 or len(self.object_joints) != n or len(self.ee_poses) != n:
+            raise ValueError("a path needs at least 2 waypoints with joints, object joints and poses each")
+
+    def __len__(self) -> int:
+        return len(self.joints)
+
+
+@runtime_checkable
+class PlanPolicy(Protocol):
+    """A plan: a time-parameterised path and a tracking controller, an action for any state."""
+
+    path: Path
+
+    def locate(self, obs: Observation) -> int:
+        """Index of the path waypoint that best matches ``obs`` (where the plan would be entered)."""
+
+    def enter(self, obs: Observation) -> None:
+        """Start (or restart) tracking from ``obs``, e.g. after the plan was (re)selected."""
+
+    def act(self, obs: Observation) -> np.ndarray:
+        """The action (arm joint targets) for one timestep."""
+
+    @property
+    def phase(self) -> float:
+        """How far along the path the robot was last located, in [0, 1]."""
+
+
+class Task(Protocol):
+    """What is to be done and the randomisation of the worlds it is done in."""
+
+    goal: Goal
+
+
+class Simulator(Protocol):
+    """A physics world with one robot and one articulated object.
+
+    ``reset(seed)`` builds the environment drawn from ``seed`` (true object pose, dynamics);
+    ``estimate()`` is what the robot believes about that world before acting.
+    """
+
+    control_dt: float
+
+    def reset(self, seed: int) -> None: ...
+
+    def estimate(self) -> WorldState: ...
+
+    def observe(self) -> Observation: ...
+
+    def execute(self, action: np.ndarray) -> None: ...
+
+    def close(self) -> None: ...
+
+
+class Planner(Protocol):
+    """Builds plan policies: Algorithm 1, lines 3-5."""
+
+    def sample_world(self, estimate: WorldState, rng: np.random.Generator) -> WorldState:
+        """Draw one world hypothesis from the uncertainty distribution around ``estimate``."""
+
+    def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
+        """A geometric path from the hypothesis' state to the goal (raises PlanningError)."""
+
+    def make_policy(self, path: Path) -> PlanPolicy: ...
+
+    def perturb(self, path: Path, noise: float, rng: np.random.Generator) -> Path:
+        """The same plan with its end-effector waypoints shifted by a random offset in +-noise."""
+
+
+class PlanningError(RuntimeError):
+    """No feasible path was found for a hypothesis."""
+
+
+class SwitchingRule(Protocol):
+    """Decides how long the chosen plan keeps control: ``progress`` in Algorithm 1, line 9."""
+
+    def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:
+        """A plan was just chosen at ``obs``."""
+
+    def progress(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> bool:
+        """Keep executing the chosen plan? Called once per timestep before acting."""
+
+    #: With a single plan, a stall is answered by re-planning with this much random
+    #: end-effector offset (metres, each axis) instead of re-selecting the same plan; 0 disables.
+    unstick_noise: float
+
+
+class FeatureSet(Protocol):
+    """Turns the observation history and one plan into the input of a learned ``best``."""
+
+    dim: int
+    history: int
+
+    def __call__(self, history: Sequence[Observation], policy: PlanPolicy) -> np.ndarray: ...
+
+
+class Selector(Protocol):
+    """Scores the plans of an ensemble: ``best(o, plan)`` in Algorithm 1, line 8."""
+
+    def best(
+        self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
+    ) -> np.ndarray:
+        """One score per plan; the plan with the highest score is executed."""

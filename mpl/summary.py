@@ -1,0 +1,66 @@
+"""Aggregate episode records into the numbers the paper reports, and print them."""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from mpl.evaluation import EpisodeRecord
+
+METRICS = ("success", "steps", "distance_to_goal")
+
+
+def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
+    """Means and (population) standard deviations of success, steps and distance to goal."""
+    if not records:
+        raise ValueError("no episodes to summarise")
+    success = np.array([r.success for r in records], dtype=float)
+    steps = np.array([r.steps for r in records], dtype=float)
+    distance = np.array([r.distance_to_goal for r in records], dtype=float)
+    return {
+        "n_episodes": len(records),
+        "success_rate": float(success.mean()),
+        "success_std": float(success.std()),
+        "mean_steps": float(steps.mean()),
+        "std_steps": float(steps.std()),
+        "mean_distance_to_goal": float(distance.mean()),
+        "std_distance_to_goal": float(distance.std()),
+        "mean_switches": float(np.mean([r.n_switches for r in records])),
+    }
+
+
+def format_table(rows: Mapping[str, Mapping[str, float]]) -> str:
+    """A fixed-width table: one row per method, mean +- std per metric."""
+    header = f"{'method':<28} {'n':>4} {'success':>14} {'steps':>16} {'distance to goal':>18} {'switches':>9}"
+    lines = [header, "-" * len(header)]
+    for name, s in rows.items():
+        lines.append(
+            f"{name:<28} {s['n_episodes']:>4d} "
+            f"{s['success_rate']:>6.2f} +- {s['success_std']:<4.2f} "
+            f"{s['mean_steps']:>7.1f} +- {s['std_steps']:<5.1f} "
+            f"{s['mean_distance_to_goal']:>8.3f} +- {s['std_distance_to_goal']:<5.3f} "
+            f"{s['mean_switches']:>9.1f}"
+        )
+    return "\n".join(lines)
+
+
+def write_summary(path: Path, summary: Mapping, breakdown: Mapping[str, Mapping], extra: Mapping) -> None:
+    payload = {**summary, "breakdown": dict(breakdown), **extra}
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(payload, indent=2, sort_keys=True))
+    tmp.replace(path)
+
+
+def write_episodes(path: Path, records: Sequence[EpisodeRecord], method: str | None = None) -> None:
+    rows = [{**({"method": method} if method else {}), **asdict(r)} for r in records]
+    tmp = path.with_suffix(".csv.tmp")
+    with tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(path)

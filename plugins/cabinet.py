@@ -1,0 +1,189 @@
+"""Cabinet geometry shared by every simulator and planner: one body and a left door.
+
+Frames. The cabinet's local frame has its origin at the bottom centre of the body's front face,
++x pointing out of the front, +z up. The body fills x in [-depth, 0]. The door is a slab of
+``door_thickness`` in front of the body; its hinge is the vertical edge at local y = -width/2
+(the viewer's left), and it opens outwards: door angle 0 is closed, pi/2 is open with the door
+sticking straight out of the front. The door's outer face is the one a closing push touches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mpl.interfaces import Goal
+
+
+@dataclass(frozen=True)
+class CabinetGeometry:
+    depth: float = 0.40
+    width: float = 0.35
+    height: float = 0.80
+    door_bottom: float = 0.30
+    door_height: float = 0.50
+    door_thickness: float = 0.02
+
+    def __post_init__(self) -> None:
+        for name in ("depth", "width", "height", "door_height", "door_thickness"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"cabinet.{name} must be > 0, got {getattr(self, name)}")
+        if not 0 <= self.door_bottom < self.door_bottom + self.door_height <= self.height + 1e-9:
+            raise ValueError("cabinet door must lie within the body's height")
+
+    @property
+    def door_width(self) -> float:
+        return self.width
+
+    @property
+    def body_half_size(self) -> np.ndarray:
+        return np.array([self.depth, self.width, self.height]) / 2
+
+    @property
+    def body_center(self) -> np.ndarray:
+        """Body box centre in the cabinet frame."""
+        return np.array([-self.depth / 2, 0.0, self.height / 2])
+
+    @property
+    def hinge_origin(self) -> np.ndarray:
+        """Bottom of the hinge axis in the cabinet frame."""
+        return np.array([0.0, -self.width / 2, self.door_bottom])
+
+    @property
+    def door_half_size(self) -> np.ndarray:
+        return np.array([self.door_thickness, self.door_width, self.door_height]) / 2
+
+    @property
+    def door_center_in_door(self) -> np.ndarray:
+        """Door box centre in the door frame (origin on the hinge axis, bottom edge)."""
+        return np.array([self.door_thickness / 2, self.door_width / 2, self.door_height / 2])
+
+
+@dataclass(frozen=True)
+class CabinetPose:
+    """Position of the cabinet frame in the world, and its rotation about the vertical."""
+
+    position: np.ndarray
+    yaw: float = 0.0
+
+    def rotation(self) -> np.ndarray:
+        return rot_z(self.yaw)
+
+    def to_world(self, point: np.ndarray) -> np.ndarray:
+        return self.rotation() @ np.asarray(point) + np.asarray(self.position)
+
+    def translated(self, offset: np.ndarray) -> "CabinetPose":
+        return CabinetPose(np.asarray(self.position) + np.asarray(offset), self.yaw)
+
+
+def rot_z(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def door_rotation(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> np.ndarray:
+    """World rotation of the door frame: the door opens about the cabinet's -z axis."""
+    return pose.rotation() @ rot_z(-angle)
+
+
+def door_frame(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> tuple[np.ndarray, np.ndarray]:
+    """World rotation and origin of the door frame at ``angle``."""
+    return door_rotation(geometry, pose, angle), pose.to_world(geometry.hinge_origin)
+
+
+def door_box_pose(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> tuple[np.ndarray, np.ndarray]:
+    """World rotation and centre of the door slab."""
+    rot, origin = door_frame(geometry, pose, angle)
+    return rot, origin + rot @ geometry.door_center_in_door
+
+
+def door_surface_point(
+    geometry: CabinetGeometry, pose: CabinetPose, angle: float, distance: float, height: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """A point on the door's outer face and the face's outward normal, in the world.
+
+    ``distance`` is measured from the hinge along the door, ``height`` from the door's bottom edge.
+    """
+    rot, origin = door_frame(geometry, pose, angle)
+    point = origin + rot @ np.array([geometry.door_thickness, distance, height])
+    return point, rot[:, 0]
+
+
+@dataclass(frozen=True)
+class Environment:
+    """One drawn environment: where the cabinet really is and how its door really moves."""
+
+    seed: int
+    cabinet_pose: CabinetPose
+    door_friction: float
+    door_damping: float
+
+
+def _range(name: str, bounds: tuple[float, float]) -> tuple[float, float]:
+    lo, hi = (float(b) for b in bounds)
+    if not 0 <= lo <= hi:
+        raise ValueError(f"task.{name} must be [low, high] with 0 <= low <= high, got {list(bounds)}")
+    return lo, hi
+
+
+class CabinetDoorTask:
+    """Close a cabinet's left door by pushing it.
+
+    **Description.** A Franka Panda on a fixed base faces a cabinet whose left door (hinged on the
+    robot's left) stands open at pi/2. The robot must push the door closed through contact alone;
+    the fingers stay closed and the hand is used as a paddle.
+
+    **Randomisations (per environment seed).** The cabinet's true position is the nominal one plus
+    an independent uniform error in [-uncertainty, +uncertainty] metres on each of x, y and z;
+    the door hinge's friction and damping are drawn uniformly from ``friction`` and ``damping``.
+    The robot knows its own state and the cabinet's geometry, believes the cabinet is at the
+    nominal pose, and never sees the true pose or the door's dynamics.
+
+    **Success.** The door angle falls to ``success_threshold`` radians or below (distance to goal
+    is the door angle: 0 closed, pi/2 untouched), within the episode's step limit.
+    """
+
+    def __init__(
+        self,
+        geometry: CabinetGeometry | dict,
+        nominal_position: tuple[float, float, float],
+        nominal_yaw: float,
+        uncertainty: float,
+        friction: tuple[float, float],
+        damping: tuple[float, float],
+        success_threshold: float,
+        initial_door_angle: float = np.pi / 2,
+    ) -> None:
+        if not isinstance(uncertainty, (int, float)) or isinstance(uncertainty, bool) or uncertainty < 0:
+            raise ValueError(f"task.uncertainty must be a number >= 0 (metres), got {uncertainty!r}")
+        if not 0 < success_threshold < initial_door_angle:
+            raise ValueError(
+                f"task.success_threshold must be in (0, initial_door_angle={initial_door_angle}), "
+                f"got {success_threshold}"
+            )
+        self.geometry = geometry if isinstance(geometry, CabinetGeometry) else CabinetGeometry(**geometry)
+        self.estimate = CabinetPose(np.asarray(nominal_position, dtype=float), float(nominal_yaw))
+        self.uncertainty = float(uncertainty)
+        self.friction = _range("friction", friction)
+        self.damping = _range("damping", damping)
+        self.success_threshold = float(success_threshold)
+        self.initial_door_angle = float(initial_door_angle)
+
+    def position_error(self, rng: np.random.Generator) -> np.ndarray:
+        """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""
+        return rng.uniform(-self.uncertainty, self.uncertainty, size=3)
+
+    def sample_environment(self, seed: int) -> Environment:
+        rng = np.random.default_rng(np.random.SeedSequence([seed, 0xCAB]))
+        pose = self.estimate.translated(self.position_error(rng))
+        return Environment(
+            seed=seed,
+            cabinet_pose=pose,
+            door_friction=float(rng.uniform(*self.friction)),
+            door_damping=float(rng.uniform(*self.damping)),
+        )
+
+    @property
+    def goal(self) -> Goal:
+        return Goal(object_joints=np.zeros(1), tolerance=self.success_threshold)

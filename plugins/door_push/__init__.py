@@ -1,0 +1,3 @@
+from plugins.door_push.planner import DoorPushPlanner
+
+__all__ = ["DoorPushPlanner"]

@@ -1,0 +1,195 @@
+"""Planner plugin ``planner=door_push``: perpendicular pushes that close the door.
+
+``plan`` samples a contact point on the door's outer face (distance from the hinge, height
+from the door's bottom edge) and a hand orientation, then builds three segments of waypoints:
+
+1. approach: joint-space interpolation from the start state to a pre-contact pose standing
+   ``approach_offset`` off the door along its normal;
+2. insert: a straight end-effector line onto the contact point;
+3. push: the door angle goes from its current value to the goal and ``push_past`` metres
+   beyond the closed plane, with the hand's flat side kept on the contact point and
+   perpendicular to the door face.
+
+The hand points down and pushes with the end face of its housing (see :class:`Paddle`); the
+fingers stay closed. IK is
+Pinocchio damped least squares, warm-started along the path, within joint limits; a waypoint
+whose joints jump more than ``max_joint_jump`` rad from the last, or any waypoint in collision
+with the hypothesised cabinet (the ``contact_links`` may touch the door), rejects the contact
+sample and another is drawn, up to ``max_attempts``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+import pinocchio as pin
+
+from mpl.geometry import quat_from_matrix
+from mpl.interfaces import Goal, Path, PlanningError, WorldState
+from plugins.cabinet import CabinetDoorTask, CabinetPose, door_surface_point
+from plugins.door_push.collision import CabinetCollisionModel
+from plugins.door_push.policy import PANDA_ACCELERATION_LIMIT, TrackingGains, TrackingPolicy, time_parameterise
+from plugins.panda import PandaModel
+
+_UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A sampled contact point on the door's outer face (metres from the hinge and the bottom)."""
+
+    distance: float
+    height: float
+
+
+@dataclass(frozen=True)
+class Paddle:
+    """The face of the hand that pushes: the end of the gripper housing on the hand's +y side.
+
+    ``offset`` is that face's distance from the hand frame along +y, ``center`` the height of
+    its middle along the hand's z. It reaches further out than the wrist (links 6 and 7, about
+    0.045-0.06 m from the wrist axis), so the hand, not the wrist, touches the door.
+    """
+
+    offset: float = 0.100
+    center: float = 0.02
+
+
+def _interval(name: str, bounds: Sequence[float]) -> tuple[float, float]:
+    lo, hi = (float(b) for b in bounds)
+    if not 0 <= lo <= hi:
+        raise ValueError(f"planner.{name} must be [low, high] with 0 <= low <= high, got {list(bounds)}")
+    return lo, hi
+
+
+class DoorPushPlanner:
+    """See the module docstring."""
+
+    def __init__(
+        self,
+        task: CabinetDoorTask,
+        control_dt: float,
+        contact_distance: Sequence[float] = (0.08, 0.26),
+        contact_height: Sequence[float] = (0.10, 0.30),
+        approach_offset: float = 0.08,
+        push_past: float = 0.01,
+        approach_waypoints: int = 8,
+        insert_waypoints: int = 4,
+        push_waypoints: int = 24,
+        max_joint_jump: float = 0.3,
+        max_attempts: int = 20,
+        contact_links: Sequence[str] = ("panda_hand", "panda_leftfinger", "panda_rightfinger"),
+        velocity_scale: float = 0.5,
+        acceleration_scale: float = 0.5,
+        paddle: dict | None = None,
+        controller: dict | None = None,
+    ) -> None:
+        self.task = task
+        self.geometry = task.geometry
+        self.contact_distance = _interval("contact_distance", contact_distance)
+        self.contact_height = _interval("contact_height", contact_height)
+        if self.contact_distance[1] > self.geometry.door_width or self.contact_height[1] > self.geometry.door_height:
+            raise ValueError("planner.contact_distance/contact_height must lie on the door")
+        for name, value in (("approach_waypoints", approach_waypoints), ("insert_waypoints", insert_waypoints),
+                            ("push_waypoints", push_waypoints), ("max_attempts", max_attempts)):
+            if int(value) < 1:
+                raise ValueError(f"planner.{name} must be >= 1, got {value}")
+        if not 0 < velocity_scale <= 1 or not 0 < acceleration_scale <= 1:
+            raise ValueError("planner.velocity_scale and acceleration_scale must be in (0, 1]")
+        self.approach_offset = float(approach_offset)
+        self.push_past = float(push_past)
+        self.n_approach, self.n_insert, self.n_push = int(approach_waypoints), int(insert_waypoints), int(push_waypoints)
+        self.max_joint_jump = float(max_joint_jump)
+        self.max_attempts = int(max_attempts)
+        self.paddle = Paddle(**(paddle or {}))
+        self.gains = TrackingGains(**(controller or {}))
+        self.control_dt = float(control_dt)
+        self.robot = PandaModel(collision=True)
+        self.collision = CabinetCollisionModel(self.robot, self.geometry, contact_links)
+        # toppra overshoots its limits by about 0.2%: keep a margin.
+        self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
+        self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT
+
+    # -- Algorithm 1, line 4 ------------------------------------------------------------
+    def sample_world(self, estimate: WorldState, rng: np.random.Generator) -> WorldState:
+        pose: CabinetPose = estimate.objects
+        return replace(estimate, objects=pose.translated(self.task.position_error(rng)))
+
+    # -- Algorithm 1, line 5 ------------------------------------------------------------
+    def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
+        for _ in range(self.max_attempts):
+            contact = Contact(
+                distance=float(rng.uniform(*self.contact_distance)),
+                height=float(rng.uniform(*self.contact_height)),
+            )
+            path = self.plan_contact(hypothesis, goal, contact)
+            if path is not None:
+                return path
+        raise PlanningError(f"no feasible push found in {self.max_attempts} contact samples")
+
+    def plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | None:
+        """The path for one contact sample, or None where it is infeasible."""
+        pose: CabinetPose = hypothesis.objects
+        self.collision.set_cabinet(pose)
+        start_angle = float(hypothesis.object_joints[0])
+        end_angle = float(goal.object_joints[0]) - self.push_past / contact.distance
+        pre = self._hand_target(pose, start_angle, contact, self.approach_offset)
+        solved = self.robot.ik(pre, hypothesis.joints, self.robot.hand_frame, max_iters=300)
+        if not solved.success:
+            return None
+        joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
+                  for t in np.linspace(0, 1, self.n_approach + 1)]
+        angles = [start_angle] * len(joints)
+        targets = [self._hand_target(pose, start_angle, contact, self.approach_offset * (1 - t))
+                   for t in np.linspace(0, 1, self.n_insert + 1)[1:]]
+        push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
+        targets += [self._hand_target(pose, a, contact, 0.0) for a in push_angles]
+        angles += [start_angle] * self.n_insert + list(push_angles)
+        for target in targets:
+            solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
+            if not solved.success or np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
+                return None
+            joints.append(solved.q)
+        if any(self.collision.collides(q, a) for q, a in zip(joints, angles)):
+            return None
+        joints_arr = np.array(joints)
+        return Path(
+            joints=joints_arr,
+            object_joints=np.array(angles)[:, None],
+            ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
+            info={"cabinet_position": np.asarray(pose.position).tolist(), "cabinet_yaw": pose.yaw,
+                  "contact": contact, "hypothesis": hypothesis},
+        )
+
+    def _hand_target(self, pose: CabinetPose, angle: float, contact: Contact, standoff: float) -> pin.SE3:
+        point, normal = door_surface_point(self.geometry, pose, angle, contact.distance, contact.height)
+        y_axis, z_axis = -normal, -_UP
+        rot = np.column_stack([np.cross(y_axis, z_axis), y_axis, z_axis])
+        position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
+        return pin.SE3(rot, position)
+
+    def _ee_pose(self, q: np.ndarray) -> np.ndarray:
+        pose = self.robot.frame_pose(q)
+        return np.concatenate([pose.translation, quat_from_matrix(pose.rotation)])
+
+    # -- Algorithm 1, line 6 ------------------------------------------------------------
+    def make_policy(self, path: Path) -> TrackingPolicy:
+        ref_q, ref_obj = time_parameterise(path, self.velocity_limit, self.acceleration_limit, self.control_dt)
+        return TrackingPolicy(path, ref_q, ref_obj, self.control_dt, self.gains, self.robot.lower, self.robot.upper)
+
+    def perturb(self, path: Path, noise: float, rng: np.random.Generator) -> Path:
+        """Re-plan the same contact for the hypothesis shifted by U(+-noise) per axis.
+
+        Shifting the cabinet shifts every end-effector waypoint by the same offset, which is the
+        paper's "noise in end-effector space". Falls back to ``path`` when no shift is feasible.
+        """
+        hypothesis: WorldState = path.info["hypothesis"]
+        for _ in range(self.max_attempts):
+            offset = rng.uniform(-noise, noise, size=3)
+            shifted = replace(hypothesis, objects=hypothesis.objects.translated(offset))
+            new = self.plan_contact(shifted, self.task.goal, path.info["contact"])
+            if new is not None:
+                return new
+        return path

@@ -1,0 +1,140 @@
+"""``make_policy``: time-parameterise a path with toppra and track it with a PID-style controller."""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+
+from mpl.interfaces import Observation, Path, PlanningError
+
+logging.getLogger("toppra").setLevel(logging.ERROR)
+
+#: Franka Panda joint acceleration limits (rad/s^2), from Franka's datasheet.
+PANDA_ACCELERATION_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+
+
+@dataclass(frozen=True)
+class TrackingGains:
+    """Gains of the waypoint-tracking controller; see :class:`TrackingPolicy`."""
+
+    kp: float = 0.5
+    ki: float = 1.0
+    integral_limit: float = 0.05
+    max_step: float = 0.1
+    lead: int = 4
+    window: int = 10
+    object_weight: float = 0.5
+
+    def __post_init__(self) -> None:
+        if min(self.kp, self.ki, self.integral_limit, self.object_weight) < 0:
+            raise ValueError("planner.controller gains must be >= 0")
+        if self.max_step <= 0 or self.lead < 1 or self.window < 1:
+            raise ValueError("planner.controller: max_step > 0, lead >= 1 and window >= 1 are required")
+
+
+def time_parameterise(
+    path: Path,
+    velocity_limit: np.ndarray,
+    acceleration_limit: np.ndarray,
+    dt: float,
+    object_velocity_limit: float = 100.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sample the time-optimal trajectory along ``path`` every ``dt`` seconds (toppra).
+
+    The object joints ride along as extra coordinates with a loose velocity limit, so the
+    reference says which door angle the plan expects at each instant.
+    """
+    coords = np.hstack([path.joints, path.object_joints])
+    steps = np.linalg.norm(np.diff(coords, axis=0), axis=1)
+    ss = np.concatenate([[0.0], np.cumsum(np.maximum(steps, 1e-6))])
+    n_obj = path.object_joints.shape[1]
+    vmax = np.concatenate([velocity_limit, np.full(n_obj, object_velocity_limit)])
+    amax = np.concatenate([acceleration_limit, np.full(n_obj, 1e3 * object_velocity_limit)])
+    spline = toppra.SplineInterpolator(ss, coords)
+    instance = toppra.algorithm.TOPPRA(
+        [
+            toppra.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+            toppra.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1)),
+        ],
+        spline,
+        parametrizer="ParametrizeConstAccel",
+        gridpt_min_nb_points=max(100, 2 * len(path)),
+    )
+    trajectory = instance.compute_trajectory()
+    if trajectory is None:
+        raise PlanningError("toppra could not time-parameterise the path")
+    duration = float(trajectory.duration)
+    times = np.append(np.arange(0.0, duration, dt), duration)
+    samples = trajectory(times)
+    return samples[:, : path.joints.shape[1]], samples[:, path.joints.shape[1] :]
+
+
+class TrackingPolicy:
+    """A plan: a sampled reference trajectory and a controller that gives an action for any state.
+
+    Localisation. The robot is located on the reference by the nearest sample under
+    ``|q - q_ref| + object_weight * |door - door_ref|``: over the whole reference when the plan
+    is entered, then within ``window`` samples ahead (and 2 behind) of the current one.
+
+    Control. The reference index advances one sample per timestep but never more than ``lead``
+    samples ahead of where the robot was located, so a blocked robot is not dragged along a
+    plan it cannot follow. The action (joint targets for the simulator's drives, which supply
+    the stiffness and damping) is ``q_ref + kp * e + ki * integral(e)`` with ``e = q_ref - q``,
+    the integral clamped to ``integral_limit``, and the step from ``q`` clamped to ``max_step``
+    rad, so that entering a plan far from the current state moves at a bounded rate.
+    """
+
+    def __init__(
+        self,
+        path: Path,
+        reference_joints: np.ndarray,
+        reference_objects: np.ndarray,
+        dt: float,
+        gains: TrackingGains,
+        lower: np.ndarray,
+        upper: np.ndarray,
+    ) -> None:
+        self.path = path
+        self.duration = dt * (len(reference_joints) - 1)
+        self._ref_q = reference_joints
+        self._ref_obj = reference_objects
+        self._dt = dt
+        self._gains = gains
+        self._lower, self._upper = lower, upper
+        self._k = 0
+        self._k_loc = 0
+        self._integral = np.zeros(path.joints.shape[1])
+
+    def _distance(self, obs: Observation, joints: np.ndarray, objects: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(joints - obs.joints, axis=1) + self._gains.object_weight * np.abs(
+            objects - obs.object_joints
+        ).sum(axis=1)
+
+    def locate(self, obs: Observation) -> int:
+        return int(np.argmin(self._distance(obs, self.path.joints, self.path.object_joints)))
+
+    def enter(self, obs: Observation) -> None:
+        self._k = self._k_loc = int(np.argmin(self._distance(obs, self._ref_q, self._ref_obj)))
+        self._integral[:] = 0.0
+
+    def act(self, obs: Observation) -> np.ndarray:
+        g = self._gains
+        last = len(self._ref_q) - 1
+        lo, hi = max(0, self._k - 2), min(last, self._k + g.window)
+        self._k_loc = lo + int(np.argmin(self._distance(obs, self._ref_q[lo : hi + 1], self._ref_obj[lo : hi + 1])))
+        self._k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
+        ref = self._ref_q[self._k]
+        error = ref - obs.joints
+        self._integral = np.clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
+        target = ref + g.kp * error + g.ki * self._integral
+        target = obs.joints + np.clip(target - obs.joints, -g.max_step, g.max_step)
+        return np.clip(target, self._lower, self._upper)
+
+    @property
+    def phase(self) -> float:
+        return self._k_loc / max(1, len(self._ref_q) - 1)

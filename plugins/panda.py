@@ -1,0 +1,145 @@
+"""The Franka Panda from example-robot-data's published URDF, as a Pinocchio model.
+
+Kinematics (forward, Jacobians, damped least-squares IK with joint limits) and collision
+checking (coal, through Pinocchio's geometry model, on the convex hulls of the URDF's collision
+meshes) for the 7 arm joints; the finger joints are locked closed, as the simulators hold them.
+"""
+
+from __future__ import annotations
+
+import functools
+import sysconfig
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
+FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
+EE_FRAME = "panda_hand_tcp"
+HAND_FRAME = "panda_hand"
+#: Closed fingers: the hand is used as a paddle, never to grasp.
+FINGER_POSITION = 0.0
+
+
+@functools.cache
+def description_dir() -> Path:
+    """Folder of the Panda description installed by the ``example-robot-data`` wheel."""
+    share = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "share"
+    path = share / "example-robot-data" / "robots" / "panda_description"
+    if not (path / "urdf" / "panda.urdf").is_file():
+        raise FileNotFoundError(
+            f"Panda URDF not found under {path}: install example-robot-data==6.0.0 (see README)"
+        )
+    return path
+
+
+def urdf_path() -> Path:
+    return description_dir() / "urdf" / "panda.urdf"
+
+
+def srdf_path() -> Path:
+    return description_dir() / "srdf" / "panda.srdf"
+
+
+def package_dir() -> Path:
+    """Directory that ``package://example-robot-data/...`` mesh URIs resolve against."""
+    return description_dir().parents[2]
+
+
+def _use_convex_hulls(geom: pin.GeometryModel) -> None:
+    """Replace each collision mesh by its convex hull: the shape SAPIEN's physics collides with,
+    so the planner's model is never more permissive than the simulated robot."""
+    for obj in geom.geometryObjects:
+        mesh = obj.geometry
+        if hasattr(mesh, "buildConvexHull") and mesh.buildConvexHull(True, "Qt"):
+            obj.geometry = mesh.convex
+
+
+@dataclass(frozen=True)
+class IKResult:
+    q: np.ndarray
+    success: bool
+    error: float
+    iterations: int
+
+
+class PandaModel:
+    """7-DOF Panda kinematics and collision geometry (Pinocchio + coal)."""
+
+    def __init__(self, collision: bool = True) -> None:
+        full = pin.buildModelFromUrdf(str(urdf_path()))
+        q_lock = pin.neutral(full)
+        locked = []
+        for name in FINGER_JOINTS:
+            jid = full.getJointId(name)
+            q_lock[full.joints[jid].idx_q] = FINGER_POSITION
+            locked.append(jid)
+        if collision:
+            geom = pin.buildGeomFromUrdf(
+                full, str(urdf_path()), pin.GeometryType.COLLISION, package_dirs=[str(package_dir())]
+            )
+            self.model, self.geom = pin.buildReducedModel(full, geom, locked, q_lock)
+            _use_convex_hulls(self.geom)
+            self.geom.addAllCollisionPairs()
+            pin.removeCollisionPairs(self.model, self.geom, str(srdf_path()))
+        else:
+            self.model = pin.buildReducedModel(full, locked, q_lock)
+            self.geom = None
+        self.data = self.model.createData()
+        self.lower = self.model.lowerPositionLimit.copy()
+        self.upper = self.model.upperPositionLimit.copy()
+        self.velocity_limit = self.model.velocityLimit.copy()
+        self.ee_frame = self.model.getFrameId(EE_FRAME)
+        self.hand_frame = self.model.getFrameId(HAND_FRAME)
+
+    @property
+    def nq(self) -> int:
+        return self.model.nq
+
+    def frame_pose(self, q: np.ndarray, frame: int | None = None) -> pin.SE3:
+        frame = self.ee_frame if frame is None else frame
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return self.data.oMf[frame].copy()
+
+    def ik(
+        self,
+        target: pin.SE3,
+        q0: np.ndarray,
+        frame: int | None = None,
+        tol: float = 1e-4,
+        max_iters: int = 100,
+        damping: float = 1e-4,
+        step: float = 1.0,
+    ) -> IKResult:
+        """Damped least squares on the frame error (``log6``), within joint limits.
+
+        Joints that sit on a limit and whose step would push further out are frozen for
+        that iteration (a small active set): plain clipping stalls there.
+        """
+        frame = self.ee_frame if frame is None else frame
+        q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
+        model, data = self.model, self.data
+        err_norm = np.inf
+        for it in range(1, max_iters + 1):
+            pin.framesForwardKinematics(model, data, q)
+            i_m_d = data.oMf[frame].actInv(target)
+            err = pin.log6(i_m_d).vector
+            err_norm = float(np.linalg.norm(err))
+            if err_norm < tol:
+                return IKResult(q, True, err_norm, it)
+            jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
+            jac = pin.Jlog6(i_m_d.inverse()) @ jac
+            free = np.ones(self.nq, dtype=bool)
+            for _ in range(2):
+                jf = jac[:, free]
+                dq_free = jf.T @ np.linalg.solve(jf @ jf.T + damping * np.eye(6), err)
+                dq = np.zeros(self.nq)
+                dq[free] = dq_free
+                blocked = ((q <= self.lower + 1e-9) & (dq < 0)) | ((q >= self.upper - 1e-9) & (dq > 0))
+                if not blocked.any():
+                    break
+                free &= ~blocked
+            q = np.clip(q + step * dq, self.lower, self.upper)
+        return IKResult(q, False, err_norm, max_iters)

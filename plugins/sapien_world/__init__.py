@@ -1,0 +1,3 @@
+from plugins.sapien_world.world import SapienWorld
+
+__all__ = ["SapienWorld"]

@@ -1,0 +1,173 @@
+"""The cabinet-door task in SAPIEN 3 physics, on the CPU and without a renderer.
+
+See :class:`plugins.cabinet.CabinetDoorTask` for the task's description, randomisations and
+success condition. This module only adds the physics: a fresh scene per episode (SAPIEN's
+state restore is not bitwise exact, a fresh build is), the Panda from example-robot-data's
+URDF with joint-position drives and gravity compensation, and the cabinet as a fixed-base
+articulation whose door hinge has the environment's friction and damping.
+
+Control. One timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
+``round(control_dt / timestep)`` physics steps; the drive targets move linearly from the last
+action to the new one across them.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    import sapien
+
+from mpl.geometry import canonical, quat_from_matrix
+from mpl.interfaces import Observation, WorldState
+from plugins import panda
+from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
+
+sapien.set_log_level("off")
+
+
+def _pose(position: np.ndarray, rot: np.ndarray) -> sapien.Pose:
+    return sapien.Pose(np.asarray(position, dtype=np.float32), quat_from_matrix(rot).astype(np.float32))
+
+
+#: Collision-group bit shared by all robot links (shapes sharing a bit in group 2 never collide).
+_ROBOT_GROUP = 1 << 30
+
+#: Rotation taking the joint frame's x-axis (SAPIEN's revolute axis) to the cabinet's -z.
+_HINGE_AXIS = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+
+
+class SapienWorld:
+    """Simulator plugin ``simulator=sapien``: see the module docstring."""
+
+    def __init__(
+        self,
+        task: CabinetDoorTask,
+        home: list[float],
+        timestep: float = 1 / 240,
+        control_dt: float = 0.05,
+        stiffness: float = 1000.0,
+        damping: float = 100.0,
+        force_limit: float = 100.0,
+        door_mass: float = 2.0,
+    ) -> None:
+        if timestep <= 0 or control_dt < timestep:
+            raise ValueError(f"simulator: need 0 < timestep <= control_dt, got {timestep}, {control_dt}")
+        self.task = task
+        self.home = np.asarray(home, dtype=float)
+        if self.home.shape != (len(panda.ARM_JOINTS),):
+            raise ValueError(f"simulator.home must list {len(panda.ARM_JOINTS)} joint angles, got {home}")
+        self.timestep = float(timestep)
+        self.substeps = max(1, round(control_dt / timestep))
+        self.control_dt = self.substeps * self.timestep
+        self.drive = (float(stiffness), float(damping), float(force_limit))
+        self.door_mass = float(door_mass)
+        self.env: Environment | None = None
+        self._scene: sapien.Scene | None = None
+
+    # -- building -----------------------------------------------------------------------
+    def reset(self, seed: int) -> None:
+        self.close()
+        self.env = self.task.sample_environment(seed)
+        scene = sapien.Scene([sapien.physx.PhysxCpuSystem()])
+        scene.set_timestep(self.timestep)
+        scene.add_ground(0.0, render=False)
+        self._scene = scene
+        self._build_robot(scene)
+        self._build_cabinet(scene, self.env)
+
+    def _build_robot(self, scene: sapien.Scene) -> None:
+        loader = scene.create_urdf_loader()
+        builder = loader.load_file_as_articulation_builder(
+            str(panda.urdf_path()), package_dir=str(panda.package_dir())
+        )
+        for link in builder.link_builders:
+            link.visual_records = []
+            # No self-collision in physics: the convex hulls of neighbouring links (hand and
+            # link 7 sit across the fixed link 8) overlap. The planner checks self-collision.
+            link.collision_groups[2] |= _ROBOT_GROUP
+        robot = builder.build(fix_root_link=True)
+        robot.set_name("panda")
+        joints = {j.name: j for j in robot.active_joints}
+        stiffness, damping, force_limit = self.drive
+        self._arm = [joints[name] for name in panda.ARM_JOINTS]
+        for joint in robot.active_joints:
+            joint.set_drive_property(stiffness, damping, force_limit=force_limit)
+        qpos = np.zeros(robot.dof)
+        for i, joint in enumerate(robot.active_joints):
+            if joint.name in panda.ARM_JOINTS:
+                qpos[i] = self.home[panda.ARM_JOINTS.index(joint.name)]
+            else:
+                qpos[i] = panda.FINGER_POSITION
+            joint.set_drive_target(qpos[i])
+        robot.set_qpos(qpos)
+        self._arm_index = np.array([robot.active_joints.index(j) for j in self._arm])
+        self._robot = robot
+        self._ee = robot.find_link_by_name(panda.EE_FRAME)
+        self._target = self.home.copy()
+
+    def _build_cabinet(self, scene: sapien.Scene, env: Environment) -> None:
+        g: CabinetGeometry = self.task.geometry
+        builder = scene.create_articulation_builder()
+        body = builder.create_link_builder()
+        body.set_name("cabinet_body")
+        body.add_box_collision(sapien.Pose(g.body_center.astype(np.float32)), half_size=g.body_half_size)
+        door = builder.create_link_builder(body)
+        door.set_name("cabinet_door")
+        door.set_joint_name("door_hinge")
+        door.set_joint_properties(
+            "revolute",
+            limits=[[0.0, np.pi / 2]],
+            pose_in_parent=_pose(g.hinge_origin, _HINGE_AXIS),
+            pose_in_child=_pose(np.zeros(3), _HINGE_AXIS),
+            damping=env.door_damping,
+        )
+        volume = float(np.prod(2 * g.door_half_size))
+        door.add_box_collision(
+            sapien.Pose(g.door_center_in_door.astype(np.float32)),
+            half_size=g.door_half_size,
+            density=self.door_mass / volume,
+        )
+        cabinet = builder.build(fix_root_link=True)
+        cabinet.set_name("cabinet")
+        pose = env.cabinet_pose
+        cabinet.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
+        hinge = cabinet.active_joints[0]
+        hinge.set_friction(env.door_friction)
+        cabinet.set_qpos(np.array([self.task.initial_door_angle]))
+        self._cabinet = cabinet
+
+    def close(self) -> None:
+        self._scene = None
+
+    # -- Algorithm 1's observe / execute ------------------------------------------------
+    def estimate(self) -> WorldState:
+        """The robot's belief: its own state exactly, the cabinet at its nominal pose."""
+        obs = self.observe()
+        return WorldState(obs.joints, obs.object_joints, self.task.estimate)
+
+    def observe(self) -> Observation:
+        pose = self._ee.entity_pose
+        return Observation(
+            ee_pose=np.concatenate([np.asarray(pose.p, dtype=float), canonical(pose.q)]),
+            joints=np.asarray(self._robot.qpos, dtype=float)[self._arm_index],
+            object_joints=np.asarray(self._cabinet.qpos, dtype=float),
+        )
+
+    def execute(self, action: np.ndarray) -> None:
+        """One timestep: drive the arm towards the joint targets ``action``."""
+        action = np.asarray(action, dtype=float)
+        if action.shape != self.home.shape or not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
+        start = self._target
+        robot, scene = self._robot, self._scene
+        for i in range(1, self.substeps + 1):
+            target = start + (action - start) * (i / self.substeps)
+            for joint, value in zip(self._arm, target):
+                joint.set_drive_target(value)
+            robot.set_qf(robot.compute_passive_force(gravity=True, coriolis_and_centrifugal=True))
+            scene.step()
+        self._target = action.copy()

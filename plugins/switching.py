@@ -1,0 +1,67 @@
+"""Switching rules: how long a chosen plan keeps control (``progress`` in Algorithm 1)."""
+
+from __future__ import annotations
+
+from collections import deque
+
+from mpl.interfaces import Goal, Observation, PlanPolicy
+
+
+class FixedInterval:
+    """``switching=fixed``: re-select every ``interval`` timesteps, whatever happens."""
+
+    unstick_noise = 0.0
+
+    def __init__(self, interval: int = 10) -> None:
+        if isinstance(interval, bool) or not isinstance(interval, int) or interval < 1:
+            raise ValueError(f"switching.interval must be an integer >= 1, got {interval!r}")
+        self.interval = interval
+        self._steps = 0
+
+    def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:
+        self._steps = 0
+
+    def progress(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> bool:
+        self._steps += 1
+        return self._steps < self.interval
+
+
+class ProgressRule:
+    """``switching=progress``: re-select when the last ``window`` timesteps made no progress.
+
+    Progress toward the goal along the chosen plan is either of
+    - the distance to goal fell by at least ``min_object_progress`` (rad of door angle), or
+    - the robot advanced at least ``min_phase_progress`` along the plan (``policy.phase``, the
+      fraction of the plan's trajectory), which counts the approach before first contact,
+      when the door cannot move yet.
+    A plan that has run to its end with the door still open, or whose robot is blocked, makes
+    neither and is dropped after ``window`` steps.
+    """
+
+    def __init__(
+        self,
+        window: int = 10,
+        min_object_progress: float = 0.01,
+        min_phase_progress: float = 0.02,
+        unstick_noise: float = 0.10,
+    ) -> None:
+        if isinstance(window, bool) or not isinstance(window, int) or window < 1:
+            raise ValueError(f"switching.window must be an integer >= 1, got {window!r}")
+        if min(min_object_progress, min_phase_progress, unstick_noise) < 0:
+            raise ValueError("switching.min_object_progress, min_phase_progress and unstick_noise must be >= 0")
+        self.window = window
+        self.min_object_progress = float(min_object_progress)
+        self.min_phase_progress = float(min_phase_progress)
+        self.unstick_noise = float(unstick_noise)
+        self._history: deque[tuple[float, float]] = deque(maxlen=window + 1)
+
+    def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:
+        self._history.clear()
+        self._history.append((goal.distance(obs), policy.phase))
+
+    def progress(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> bool:
+        self._history.append((goal.distance(obs), policy.phase))
+        if len(self._history) <= self.window:
+            return True
+        (distance_then, phase_then), (distance_now, phase_now) = self._history[0], self._history[-1]
+        return distance_then - distance_now >= self.min_object_progress or phase_now - phase_then >= self.min_phase_progress

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Set up the project on a fresh machine: a virtual environment in .venv with the pinned
+# dependencies (requirements.lock) and mpl itself (editable). Safe to run again: it only
+# reinstalls when requirements.lock or pyproject.toml changed.
+set -euo pipefail
+cd "$(dirname "$0")"
+python=${PYTHON:-python3}
+quiet() { { "$@"; } 2>&1 | { grep -v "is ignored: it is neither a file nor a directory" || true; }; }
+[ -x .venv/bin/python ] || "$python" -m venv .venv
+stamp=.venv/.mpl-installed
+want=$(cat requirements.lock pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+  echo "setup: installing pinned dependencies into .venv (a few minutes on a fresh machine)"
+  quiet .venv/bin/python -m pip install -q --upgrade pip
+  quiet .venv/bin/python -m pip install -q -r requirements.lock
+  quiet .venv/bin/python -m pip install -q --no-deps -e .
+  .venv/bin/python -m pip check
+  echo "$want" > "$stamp"
+fi

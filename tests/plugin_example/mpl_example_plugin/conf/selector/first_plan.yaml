@@ -1,0 +1,1 @@
+_target_: mpl_example_plugin.selectors.FirstPlan

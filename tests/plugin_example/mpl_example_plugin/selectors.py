@@ -1,0 +1,14 @@
+from collections.abc import Sequence
+
+import numpy as np
+
+
+class FirstPlan:
+    """Always prefers plan 0 (a deliberately simple selector)."""
+
+    history = 1
+
+    def best(self, history: Sequence, ensemble: Sequence, rng: np.random.Generator) -> np.ndarray:
+        scores = np.zeros(len(ensemble))
+        scores[0] = 1.0
+        return scores

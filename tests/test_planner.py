@@ -1,0 +1,140 @@
+"""The door-push planner: IK, joint limits, collisions, toppra limits, and the tracking policy."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from mpl.interfaces import PlanningError
+from mpl.rng import stream
+from plugins.door_push.planner import Contact
+
+
+@pytest.fixture(scope="module")
+def planned(components):
+    sim, planner = components.simulator, components.planner
+    sim.reset(21)
+    rng = stream(0, "planner-test")
+    hypothesis = planner.sample_world(sim.estimate(), rng)
+    path = planner.plan(hypothesis, components.task.goal, rng)
+    return hypothesis, path
+
+
+def test_sample_world_draws_within_the_uncertainty(components):
+    sim, planner, task = components.simulator, components.planner, components.task
+    sim.reset(0)
+    estimate = sim.estimate()
+    rng = stream(1)
+    offsets = np.array([planner.sample_world(estimate, rng).objects.position - estimate.objects.position for _ in range(100)])
+    assert np.all(np.abs(offsets) <= task.uncertainty) and offsets.std(axis=0).min() > task.uncertainty / 3
+
+
+def test_path_starts_at_the_current_state_and_ends_closed(components, planned):
+    hypothesis, path = planned
+    assert np.allclose(path.joints[0], hypothesis.joints)
+    assert path.object_joints[0, 0] == pytest.approx(np.pi / 2)
+    assert path.object_joints[-1, 0] < 0  # pushes a little past the closed plane
+    assert path.ee_poses.shape == (len(path), 7)
+
+
+def test_ik_reaches_every_push_waypoint(components, planned):
+    planner = components.planner
+    hypothesis, path = planned
+    contact = path.info["contact"]
+    n_push = planner.n_push
+    for q, angle in zip(path.joints[-n_push:], path.object_joints[-n_push:, 0]):
+        target = planner._hand_target(hypothesis.objects, angle, contact, 0.0)
+        reached = planner.robot.frame_pose(q, planner.robot.hand_frame)
+        error = pin.log6(reached.actInv(target)).vector
+        assert np.linalg.norm(error) < 1e-3
+
+
+def test_ik_result_reports_its_error(components):
+    robot = components.planner.robot
+    q0 = np.array(components.simulator.home)
+    target = robot.frame_pose(q0, robot.hand_frame)
+    target.translation = target.translation + np.array([0.05, 0.05, -0.05])
+    result = robot.ik(target, q0, robot.hand_frame)
+    assert result.success and result.error < 1e-4
+    far = pin.SE3(target.rotation, np.array([3.0, 0.0, 0.5]))
+    assert not robot.ik(far, q0, robot.hand_frame).success
+
+
+def test_plan_respects_joint_limits_and_jumps(components, planned):
+    planner = components.planner
+    _, path = planned
+    assert np.all(path.joints >= planner.robot.lower - 1e-9)
+    assert np.all(path.joints <= planner.robot.upper + 1e-9)
+    assert np.abs(np.diff(path.joints, axis=0)).max() <= planner.max_joint_jump
+
+
+def test_plan_is_collision_free_in_the_planners_model(components, planned):
+    planner = components.planner
+    hypothesis, path = planned
+    planner.collision.set_cabinet(hypothesis.objects)
+    for q, angle in zip(path.joints, path.object_joints[:, 0]):
+        assert planner.collision.colliding_pairs(q, angle) == []
+
+
+def test_collision_model_detects_the_arm_in_a_closer_cabinet(components, planned):
+    """The same path against a cabinet 8 cm closer drives the arm into it: that is detected."""
+    planner = components.planner
+    hypothesis, path = planned
+    pushed_into = hypothesis.objects.translated([-0.08, 0.0, 0.0])
+    planner.collision.set_cabinet(pushed_into)
+    hits = [p for q, a in zip(path.joints, path.object_joints[:, 0]) for p in planner.collision.colliding_pairs(q, a)]
+    assert any("cabinet" in b for _, b in hits)
+
+
+def test_toppra_trajectory_respects_velocity_limits(components, planned):
+    planner = components.planner
+    _, path = planned
+    policy = planner.make_policy(path)
+    reference = policy._ref_q
+    velocity = np.abs(np.diff(reference, axis=0)) / planner.control_dt
+    assert np.all(velocity <= planner.velocity_limit / 0.98 * 1.005)
+    assert np.allclose(reference[0], path.joints[0], atol=1e-6)
+    assert np.allclose(reference[-1], path.joints[-1], atol=1e-6)
+
+
+def test_infeasible_hypothesis_raises(components):
+    sim, planner = components.simulator, components.planner
+    sim.reset(0)
+    estimate = sim.estimate()
+    far = type(estimate)(estimate.joints, estimate.object_joints, estimate.objects.translated([2.0, 0, 0]))
+    with pytest.raises(PlanningError, match="no feasible push"):
+        planner.plan(far, components.task.goal, stream(0))
+
+
+def test_policy_acts_from_any_state_towards_its_path(components, planned):
+    sim, planner = components.simulator, components.planner
+    _, path = planned
+    policy = planner.make_policy(path)
+    sim.reset(21)
+    obs = sim.observe()
+    mid = len(path) // 2
+    off_path = type(obs)(obs.ee_pose, path.joints[mid] + 0.05, path.object_joints[mid])
+    assert abs(policy.locate(off_path) - mid) <= 1
+    policy.enter(off_path)
+    action = policy.act(off_path)
+    assert np.all(np.isfinite(action)) and action.shape == (7,)
+    # The action pulls the joints back towards the path, by at most max_step.
+    assert np.linalg.norm(action - path.joints[mid]) < np.linalg.norm(off_path.joints - path.joints[mid]) + 0.05
+    assert np.abs(action - off_path.joints).max() <= planner.gains.max_step + 1e-12
+    assert 0.3 < policy.phase < 0.8
+
+
+def test_perturb_shifts_the_end_effector_path(components, planned):
+    planner = components.planner
+    _, path = planned
+    shifted = planner.perturb(path, 0.05, stream(3))
+    delta = shifted.ee_poses[-1, :3] - path.ee_poses[-1, :3]
+    assert 0 < np.abs(delta).max() <= 0.05 + 1e-3
+    assert shifted.info["contact"] == path.info["contact"]
+
+
+def test_contact_sample_is_on_the_door(components, planned):
+    planner = components.planner
+    _, path = planned
+    contact: Contact = path.info["contact"]
+    assert planner.contact_distance[0] <= contact.distance <= planner.contact_distance[1]
+    assert planner.contact_height[0] <= contact.height <= planner.contact_height[1]

@@ -1,0 +1,72 @@
+"""End to end through run.py: a short episode, determinism, and an outside plugin."""
+
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+
+TIMING_COLUMNS = {"planning_time", "wall_time"}
+
+
+def run(tmp_path, *overrides, env=None):
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    out = tmp_path / "out"
+    cmd = [sys.executable, str(ROOT / "run.py"), f"hydra.run.dir={out}", *overrides]
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
+    return proc, out
+
+
+def episodes(out):
+    with (out / "episodes.csv").open() as f:
+        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]
+
+
+def test_short_episode_through_run_py(tmp_path):
+    proc, out = run(tmp_path, "eval.n_envs=2", "ensemble.size=2", "eval.workers=1")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("n_episodes", "success_rate", "success_std", "mean_steps", "std_steps",
+                "mean_distance_to_goal", "std_distance_to_goal"):
+        assert key in summary
+    assert summary["n_episodes"] == 2
+    assert "multi/progress/random" in summary["breakdown"]
+    assert 0 <= summary["mean_distance_to_goal"] <= 1.6
+    assert "success" in proc.stdout and "multi/progress/random" in proc.stdout
+    assert len(episodes(out)) == 2
+
+
+def test_same_command_twice_gives_identical_episodes(tmp_path):
+    args = ("eval.n_envs=3", "ensemble.size=3", "eval.workers=2", "task.uncertainty=0.1")
+    first, out1 = run(tmp_path / "a", *args)
+    second, out2 = run(tmp_path / "b", *args)
+    assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
+    assert episodes(out1) == episodes(out2)
+
+
+def test_outside_plugin_is_picked_up_from_the_search_path(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "tests" / "plugin_example")}
+    proc, out = run(
+        tmp_path, "hydra.searchpath=[pkg://mpl_example_plugin.conf]", "selector=first_plan",
+        "eval.n_envs=1", "ensemble.size=3", "eval.workers=1", env=env,
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = episodes(out)
+    assert set(rows[0]["choices"].split()) == {"0"}
+    assert "multi/progress/first_plan" in json.loads((out / "summary.json").read_text())["breakdown"]
+
+
+@pytest.mark.parametrize("override,needle", [
+    ("selector=nope", "Available options in 'selector'"),
+    ("job=nope", "job must be one of"),
+    ("eval.workers=0", "eval.workers must be"),
+])
+def test_bad_input_fails_with_a_clear_error(tmp_path, override, needle):
+    proc, out = run(tmp_path, override, "eval.n_envs=1")
+    assert proc.returncode != 0
+    assert needle in proc.stderr
+    assert not (out / "summary.json").exists()
