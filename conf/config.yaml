@@ -31,7 +31,18 @@ eval:
   max_steps: 200      # timesteps per episode (T in Algorithm 1)
   workers: null       # parallel episode workers; null means one per CPU core
 
+tracking:
+  enabled: true
+  uri: null           # null: sqlite:///<project>/outputs/mlflow.db; or e.g. http://127.0.0.1:5000
+  experiment: ${name} # MLflow experiment
+
+# Sweep figure: `methods` (bars per configuration) or `uncertainty` (lines against task.uncertainty).
+sweep_plot: methods
+
 hydra:
+  callbacks:
+    sweep_report:
+      _target_: mpl.sweep.SweepReport
   run:
     dir: outputs/${name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

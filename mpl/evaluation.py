@@ -6,7 +6,7 @@ import multiprocessing as mp
 import os
 import time
 from collections.abc import Iterator, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
@@ -128,14 +128,3 @@ def iter_episodes(
                 bar.update()
     finally:
         bar.close()
-
-
-def evaluate(cfg: DictConfig, desc: str = "episodes") -> list[EpisodeRecord]:
-    n_envs = cfg.eval.n_envs
-    if isinstance(n_envs, bool) or not isinstance(n_envs, int) or n_envs < 1:
-        raise ValueError(f"eval.n_envs must be an integer >= 1, got {n_envs!r}")
-    return [record for record, _ in iter_episodes(cfg, range(n_envs), desc=desc)]
-
-
-def record_rows(records: Sequence[EpisodeRecord]) -> list[dict]:
-    return [asdict(r) for r in records]

@@ -24,3 +24,11 @@ def components():
     from mpl.components import build_components
 
     return build_components(compose_config())
+
+
+@pytest.fixture(scope="session")
+def exact_components():
+    """The same plugins with no position error: a plan for the estimate fits the world."""
+    from mpl.components import build_components
+
+    return build_components(compose_config("task.uncertainty=0"))

@@ -22,4 +22,4 @@ controller:                      # waypoint tracking (plugins.door_push.policy.T
   max_step: 0.1                  # rad per timestep
   lead: 4                        # samples the reference may run ahead of the robot
   window: 10                     # samples searched ahead when locating the robot
-  object_weight: 0.5             # weight of the door angle when locating the robot
+  object_weight: 2.0             # weight of the door angle when locating the robot (chosen on the val split)

@@ -1,6 +1,6 @@
 # SAPIEN 3 on the CPU (plugins.sapien_world.SapienWorld). 240 Hz physics, 20 Hz control.
 _target_: plugins.sapien_world.SapienWorld
-home: [0.0, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398]   # the Panda's ready pose
+home: [0.3, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398]   # the ready pose turned 0.3 rad to the left, clear of the open door
 timestep: 0.004166666666666667   # 1/240 s
 control_dt: 0.05             # one timestep of Algorithm 1: 200 timesteps are 10 s
 stiffness: 1000.0            # joint drive stiffness

@@ -8,7 +8,7 @@ geometry:
   door_height: 0.50
   door_thickness: 0.02
 # Cabinet frame (bottom centre of its front face) in the robot's base frame; yaw pi faces the robot.
-nominal_position: [0.50, -0.35, 0.0]
+nominal_position: [0.60, -0.40, 0.0]
 nominal_yaw: 3.141592653589793   # pi
 uncertainty: 0.10            # half-width (m) of the uniform position error, on x, y and z independently
 friction: [0.02, 0.10]       # door hinge friction (N m), drawn uniformly per environment

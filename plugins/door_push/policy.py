@@ -28,7 +28,7 @@ class TrackingGains:
     max_step: float = 0.1
     lead: int = 4
     window: int = 10
-    object_weight: float = 0.5
+    object_weight: float = 2.0
 
     def __post_init__(self) -> None:
         if min(self.kp, self.ki, self.integral_limit, self.object_weight) < 0:

@@ -1,0 +1,83 @@
+"""Figures in the paper's style: success rate, number of steps and distance to goal,
+with error bars of 0.25 standard deviation."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ERROR_BAR_STD = 0.25
+PANELS = (
+    ("success_rate", "success_std", "Success rate"),
+    ("mean_steps", "std_steps", "Number of steps"),
+    ("mean_distance_to_goal", "std_distance_to_goal", "Distance to goal (rad)"),
+)
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def plot_methods(rows: Sequence[Mapping], path: Path, title: str = "") -> Path:
+    """One bar per row (labelled by ``row['method']``), one panel per metric."""
+    labels = [str(r["method"]) for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(4 + 1.3 * len(rows), 3.8))
+    x = np.arange(len(rows))
+    colors = plt.cm.tab10(np.arange(len(rows)) % 10)
+    for ax, (mean, std, name) in zip(axes, PANELS):
+        ax.bar(x, [r[mean] for r in rows], yerr=[ERROR_BAR_STD * r[std] for r in rows], color=colors, capsize=4)
+        ax.set_xticks(x, labels, rotation=30, ha="right")
+        ax.set_title(name)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].set_ylim(0, 1.05)
+    if title:
+        fig.suptitle(title)
+    return _save(fig, path)
+
+
+def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, title: str = "") -> Path:
+    """One line per method over ``row[x_key]``, one panel per metric."""
+    by_method: dict[str, list[Mapping]] = defaultdict(list)
+    for row in rows:
+        by_method[str(row["method"])].append(row)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for method, points in by_method.items():
+        points = sorted(points, key=lambda r: float(r[x_key]))
+        xs = [float(p[x_key]) for p in points]
+        for ax, (mean, std, _) in zip(axes, PANELS):
+            ax.errorbar(xs, [p[mean] for p in points], yerr=[ERROR_BAR_STD * p[std] for p in points],
+                        marker="o", capsize=4, label=method)
+    for ax, (_, _, name) in zip(axes, PANELS):
+        ax.set_title(name)
+        ax.set_xlabel(x_label)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylim(0, 1.05)
+    axes[0].legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    return _save(fig, path)
+
+
+def plot_door_angles(traces: Sequence[np.ndarray], successes: Sequence[bool], path: Path, title: str = "") -> Path:
+    """Door angle against timestep for every episode of a job (green: success, red: failure)."""
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for trace, ok in zip(traces, successes):
+        ax.plot(trace, color="tab:green" if ok else "tab:red", alpha=0.35, lw=1)
+    ax.set_xlabel("timestep")
+    ax.set_ylabel("door angle (rad)")
+    ax.set_ylim(-0.05, 1.65)
+    ax.grid(alpha=0.3)
+    ax.set_title(title or "door angle per episode")
+    return _save(fig, path)

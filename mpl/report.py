@@ -1,0 +1,60 @@
+"""Redraw a sweep's figure from the MLflow store alone.
+
+    .venv/bin/python -m mpl.report --experiment ablation [--sweep RUN_ID] [--uri URI] [--out FILE]
+
+Without ``--sweep`` the experiment's latest sweep is used; ``--plot`` is ``methods`` (bars per
+configuration) or ``uncertainty`` (lines against the position error).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from mpl.sweep import PLOTS, draw, table
+from mpl.tracking import PROJECT_ROOT, TAG_PARENT, TAG_ROLE, client_for
+
+METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
+           "std_distance_to_goal", "mean_switches")
+
+
+def sweep_rows(client, experiment: str, sweep: str | None) -> tuple[str, list[dict]]:
+    exp = client.get_experiment_by_name(experiment)
+    if exp is None:
+        raise SystemExit(f"no MLflow experiment named {experiment!r} in this store")
+    if sweep is None:
+        parents = client.search_runs([exp.experiment_id], f"tags.`{TAG_ROLE}` = 'sweep'",
+                                     order_by=["attributes.start_time DESC"], max_results=1)
+        if not parents:
+            raise SystemExit(f"experiment {experiment!r} has no sweep runs")
+        sweep = parents[0].info.run_id
+    runs = client.search_runs([exp.experiment_id], f"tags.`{TAG_PARENT}` = '{sweep}'",
+                              order_by=["attributes.start_time ASC"])
+    rows = [
+        {"method": r.data.params["method"], "uncertainty": float(r.data.params["task.uncertainty"]),
+         "n_episodes": int(r.data.params["eval.n_envs"]), **{m: r.data.metrics[m] for m in METRICS}}
+        for r in runs if r.info.status == "FINISHED"
+    ]
+    if not rows:
+        raise SystemExit(f"sweep {sweep} has no finished job runs")
+    return sweep, rows
+
+
+def main(argv: list[str] | None = None) -> Path:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--experiment", required=True, help="MLflow experiment name (the run's `name`)")
+    parser.add_argument("--sweep", help="parent run id of the sweep (default: the latest)")
+    parser.add_argument("--uri", default=f"sqlite:///{PROJECT_ROOT / 'outputs' / 'mlflow.db'}", help="tracking URI")
+    parser.add_argument("--plot", choices=PLOTS, default="methods")
+    parser.add_argument("--out", type=Path, help="PNG to write (default: <experiment>_<sweep>.png)")
+    args = parser.parse_args(argv)
+    sweep, rows = sweep_rows(client_for(args.uri), args.experiment, args.sweep)
+    out = args.out or Path(f"{args.experiment}_{sweep[:8]}.png")
+    draw(rows, args.plot, out, f"{args.experiment} ({len(rows)} jobs, from MLflow)")
+    print(table(rows))
+    print(f"figure: {out}")
+    return out
+
+
+if __name__ == "__main__":
+    main()

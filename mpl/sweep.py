@@ -1,0 +1,93 @@
+"""Sweep-level results: a Hydra callback that groups a multirun's jobs and draws its figure.
+
+At the start of a multirun it creates a parent MLflow run that every job of the sweep names
+as its parent (through a marker file in the sweep folder, so this also works for launchers
+that run jobs in other processes). At the end it collects the jobs' ``summary.json`` files
+into ``sweep_summary.json``, a table and a figure, and logs them to the parent run.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig
+
+from mpl.plots import plot_against, plot_methods
+from mpl.summary import format_table
+from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, experiment_id, git_commit, tracking_uri
+
+PLOTS = ("methods", "uncertainty")
+
+
+def row_label(row: Mapping, rows: Sequence[Mapping]) -> str:
+    several = len({r["uncertainty"] for r in rows}) > 1
+    return f"{row['method']} u={row['uncertainty']:.2f}" if several else str(row["method"])
+
+
+def collect_rows(sweep_dir: Path) -> list[dict]:
+    """One row per finished job of the sweep, in job order."""
+    rows = []
+    for summary in sorted(sweep_dir.glob("*/summary.json"), key=lambda p: (len(p.parent.name), p.parent.name)):
+        data = json.loads(summary.read_text())
+        rows.append({k: v for k, v in data.items() if k != "breakdown"} | {"job": summary.parent.name})
+    return rows
+
+
+def draw(rows: Sequence[Mapping], plot: str, path: Path, title: str) -> Path:
+    if plot not in PLOTS:
+        raise ValueError(f"sweep_plot must be one of {list(PLOTS)}, got {plot!r}")
+    if plot == "uncertainty":
+        return plot_against(rows, "uncertainty", path, "cabinet position error (+- m)", title)
+    return plot_methods([dict(r, method=row_label(r, rows)) for r in rows], path, title)
+
+
+def table(rows: Sequence[Mapping]) -> str:
+    return format_table({row_label(r, rows): r for r in rows})
+
+
+class SweepReport(Callback):
+    """``hydra.callbacks.sweep_report``: see the module docstring."""
+
+    def __init__(self) -> None:
+        self._start = 0.0
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        self._start = time.perf_counter()
+        sweep_dir = Path(config.hydra.sweep.dir)
+        sweep_dir.mkdir(parents=True, exist_ok=True)
+        if not config.tracking.enabled:
+            return
+        client = client_for(tracking_uri(config))
+        tags = {TAG_ROLE: "sweep", "mpl.sweep_status": "incomplete", TAG_COMMIT: git_commit(),
+                "mpl.sweep_dir": str(sweep_dir.resolve())}
+        run = client.create_run(experiment_id(client, str(config.tracking.experiment)),
+                                tags=tags, run_name=f"{config.name} sweep {sweep_dir.name}")
+        # The parent only groups its jobs: it is closed at once, so an interrupted sweep never
+        # leaves it RUNNING, and reopened for its artifacts at the end.
+        client.set_terminated(run.info.run_id, "FINISHED")
+        (sweep_dir / PARENT_FILE).write_text(run.info.run_id)
+
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        sweep_dir = Path(config.hydra.sweep.dir)
+        rows = collect_rows(sweep_dir)
+        if not rows:
+            return
+        wall = time.perf_counter() - self._start
+        (sweep_dir / "sweep_summary.json").write_text(json.dumps({"rows": rows, "wall_time": wall}, indent=2))
+        text = table(rows)
+        (sweep_dir / "sweep_table.txt").write_text(text + "\n")
+        figure = draw(rows, config.sweep_plot, sweep_dir / f"{config.name}.png", f"{config.name} ({len(rows)} jobs)")
+        print(f"\n{config.name}: {len(rows)} jobs in {wall:.0f} s -> {sweep_dir}\n{text}\nfigure: {figure}")
+        marker = sweep_dir / PARENT_FILE
+        if config.tracking.enabled and marker.is_file():
+            client = client_for(tracking_uri(config))
+            run_id = marker.read_text().strip()
+            for path in (figure, sweep_dir / "sweep_summary.json", sweep_dir / "sweep_table.txt"):
+                client.log_artifact(run_id, str(path))
+            client.set_tag(run_id, "mpl.sweep_status", "complete")
+            client.log_metric(run_id, "wall_time", wall)

@@ -1,0 +1,107 @@
+"""MLflow: what a job and a sweep leave in the store, and that no run is left RUNNING."""
+
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+from mlflow import MlflowClient
+
+from mpl.report import main as report_main
+from tests.conftest import ROOT
+
+
+def run_py(tmp_path, db, *overrides, multirun=False):
+    out = tmp_path / ("multi" if multirun else "out")
+    dir_key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
+    cmd = [sys.executable, str(ROOT / "run.py"), *(["-m"] if multirun else []), f"{dir_key}={out}",
+           f"tracking.uri=sqlite:///{db}", "name=trk", *overrides]
+    return cmd, out
+
+
+def runs(db, experiment="trk"):
+    client = MlflowClient(f"sqlite:///{db}")
+    exp = client.get_experiment_by_name(experiment)
+    return client, ([] if exp is None else client.search_runs([exp.experiment_id]))
+
+
+def has_run(db) -> bool:
+    """Whether the job has created its run (read-only: MLflow may still be creating tables)."""
+    try:
+        with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as con:
+            return con.execute("select count(*) from runs").fetchone()[0] > 0
+    except sqlite3.Error:
+        return False
+
+
+def test_job_run_holds_params_metrics_artifacts_and_commit(tmp_path):
+    db = tmp_path / "m.db"
+    cmd, _ = run_py(tmp_path, db, "eval.n_envs=2", "ensemble.size=2", "eval.workers=1", "switching=fixed")
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    client, found = runs(db)
+    (run,) = found
+    assert run.info.status == "FINISHED"
+    assert run.info.run_name == "trk multi/fixed/random u=0.10"
+    params = run.data.params
+    assert params["method"] == "multi/fixed/random" and params["switching"] == "fixed"
+    assert params["simulator"] == "sapien" and params["planner"] == "door_push"
+    assert params["ensemble.size"] == "2" and params["task.uncertainty"] == "0.1" and params["switching.interval"] == "10"
+    for metric in ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
+                   "std_distance_to_goal", "wall_time"):
+        assert metric in run.data.metrics
+    assert 0 <= run.data.metrics["success_rate"] <= 1
+    artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
+    assert {"config.yaml", "episodes.csv", "summary.json", "door_angle.png"} <= artifacts
+    assert len(run.data.tags["mlflow.source.git.commit"]) >= 7
+
+
+def test_error_inside_a_job_leaves_its_run_failed(tmp_path):
+    db = tmp_path / "m.db"
+    cmd, _ = run_py(tmp_path, db, "eval.n_envs=1", "eval.workers=1", "ensemble.max_hypotheses=1",
+                    "task.nominal_position=[3.0,0.0,0.0]")
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0
+    assert "no feasible plan" in proc.stderr
+    _, found = runs(db)
+    assert [r.info.status for r in found] == ["FAILED"]
+
+
+@pytest.mark.parametrize("sig,status", [(signal.SIGINT, "KILLED"), (signal.SIGTERM, "KILLED")])
+def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
+    db = tmp_path / "m.db"
+    cmd, _ = run_py(tmp_path, db, "eval.n_envs=200", "eval.workers=1")
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not has_run(db):
+            time.sleep(0.5)
+        time.sleep(1.0)
+        proc.send_signal(sig)
+        proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode != 0
+    _, found = runs(db)
+    assert [r.info.status for r in found] == [status]
+
+
+def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path):
+    db = tmp_path / "m.db"
+    cmd, out = run_py(tmp_path, db, "ensemble.size=1,2", "eval.n_envs=1", "eval.workers=1", multirun=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    client, found = runs(db)
+    parents = [r for r in found if r.data.tags.get("mpl.role") == "sweep"]
+    assert len(parents) == 1
+    parent = parents[0]
+    children = [r for r in found if r.data.tags.get("mlflow.parentRunId") == parent.info.run_id]
+    assert sorted(r.data.params["ensemble.size"] for r in children) == ["1", "2"]
+    assert all(r.info.status == "FINISHED" for r in found)
+    assert parent.data.tags["mpl.sweep_status"] == "complete"
+    assert {"trk.png", "sweep_summary.json", "sweep_table.txt"} <= {a.path for a in client.list_artifacts(parent.info.run_id)}
+    assert (out / "trk.png").stat().st_size > 1000
+    figure = report_main(["--experiment", "trk", "--uri", f"sqlite:///{db}", "--out", str(tmp_path / "redrawn.png")])
+    assert figure.read_bytes()[:4] == b"\x89PNG"
