@@ -1,15 +1,20 @@
 # Root config. Swappable parts are config groups (one option each per file); every key can be
 # overridden on the command line, e.g. `python run.py task.uncertainty=0.05 ensemble.size=1`.
 defaults:
+  - _self_            # first: the groups below (and +experiment) override these values
   - task: cabinet_door
   - simulator: sapien
   - planner: door_push
   - switching: progress
   - selector: random
-  - _self_
+  - features: f1
+  - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
 
-# What this run does: evaluate (run episodes on a split and summarise them).
+# What this run does: evaluate (run episodes and summarise them), collect (training data for
+# the learned best), train (fit it), paper (the whole reproduction).
 job: evaluate
+# Method name in tables and figures; null derives it (e.g. multi/progress/random).
+label: null
 # Experiment name: names the output folders (and, with tracking, the MLflow experiment).
 name: default
 # Root of the method's randomness (hypotheses, contact points, random selection).
@@ -33,8 +38,31 @@ eval:
 
 tracking:
   enabled: true
-  uri: null           # null: sqlite:///<project>/outputs/mlflow.db; or e.g. http://127.0.0.1:5000
+  uri: ${mpl_store:}  # the project's SQLite store (outputs/mlflow.db); or e.g. http://127.0.0.1:5000
   experiment: ${name} # MLflow experiment
+
+# Trained best networks used by the learned selectors: file paths or MLflow model URIs.
+models:
+  f1: models:/mpl-best-f1/latest
+  f2: models:/mpl-best-f2/latest
+
+# Training of the learned best (job=train).
+train:
+  dataset: ???          # a dataset.npz written by job=collect
+  val_fraction: 0.2     # share of episodes held out for validation and early stopping
+  epochs: 300
+  batch_size: 256
+  lr: 0.001
+  weight_decay: 0.0001
+  patience: 30          # epochs without a better validation loss before stopping
+  register: true        # register the model in MLflow's registry as mpl-best-<features>
+
+# The best network (mpl.learning.ProgressRegressor); input_dim comes from the feature set.
+model:
+  _target_: mpl.learning.ProgressRegressor
+  input_dim: ???
+  hidden: 64
+  layers: 3
 
 # Sweep figure: `methods` (bars per configuration) or `uncertainty` (lines against task.uncertainty).
 sweep_plot: methods

@@ -7,16 +7,20 @@ from collections.abc import Callable
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
 
+from mpl.collection import collect
+from mpl.components import build_components
+from mpl.dataset import Dataset
 from mpl.evaluation import iter_episodes, resolve_workers, split_root
 from mpl.plots import plot_door_angles
 from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
-PARAM_KEYS = ("name", "seed", "task.uncertainty", "ensemble.size", "eval.split", "eval.n_envs", "eval.max_steps")
-GROUPS = ("task", "simulator", "planner", "switching", "selector")
+PARAM_KEYS = ("job", "name", "seed", "task.uncertainty", "ensemble.size", "eval.split", "eval.n_envs", "eval.max_steps")
+GROUPS = ("task", "simulator", "planner", "switching", "selector", "features")
 
 
 def choices(cfg: DictConfig) -> dict[str, str]:
@@ -26,21 +30,21 @@ def choices(cfg: DictConfig) -> dict[str, str]:
 
 
 def method_label(cfg: DictConfig) -> str:
-    """``single|multi / switching / selector``, e.g. ``multi/progress/random``."""
+    """``cfg.label`` if set, else ``single|multi / switching / selector``, e.g. ``multi/progress/random``."""
+    if cfg.get("label"):
+        return str(cfg.label)
     picked = choices(cfg)
     size = "single" if int(cfg.ensemble.size) == 1 else "multi"
-    return f"{size}/{picked['switching']}/{picked['selector']}"
-
-
-def output_dir() -> Path:
-    return Path(HydraConfig.get().runtime.output_dir)
+    selector = picked["selector"] + (f"-{picked['features']}" if picked["selector"] == "mlp" else "")
+    return f"{size}/{picked['switching']}/{selector}"
 
 
 def job_params(cfg: DictConfig, label: str) -> dict[str, object]:
-    flat = flatten(cfg)
+    flat = flatten(OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False))
     params: dict[str, object] = {"method": label, **{k: flat[k] for k in PARAM_KEYS}}
-    params.update({f"{group}": option for group, option in choices(cfg).items()})
-    params.update({k: v for k, v in flat.items() if k.startswith("switching.") and not k.endswith("_target_")})
+    params.update(choices(cfg))
+    params.update({k: v for k, v in flat.items() if k.startswith(("switching.", "selector.", "train."))
+                   and not k.endswith("_target_")})
     return params
 
 
@@ -54,51 +58,100 @@ def check_eval(cfg: DictConfig) -> None:
     split_root(cfg, cfg.eval.split)
 
 
-def evaluate_job(cfg: DictConfig) -> dict:
-    label = method_label(cfg)
-    out = output_dir()
-    out.mkdir(parents=True, exist_ok=True)
+def _start(cfg: DictConfig, out: Path, label: str, run: JobRun | None) -> None:
+    if run:
+        run.log_params(job_params(cfg, label))
+        log_config(run, cfg, out)
+
+
+def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     check_eval(cfg)
-    run_name = f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}"
-    with job_run(cfg, run_name, out) as run:
+    components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
+    label = method_label(cfg)
+    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}", out) as run:
+        _start(cfg, out, label, run)
+        start = time.perf_counter()
+        records, traces = [], []
+        for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=label, components=components):
+            records.append(record)
+            traces.append(episode.observations[:, -1])
+        summary = summarize(records)
+        extra = {"method": label, "uncertainty": float(cfg.task.uncertainty), "ensemble_size": int(cfg.ensemble.size),
+                 "split": cfg.eval.split, "seed": int(cfg.seed), "wall_time": time.perf_counter() - start}
+        write_episodes(out / "episodes.csv", records)
+        write_summary(out / "summary.json", summary, {label: summary}, extra)
+        figure = plot_door_angles(traces, [r.success for r in records], out / "door_angle.png", title=label)
         if run:
-            run.log_params(job_params(cfg, label))
-            log_config(run, cfg, out)
-        summary = _evaluate(cfg, label, out, run)
+            run.log_metrics({**summary, "wall_time": extra["wall_time"]})
+            for path in (out / "episodes.csv", out / "summary.json", figure):
+                run.log_artifact(path)
     print(f"\n{cfg.name}: uncertainty {cfg.task.uncertainty} m, {cfg.eval.split} split -> {out}")
     print(format_table({label: summary}))
     return summary
 
 
-def _evaluate(cfg: DictConfig, label: str, out: Path, run: JobRun | None) -> dict:
-    start = time.perf_counter()
-    records, traces = [], []
-    for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=label):
-        records.append(record)
-        traces.append(episode.observations[:, -1])
-    summary = summarize(records)
-    extra = {
-        "method": label,
-        "uncertainty": float(cfg.task.uncertainty),
-        "ensemble_size": int(cfg.ensemble.size),
-        "split": cfg.eval.split,
-        "seed": int(cfg.seed),
-        "wall_time": time.perf_counter() - start,
-    }
-    write_episodes(out / "episodes.csv", records)
-    write_summary(out / "summary.json", summary, {label: summary}, extra)
-    figure = plot_door_angles(traces, [r.success for r in records], out / "door_angle.png", title=label)
-    if run:
-        run.log_metrics({**summary, "wall_time": extra["wall_time"]})
-        for path in (out / "episodes.csv", out / "summary.json", figure):
-            run.log_artifact(path)
+def collect_job(cfg: DictConfig, out: Path) -> dict:
+    check_eval(cfg)
+    components = build_components(cfg)
+    label = method_label(cfg)
+    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out) as run:
+        _start(cfg, out, label, run)
+        dataset, records = collect(cfg, components=components)
+        path = dataset.save(out / "dataset.npz")
+        summary = summarize(records)
+        stats = {"n_samples": len(dataset), "n_episodes": dataset.n_episodes,
+                 "mean_progress": float(dataset.arrays["progress"].mean())}
+        write_episodes(out / "episodes.csv", records)
+        write_summary(out / "summary.json", summary, {label: summary}, {"method": label, "dataset": str(path), **stats})
+        if run:
+            run.log_metrics({**summary, **stats})
+            for artifact in (path, out / "episodes.csv", out / "summary.json"):
+                run.log_artifact(artifact)
+    print(f"\ncollected {stats['n_samples']} triplets from {stats['n_episodes']} {cfg.eval.split} episodes -> {path}")
+    print(format_table({label: summary}))
+    return {**summary, **stats, "dataset": str(path)}
+
+
+def train_job(cfg: DictConfig, out: Path) -> dict:
+    from mpl.training import build_model, log_dataset, registered_name, train
+
+    dataset = Dataset.load(cfg.train.dataset)  # a bad dataset fails here, before any run exists
+    features = instantiate(cfg.features)
+    build_model(cfg, features)
+    label = f"best-{type(features).__name__}"
+    with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out) as run:
+        _start(cfg, out, label, run)
+        if run:
+            log_dataset(run, dataset, Path(cfg.train.dataset))
+        result, model_path = train(cfg, dataset, features, out, run)
+    summary = {"model": str(model_path), "features": type(features).__name__, "input_dim": features.dim,
+               "best_val_loss": min(result.val_loss), "baseline_val_loss": result.baseline_val_loss,
+               "first_val_loss": result.val_loss[0], "best_epoch": result.best_epoch, "epochs": len(result.val_loss),
+               "n_train": result.n_train, "n_val": result.n_val,
+               "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}
+    write_summary(out / "summary.json", summary, {}, {})
+    print(f"\ntrained {label} on {result.n_train} samples: validation MSE {summary['best_val_loss']:.4f} "
+          f"(predicting the mean: {result.baseline_val_loss:.4f}), best epoch {result.best_epoch} -> {model_path}")
     return summary
 
 
-JOBS: dict[str, Callable[[DictConfig], dict]] = {"evaluate": evaluate_job}
+def paper_job(cfg: DictConfig, out: Path) -> dict:
+    from mpl.paper import run_pipeline
+
+    return run_pipeline(cfg, out)
+
+
+JOBS: dict[str, Callable[[DictConfig, Path], dict]] = {
+    "evaluate": evaluate_job,
+    "collect": collect_job,
+    "train": train_job,
+    "paper": paper_job,
+}
 
 
 def main(cfg: DictConfig) -> dict:
     if cfg.job not in JOBS:
         raise ValueError(f"job must be one of {sorted(JOBS)}, got {cfg.job!r}")
-    return JOBS[cfg.job](cfg)
+    out = Path(HydraConfig.get().runtime.output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return JOBS[cfg.job](cfg, out)

@@ -93,30 +93,45 @@ def resolve_workers(workers: int | None, n_tasks: int) -> int:
     return max(1, min(workers, n_tasks))
 
 
-_WORKER: tuple[Components, DictConfig] | None = None
+_WORKER: tuple[Components, DictConfig] | BaseException | None = None
 
 
 def _init_worker(cfg_dict: dict) -> None:
+    """Build the worker's plugins. A failure is kept and re-raised by the first task: an
+    exception escaping a Pool initializer would make the pool respawn workers forever."""
     global _WORKER
-    cfg = OmegaConf.create(cfg_dict)
-    _WORKER = (build_components(cfg), cfg)
+    try:
+        cfg = OmegaConf.create(cfg_dict)
+        _WORKER = (build_components(cfg), cfg)
+    except Exception as err:  # noqa: BLE001 - handed to the parent through the first task
+        _WORKER = err
 
 
 def _run_in_worker(index: int) -> tuple[EpisodeRecord, Episode]:
+    if isinstance(_WORKER, BaseException):
+        raise _WORKER
     assert _WORKER is not None
     return run_one(_WORKER[0], _WORKER[1], index)
 
 
 def iter_episodes(
-    cfg: DictConfig, indices: Sequence[int], workers: int | None = None, desc: str = "episodes"
+    cfg: DictConfig,
+    indices: Sequence[int],
+    workers: int | None = None,
+    desc: str = "episodes",
+    components: Components | None = None,
 ) -> Iterator[tuple[EpisodeRecord, Episode]]:
     """Episodes in index order. Each depends only on its index, so results do not depend on
-    ``workers``; worker processes are spawned fresh and build their own plugins."""
+    ``workers``; worker processes are spawned fresh and build their own plugins.
+
+    ``components`` (built from ``cfg`` if not given) run the episodes when there is one worker;
+    building them first also checks every plugin's settings before any work starts.
+    """
     n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
+    components = components or build_components(cfg)
     bar = tqdm(total=len(indices), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
     try:
         if n == 1:
-            components = build_components(cfg)
             for index in indices:
                 yield run_one(components, cfg, index)
                 bar.update()

@@ -11,6 +11,13 @@ import numpy as np
 from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, Simulator, SwitchingRule
 
 
+def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
+    """The plan as the paper's features see it from ``obs``: its next and its final
+    end-effector waypoints (7 + 7), the next being the one after where ``obs`` locates."""
+    poses = policy.path.ee_poses
+    return np.concatenate([poses[min(policy.locate(obs) + 1, len(poses) - 1)], poses[-1]])
+
+
 @dataclass
 class Segment:
     """One stretch of execution under one chosen plan."""
@@ -20,6 +27,7 @@ class Segment:
     end: int  # timestep at which it lost control (exclusive)
     progress: float  # distance to goal covered meanwhile: the label a learned ``best`` regresses
     score: float  # what the selector predicted for it
+    context: np.ndarray  # plan_context() of the chosen plan when it was chosen
 
 
 @dataclass
@@ -77,7 +85,7 @@ def run_episode(
             policy = ensemble[choice]
             policy.enter(obs)
         rule.reset(obs, policy, goal)
-        start, start_distance = t, goal.distance(obs)
+        start, start_distance, context = t, goal.distance(obs), plan_context(obs, policy)
         while t < max_steps:
             sim.execute(policy.act(obs))
             t += 1
@@ -86,7 +94,8 @@ def run_episode(
             history.append(obs)
             if goal.reached(obs) or not rule.progress(obs, policy, goal):
                 break
-        segments.append(Segment(choice, start, t, start_distance - goal.distance(obs), float(scores[choice])))
+        progress = start_distance - goal.distance(obs)
+        segments.append(Segment(choice, start, t, progress, float(scores[choice]), context))
     return Episode(
         success=goal.reached(obs),
         steps=t,

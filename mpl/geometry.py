@@ -23,19 +23,26 @@ def quat_from_matrix(rot: np.ndarray) -> np.ndarray:
 
 
 def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
-    """Spherical linear interpolation between unit quaternions, along the shorter arc."""
+    """Spherical linear interpolation between unit quaternions along the shorter arc.
+
+    Works on single quaternions (4,) and on batches (..., 4); the result has w >= 0.
+    """
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    dot = float(np.dot(q0, q1))
-    if dot < 0:
-        q1, dot = -q1, -dot
-    if dot > 0.9995:
-        out = q0 + t * (q1 - q0)
-    else:
-        theta = np.arccos(dot)
-        out = (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
-    return canonical(out / np.linalg.norm(out))
+    dot = np.sum(q0 * q1, axis=-1, keepdims=True)
+    q1 = np.where(dot < 0, -q1, q1)
+    dot = np.clip(np.abs(dot), 0.0, 1.0)
+    theta = np.arccos(dot)
+    sin = np.sin(theta)
+    small = sin < 1e-6
+    safe = np.where(small, 1.0, sin)
+    w0 = np.where(small, 1 - t, np.sin((1 - t) * theta) / safe)
+    w1 = np.where(small, t, np.sin(t * theta) / safe)
+    out = w0 * q0 + w1 * q1
+    out = out / np.linalg.norm(out, axis=-1, keepdims=True)
+    return np.where(out[..., :1] < 0, -out, out)
 
 
 def interpolate_pose(p0: np.ndarray, p1: np.ndarray, t: float) -> np.ndarray:
-    """Pose part way from ``p0`` to ``p1``: linear in position, slerp in orientation."""
-    return np.concatenate([(1 - t) * p0[:3] + t * p1[:3], slerp(p0[3:], p1[3:], t)])
+    """Pose(s) part way from ``p0`` to ``p1``: linear in position, slerp in orientation."""
+    p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+    return np.concatenate([(1 - t) * p0[..., :3] + t * p1[..., :3], slerp(p0[..., 3:], p1[..., 3:], t)], axis=-1)

@@ -170,12 +170,20 @@ class SwitchingRule(Protocol):
 
 
 class FeatureSet(Protocol):
-    """Turns the observation history and one plan into the input of a learned ``best``."""
+    """Turns the observation history and one plan into the input of a learned ``best``.
+
+    ``history`` is how many observations it reads (the current one and those before it).
+    Inputs may carry leading batch dimensions.
+    """
 
     dim: int
     history: int
 
-    def __call__(self, history: Sequence[Observation], policy: PlanPolicy) -> np.ndarray: ...
+    def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
+        """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's
+        start by repeating its first observation (see ``mpl.features.observation_window``);
+        ``context``: (..., 14) the plan's next and final end-effector waypoints
+        (``mpl.execution.plan_context``). Returns (..., dim)."""
 
 
 class Selector(Protocol):

@@ -12,7 +12,8 @@ import argparse
 from pathlib import Path
 
 from mpl.sweep import PLOTS, draw, table
-from mpl.tracking import PROJECT_ROOT, TAG_PARENT, TAG_ROLE, client_for
+from mpl import PROJECT_ROOT
+from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for
 
 METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
            "std_distance_to_goal", "mean_switches")

@@ -1,6 +1,6 @@
 """MLflow tracking: one experiment per ``name``, one run per job, sweeps grouped under a parent.
 
-The default store is a SQLite file in the project's ``outputs/`` folder, given by absolute URI
+The default store (``${mpl_store:}``) is a SQLite file in the project's ``outputs/`` folder, by absolute URI
 (MLflow otherwise picks a store from the working directory). ``tracking.uri`` points elsewhere,
 e.g. ``tracking.uri=http://127.0.0.1:5000``. A run always ends FINISHED, FAILED (an exception)
 or KILLED (Ctrl-C or SIGTERM), never left RUNNING.
@@ -18,9 +18,10 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from mpl import PROJECT_ROOT
+
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")
 
-PROJECT_ROOT = Path(__file__).resolve().parents[1]
 PARENT_FILE = ".mlflow_parent_run"
 #: MLflow tags this project sets.
 TAG_SWEEP = "mpl.sweep"
@@ -35,9 +36,9 @@ class Terminated(BaseException):
 
 def tracking_uri(cfg: DictConfig) -> str:
     uri = cfg.tracking.uri
-    if uri:
-        return str(uri)
-    return f"sqlite:///{PROJECT_ROOT / 'outputs' / 'mlflow.db'}"
+    if not uri:
+        raise ValueError("tracking.uri must be a tracking URI (default ${mpl_store:}, the project's SQLite store)")
+    return str(uri)
 
 
 def client_for(uri: str):

@@ -1,4 +1,4 @@
-"""Selectors that need no training: ``best`` scores of the plan ensemble."""
+"""Selectors: the ``best`` scores of a plan ensemble, random or learned."""
 
 from __future__ import annotations
 
@@ -6,7 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mpl.interfaces import Observation, PlanPolicy
+from mpl.execution import plan_context
+from mpl.features import observation_window
+from mpl.interfaces import FeatureSet, Observation, PlanPolicy
+from mpl.learning import check_compatible, load_regressor
 
 
 class RandomSelector:
@@ -18,3 +21,28 @@ class RandomSelector:
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
     ) -> np.ndarray:
         return rng.random(len(ensemble))
+
+
+class LearnedSelector:
+    """``selector=mlp``: the learned ``best``, the progress a trained regressor predicts.
+
+    ``model`` is a file written by ``job=train`` or an MLflow model URI (``models:/NAME/latest``).
+    It must have been trained on ``features``; otherwise loading fails with a clear error.
+    """
+
+    def __init__(self, model: str, features: FeatureSet, tracking_uri: str | None = None) -> None:
+        import torch
+
+        torch.set_num_threads(1)
+        self.model = load_regressor(model, tracking_uri)
+        check_compatible(self.model, features)
+        self.features = features
+        self.history = features.history
+
+    def best(
+        self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
+    ) -> np.ndarray:
+        window = observation_window(history, self.history)
+        contexts = np.stack([plan_context(history[-1], policy) for policy in ensemble])
+        windows = np.broadcast_to(window, (len(ensemble), *window.shape))
+        return self.model.predict(self.features(windows, contexts))

@@ -1,0 +1,12 @@
+# @package _global_
+# The whole paper, in order: ablation sweep, collection (1000 train episodes), training on F1
+# and F2, meta-policy sweep; then a Markdown report that sets each result beside the paper's
+# claims. Steps whose command, configs and code are unchanged are reused, not rerun.
+#   python run.py +experiment=paper
+#   python run.py +experiment=paper 'paper.overrides=[eval.n_envs=10]' paper.collect_envs=50   # a quick pass
+name: paper
+job: paper
+paper:
+  root: ${mpl_root:}/outputs/paper   # step folders (cached by command, configs and code version)
+  collect_envs: 1000                 # training episodes to collect
+  overrides: []                      # extra overrides for every step

@@ -1,0 +1,5 @@
+# @package _global_
+# Fit the learned best on a collected dataset:
+#   python run.py +experiment=train features=f2 train.dataset=outputs/collect/<time>/dataset.npz
+name: train
+job: train

@@ -1,0 +1,2 @@
+# The paper's F2 (175 numbers): F1, plan-relative terms and 5 steps of history (layout in plugins/features.py).
+_target_: plugins.features.F2

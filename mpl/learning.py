@@ -1,0 +1,199 @@
+"""The learned ``best``: a regressor from features to the progress a plan will make.
+
+The paper's network: three fully connected layers with batch normalisation, 64 hidden units,
+trained on mean squared error. Inputs are normalised with the training split's mean and
+standard deviation, stored inside the model so a saved model is self-contained.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from mpl.dataset import WINDOW, Dataset
+from mpl.interfaces import FeatureSet
+
+MODEL_FORMAT = 1
+
+
+class ModelError(ValueError):
+    """A model file or URI is missing, unreadable, or does not fit the configured features."""
+
+
+class ProgressRegressor(nn.Module):
+    """``layers`` fully connected layers (the last one linear), batch norm and ReLU between."""
+
+    def __init__(self, input_dim: int, hidden: int = 64, layers: int = 3, feature_set: str = "", history: int = 1):
+        super().__init__()
+        if isinstance(input_dim, bool) or not isinstance(input_dim, int) or input_dim < 1:
+            raise ValueError(f"model.input_dim must be a positive integer, got {input_dim!r}")
+        if hidden < 1 or layers < 2:
+            raise ValueError("model.hidden must be >= 1 and model.layers >= 2")
+        self.input_dim, self.hidden, self.layers = input_dim, hidden, layers
+        self.feature_set, self.history = feature_set, history
+        blocks: list[nn.Module] = []
+        width = input_dim
+        for _ in range(layers - 1):
+            blocks += [nn.Linear(width, hidden), nn.BatchNorm1d(hidden), nn.ReLU()]
+            width = hidden
+        blocks.append(nn.Linear(width, 1))
+        self.net = nn.Sequential(*blocks)
+        self.register_buffer("mean", torch.zeros(input_dim))
+        self.register_buffer("std", torch.ones(input_dim))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.net((x - self.mean) / self.std).squeeze(-1)
+
+    @torch.no_grad()
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        self.eval()
+        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32)).numpy()
+
+    def spec(self) -> dict:
+        return {"format": MODEL_FORMAT, "input_dim": self.input_dim, "hidden": self.hidden,
+                "layers": self.layers, "feature_set": self.feature_set, "history": self.history}
+
+    def save(self, path: Path) -> Path:
+        tmp = Path(path).with_suffix(".tmp")
+        torch.save({"spec": self.spec(), "state_dict": self.state_dict()}, tmp)
+        tmp.replace(path)
+        return Path(path)
+
+
+def load_regressor(source: str, tracking_uri: str | None = None) -> ProgressRegressor:
+    """A model from a file path or an MLflow model URI (``models:/NAME/VERSION``, ``runs:/ID/model``)."""
+    if source is None or str(source) in ("", "???"):
+        raise ModelError("selector.model is not set: give a model file or an MLflow model URI")
+    source = str(source)
+    if source.startswith(("models:/", "runs:/")):
+        return _load_mlflow(source, tracking_uri)
+    path = Path(source)
+    if not path.is_file():
+        raise ModelError(f"selector.model: no model file at {path}")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+        spec = payload["spec"]
+        if spec.get("format") != MODEL_FORMAT:
+            raise ModelError(f"selector.model: {path} has model format {spec.get('format')!r}, expected {MODEL_FORMAT}")
+        model = ProgressRegressor(spec["input_dim"], spec["hidden"], spec["layers"], spec["feature_set"], spec["history"])
+        model.load_state_dict(payload["state_dict"])
+    except ModelError:
+        raise
+    except Exception as err:  # torch raises many kinds for a bad file
+        raise ModelError(f"selector.model: {path} is not an mpl model file ({type(err).__name__}: {err})") from err
+    return model.eval()
+
+
+def _load_mlflow(uri: str, tracking_uri: str | None) -> ProgressRegressor:
+    import mlflow
+    import mlflow.pytorch
+    from mlflow.exceptions import MlflowException
+
+    if tracking_uri:
+        mlflow.set_tracking_uri(tracking_uri)
+        mlflow.set_registry_uri(tracking_uri)
+    try:
+        model = mlflow.pytorch.load_model(uri, map_location="cpu")
+    except (MlflowException, OSError) as err:
+        raise ModelError(f"selector.model: cannot load {uri} from {tracking_uri} ({err})") from err
+    if not isinstance(model, ProgressRegressor):
+        raise ModelError(f"selector.model: {uri} is a {type(model).__name__}, not an mpl ProgressRegressor")
+    return model.eval()
+
+
+def check_compatible(model: ProgressRegressor, features: FeatureSet) -> None:
+    name = type(features).__name__
+    if model.input_dim != features.dim or (model.feature_set and model.feature_set != name):
+        raise ModelError(
+            f"selector.model was trained on {model.feature_set or '?'} ({model.input_dim} inputs) but "
+            f"features={name.lower()} gives {features.dim}: choose the matching features or model"
+        )
+
+
+@dataclass
+class TrainResult:
+    model: ProgressRegressor
+    train_loss: list[float] = field(default_factory=list)
+    val_loss: list[float] = field(default_factory=list)
+    best_epoch: int = 0
+    baseline_val_loss: float = 0.0
+    n_train: int = 0
+    n_val: int = 0
+
+
+def featurize(dataset: Dataset, features: FeatureSet) -> tuple[np.ndarray, np.ndarray]:
+    if features.history > WINDOW:
+        raise ValueError(f"features need {features.history} observations, the dataset keeps {WINDOW}")
+    window = dataset.arrays["window"][:, WINDOW - features.history :]
+    return features(window, dataset.arrays["context"]), dataset.arrays["progress"]
+
+
+def split_by_episode(episodes: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Boolean masks (train, val): whole episodes go to one side, so no episode leaks."""
+    if not 0 < val_fraction < 1:
+        raise ValueError(f"train.val_fraction must be in (0, 1), got {val_fraction}")
+    ids = np.unique(episodes)
+    if len(ids) < 2:
+        raise ValueError("need at least 2 episodes to split into train and validation")
+    shuffled = np.random.default_rng(seed).permutation(ids)
+    n_val = max(1, int(round(val_fraction * len(ids))))
+    val = np.isin(episodes, shuffled[:n_val])
+    return ~val, val
+
+
+def train_regressor(
+    x: np.ndarray,
+    y: np.ndarray,
+    train_mask: np.ndarray,
+    model: ProgressRegressor,
+    seed: int,
+    epochs: int = 300,
+    batch_size: int = 256,
+    lr: float = 1e-3,
+    weight_decay: float = 1e-4,
+    patience: int = 30,
+    on_epoch: Callable[[int, float, float], None] | None = None,
+) -> TrainResult:
+    """Adam on MSE with early stopping on the validation loss; returns the best model."""
+    torch.manual_seed(seed)
+    xt, yt = torch.as_tensor(x[train_mask], dtype=torch.float32), torch.as_tensor(y[train_mask], dtype=torch.float32)
+    xv, yv = torch.as_tensor(x[~train_mask], dtype=torch.float32), torch.as_tensor(y[~train_mask], dtype=torch.float32)
+    model.mean.copy_(xt.mean(0))
+    model.std.copy_(xt.std(0).clamp_min(1e-6))
+    optimiser = torch.optim.Adam(model.parameters(), lr=lr, weight_decay=weight_decay)
+    generator = torch.Generator().manual_seed(seed)
+    result = TrainResult(model, baseline_val_loss=float(((yv - yt.mean()) ** 2).mean()), n_train=len(xt), n_val=len(xv))
+    best, best_state = float("inf"), copy.deepcopy(model.state_dict())
+    for epoch in range(epochs):
+        model.train()
+        order = torch.randperm(len(xt), generator=generator)
+        total = 0.0
+        for i in range(0, len(xt), batch_size):
+            idx = order[i : i + batch_size]
+            if len(idx) < 2:  # batch norm needs two samples
+                continue
+            loss = nn.functional.mse_loss(model(xt[idx]), yt[idx])
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            total += loss.item() * len(idx)
+        model.eval()
+        with torch.no_grad():
+            val = float(nn.functional.mse_loss(model(xv), yv))
+        result.train_loss.append(total / len(xt))
+        result.val_loss.append(val)
+        if on_epoch:
+            on_epoch(epoch, result.train_loss[-1], val)
+        if val < best - 1e-9:
+            best, best_state, result.best_epoch = val, copy.deepcopy(model.state_dict()), epoch
+        elif epoch - result.best_epoch >= patience:
+            break
+    model.load_state_dict(best_state)
+    model.eval()
+    return result

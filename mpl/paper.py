@@ -1,0 +1,245 @@
+"""``+experiment=paper``: the whole reproduction, step by step, and a report against the paper.
+
+Steps: the ablation sweep, data collection, training on F1 and on F2, the meta-policy sweep.
+Each runs as its own ``run.py`` process (exactly the command a user would type) in a folder
+``<paper.root>/<step>-<key>``, where the key hashes the step's command line, the config files
+and the code version. A folder that holds a ``DONE`` marker is reused; one without it (an
+interrupted step) is cleared and run again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+from mpl import PROJECT_ROOT
+from mpl.sweep import table
+from mpl.tracking import git_commit
+
+DONE = "DONE"
+
+
+@dataclass
+class Step:
+    name: str
+    args: list[str]
+    multirun: bool = False
+
+
+def code_version() -> str:
+    """Commit plus a hash of uncommitted changes to tracked files (so edits invalidate the cache)."""
+    commit = git_commit()
+    if not commit.endswith("-dirty"):
+        return commit
+    diff = subprocess.run(["git", "diff", "HEAD"], cwd=PROJECT_ROOT, capture_output=True, timeout=30).stdout
+    return f"{commit}-{hashlib.sha256(diff).hexdigest()[:12]}"
+
+
+def step_key(step: Step, version: str) -> str:
+    h = hashlib.sha256(json.dumps([step.name, step.args, step.multirun, version]).encode())
+    for path in sorted((PROJECT_ROOT / "conf").rglob("*.yaml")):
+        h.update(path.read_bytes())
+    return h.hexdigest()[:12]
+
+
+def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
+    """The step's folder, and whether it was reused."""
+    folder = root / f"{step.name}-{step_key(step, version)}"
+    if (folder / DONE).is_file():
+        print(f"[paper] {step.name}: reusing {folder}", flush=True)
+        return folder, True
+    if folder.exists():
+        shutil.rmtree(folder)
+    dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
+    cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
+    print(f"[paper] {step.name}: {' '.join(cmd[1:])}", flush=True)
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
+    (folder / DONE).write_text(json.dumps({"wall_time": time.perf_counter() - start, "cmd": cmd}))
+    return folder, False
+
+
+def steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
+    """The pipeline; later steps name the files earlier ones produced."""
+    extra = list(cfg.paper.overrides)
+    common = [f"seed={cfg.seed}", f"tracking.uri={cfg.tracking.uri}", *extra]
+    pipeline = [
+        Step("ablation", ["+experiment=ablation", *common], multirun=True),
+        Step("collect", ["+experiment=collect", f"eval.n_envs={cfg.paper.collect_envs}", *common]),
+    ]
+    if "collect" in folders:
+        data = folders["collect"] / "dataset.npz"
+        pipeline += [Step(f"train_{f}", ["+experiment=train", f"features={f}", f"train.dataset={data}", *common])
+                     for f in ("f1", "f2")]
+    if "train_f1" in folders and "train_f2" in folders:
+        models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
+        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", *models, *common], multirun=True))
+    return pipeline
+
+
+def run_pipeline(cfg: DictConfig, out: Path) -> dict:
+    root = Path(str(cfg.paper.root))
+    root.mkdir(parents=True, exist_ok=True)
+    version = code_version()
+    folders: dict[str, Path] = {}
+    reused: dict[str, bool] = {}
+    start = time.perf_counter()
+    done = 0
+    while True:
+        pending = [s for s in steps(cfg, folders) if s.name not in folders]
+        if not pending:
+            break
+        for step in pending:
+            folders[step.name], reused[step.name] = run_step(step, root, version)
+        done += len(pending)
+    wall = time.perf_counter() - start
+    report = write_report(folders, reused, wall, out / "report.md")
+    shutil.copy(report, root / "report.md")
+    print(f"\n[paper] {done} steps in {wall:.0f} s; report: {report} (and {root / 'report.md'})")
+    return {"report": str(report), "wall_time": wall}
+
+
+# -- the report ---------------------------------------------------------------------------
+
+def _rows(folder: Path) -> list[dict]:
+    return json.loads((folder / "sweep_summary.json").read_text())["rows"]
+
+
+def _find(rows: list[dict], method: str, uncertainty: float | None = None) -> dict | None:
+    for r in rows:
+        if r["method"] == method and (uncertainty is None or abs(r["uncertainty"] - uncertainty) < 1e-9):
+            return r
+    return None
+
+
+def _verdict(holds: bool) -> str:
+    return "**holds**" if holds else "**does not hold**"
+
+
+def ablation_claims(rows: list[dict]) -> list[str]:
+    get = {r["method"]: r for r in rows}
+    names = ["single/fixed/random", "single/progress/random", "multi/fixed/random", "multi/progress/random"]
+    if not all(n in get for n in names):
+        return ["(ablation incomplete)"]
+    sf, sp, mf, mp = (get[n] for n in names)
+    best_success = max(rows, key=lambda r: r["success_rate"])["method"]
+    best_distance = min(rows, key=lambda r: r["mean_distance_to_goal"])["method"]
+    fewest_steps = min(rows, key=lambda r: r["mean_steps"])["method"]
+    return [
+        f"- Multi beats single (success): fixed {sf['success_rate']:.2f} -> {mf['success_rate']:.2f}, "
+        f"progress {sp['success_rate']:.2f} -> {mp['success_rate']:.2f}: "
+        f"{_verdict(mf['success_rate'] > sf['success_rate'] and mp['success_rate'] > sp['success_rate'])}.",
+        f"- Progress beats fixed (success): single {sf['success_rate']:.2f} -> {sp['success_rate']:.2f}, "
+        f"multi {mf['success_rate']:.2f} -> {mp['success_rate']:.2f}: "
+        f"{_verdict(sp['success_rate'] > sf['success_rate'] and mp['success_rate'] > mf['success_rate'])}.",
+        f"- Multi/progress has the best success ({best_success}), the best distance to goal ({best_distance}) "
+        f"and the fewest steps ({fewest_steps}): "
+        f"{_verdict(best_success == best_distance == fewest_steps == 'multi/progress/random')}.",
+    ]
+
+
+def meta_claims(rows: list[dict]) -> list[str]:
+    lines = []
+    uncertainties = sorted({r["uncertainty"] for r in rows})
+    for baseline in ("RandNoProgress", "RandProgress"):
+        for learned in ("LearnedF1", "LearnedF2"):
+            pairs = [(_find(rows, learned, u), _find(rows, baseline, u)) for u in uncertainties]
+            pairs = [(a, b) for a, b in pairs if a and b]
+            if not pairs:
+                continue
+            at = {round(b["uncertainty"], 3): (a, b) for a, b in pairs}
+            a10, b10 = at.get(0.1, pairs[-1])
+            rel = (a10["success_rate"] - b10["success_rate"]) / max(b10["success_rate"], 1e-9)
+            mean_gain = sum(a["success_rate"] - b["success_rate"] for a, b in pairs) / len(pairs)
+            lines.append(
+                f"- {learned} vs {baseline}: success at ±{b10['uncertainty'] * 100:.0f} cm "
+                f"{b10['success_rate']:.2f} -> {a10['success_rate']:.2f} ({rel:+.0%} relative); mean gain over "
+                f"{len(pairs)} uncertainties {mean_gain:+.3f}."
+            )
+    best10 = max((r for r in rows if abs(r["uncertainty"] - 0.1) < 1e-9), key=lambda r: r["success_rate"], default=None)
+    rand10 = _find(rows, "RandProgress", 0.1)
+    learned10 = [r for r in (_find(rows, "LearnedF1", 0.1), _find(rows, "LearnedF2", 0.1)) if r]
+    if rand10 and learned10:
+        top = max(learned10, key=lambda r: r["success_rate"])
+        lines.append(
+            f"- Learned selection beats RandProgress at ±10 cm: {top['method']} {top['success_rate']:.2f} vs "
+            f"{rand10['success_rate']:.2f}: {_verdict(top['success_rate'] > rand10['success_rate'])}."
+        )
+    base = _find(rows, "RandNoProgress", 0.1)
+    if base and learned10:
+        top = max(learned10, key=lambda r: r["success_rate"])
+        rel = (top["success_rate"] - base["success_rate"]) / max(base["success_rate"], 1e-9)
+        lines.append(
+            f"- The paper's \"about 40% higher success than the non-learning baseline\": {top['method']} vs "
+            f"RandNoProgress at ±10 cm is {rel:+.0%} relative: {_verdict(rel >= 0.3)} (measured against 30% or more)."
+        )
+    if best10:
+        lines.append(f"- Best method at ±10 cm: {best10['method']} ({best10['success_rate']:.2f}).")
+    return lines
+
+
+def pivot(rows: list[dict], metric: str, std: str, fmt: str) -> str:
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    us = sorted({r["uncertainty"] for r in rows})
+    head = "| method | " + " | ".join(f"±{u * 100:.0f} cm" for u in us) + " |"
+    lines = [head, "|" + " --- |" * (len(us) + 1)]
+    for m in methods:
+        cells = []
+        for u in us:
+            r = _find(rows, m, u)
+            cells.append(f"{r[metric]:{fmt}} ± {r[std]:{fmt}}" if r else "-")
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, path: Path) -> Path:
+    ablation, meta = _rows(folders["ablation"]), _rows(folders["meta_policy"])
+    collect = json.loads((folders["collect"] / "summary.json").read_text())
+    trains = {f: json.loads((folders[f"train_{f}"] / "summary.json").read_text()) for f in ("f1", "f2")}
+    step_lines = [f"| {name} | `{folder}` | {'reused' if reused[name] else 'ran'} |" for name, folder in folders.items()]
+    lines = [
+        "# mpl: reproduction of *Meta-Policy Learning over Plan Ensembles*",
+        "",
+        f"Generated by `python run.py +experiment=paper` in {wall:.0f} s (steps reused from earlier runs take no time).",
+        "Every number below was measured by this run's steps on the test split (100 environments per point unless",
+        "overridden); error bars in the figures are 0.25 standard deviation, as in the paper.",
+        "",
+        "| step | folder | |", "| --- | --- | --- |", *step_lines,
+        "",
+        "## 1. Plan ensembles and the progress rule (±10 cm)",
+        "",
+        f"![ablation]({folders['ablation'] / 'ablation.png'})",
+        "",
+        "```", table(ablation), "```",
+        "",
+        "Against the paper:", "", *ablation_claims(ablation),
+        "",
+        "## 2. Learning a meta-policy",
+        "",
+        f"Training data: {collect['n_samples']} (state, plan, progress) triplets from {collect['n_episodes']} train-split",
+        f"episodes at ±10 cm (random selection, progress rule; {collect['success_rate']:.2f} of them succeeded).",
+        "",
+        "| features | inputs | train / val samples | validation MSE | predicting the mean | best epoch |",
+        "| --- | --- | --- | --- | --- | --- |",
+        *[f"| {t['features']} | {t['input_dim']} | {t['n_train']} / {t['n_val']} | {t['best_val_loss']:.4f} | "
+          f"{t['baseline_val_loss']:.4f} | {t['best_epoch']} |" for t in trains.values()],
+        "",
+        f"![meta-policy]({folders['meta_policy'] / 'meta_policy.png'})",
+        "",
+        "Success rate:", "", pivot(meta, "success_rate", "success_std", ".2f"),
+        "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f"),
+        "", "Distance to goal (rad):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f"),
+        "",
+        "Against the paper:", "", *meta_claims(meta),
+        "",
+    ]
+    path.write_text("\n".join(lines))
+    return path

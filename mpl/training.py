@@ -1,0 +1,87 @@
+"""``job=train``: fit the learned ``best`` on a collected dataset and register it in MLflow."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from hydra.utils import instantiate  # noqa: E402
+from omegaconf import DictConfig, OmegaConf  # noqa: E402
+
+from mpl.collection import dataset_input  # noqa: E402
+from mpl.dataset import Dataset  # noqa: E402
+from mpl.learning import TrainResult, featurize, split_by_episode, train_regressor  # noqa: E402
+from mpl.tracking import JobRun  # noqa: E402
+
+
+def build_model(cfg: DictConfig, features) -> object:
+    """Instantiate ``cfg.model`` with its ``???`` input size filled from the feature set."""
+    model_cfg = OmegaConf.merge(cfg.model, {"input_dim": features.dim})
+    return instantiate(model_cfg, feature_set=type(features).__name__, history=features.history)
+
+
+def registered_name(features) -> str:
+    return f"mpl-best-{type(features).__name__.lower()}"
+
+
+def plot_losses(result: TrainResult, path: Path, title: str) -> Path:
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    ax.plot(result.train_loss, label="train")
+    ax.plot(result.val_loss, label="validation")
+    ax.axhline(result.baseline_val_loss, color="grey", ls="--", label="predict the mean")
+    ax.axvline(result.best_epoch, color="k", lw=0.8)
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("MSE (rad^2)")
+    ax.set_yscale("log")
+    ax.legend()
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[TrainResult, Path]:
+    x, y = featurize(dataset, features)
+    train_mask, _ = split_by_episode(dataset.arrays["episode"], float(cfg.train.val_fraction), int(cfg.seed))
+    t = cfg.train
+    result = train_regressor(x, y, train_mask, build_model(cfg, features), seed=int(cfg.seed), epochs=int(t.epochs),
+                             batch_size=int(t.batch_size), lr=float(t.lr), weight_decay=float(t.weight_decay),
+                             patience=int(t.patience))
+    model_path = result.model.save(out / "model.pt")
+    figure = plot_losses(result, out / "loss.png", f"best on {type(features).__name__}")
+    if run:
+        from mlflow.entities import Metric
+
+        metrics = [Metric("train_loss", v, 0, i) for i, v in enumerate(result.train_loss)]
+        metrics += [Metric("val_loss", v, 0, i) for i, v in enumerate(result.val_loss)]
+        for i in range(0, len(metrics), 900):  # MLflow takes at most 1000 metrics per batch
+            run.client.log_batch(run.run_id, metrics=metrics[i : i + 900])
+        run.log_metrics({"best_val_loss": min(result.val_loss), "best_epoch": result.best_epoch,
+                         "baseline_val_loss": result.baseline_val_loss, "n_train": result.n_train, "n_val": result.n_val})
+        for path in (model_path, figure):
+            run.log_artifact(path)
+        if cfg.train.register:
+            _register(run, result, registered_name(features), cfg.tracking.uri)
+    return result, model_path
+
+
+def log_dataset(run: JobRun, dataset: Dataset, path: Path) -> None:
+    from mlflow.entities import DatasetInput, InputTag
+
+    run.client.log_inputs(run.run_id, [DatasetInput(dataset_input(dataset, path), [InputTag("mlflow.data.context", "training")])])
+
+
+def _register(run: JobRun, result: TrainResult, name: str, uri: str) -> None:
+    import mlflow
+    import mlflow.pytorch
+
+    mlflow.set_tracking_uri(uri)
+    mlflow.set_registry_uri(uri)
+    with mlflow.start_run(run_id=run.run_id):
+        mlflow.pytorch.log_model(result.model, name="model", registered_model_name=name,
+                                 pip_requirements=["torch==2.13.0"], await_registration_for=0,
+                                 serialization_format="pickle")

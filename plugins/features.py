@@ -1,0 +1,66 @@
+"""The paper's feature sets for the learned ``best`` network (``features=f1``, ``features=f2``).
+
+Observation layout (15): end-effector position (0:3) and quaternion w,x,y,z (3:7), joints
+(7:14), door angle (14). Plan context (14): the plan's next end-effector waypoint (0:7) and its
+final one (7:14), as ``mpl.execution.plan_context`` gives them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mpl.geometry import interpolate_pose
+
+OBS_DIM = 15
+EE = slice(0, 7)
+EE_POSITION = slice(0, 3)
+JOINTS = slice(7, 14)
+
+
+class F1:
+    """F1 (29): the current observation (15), the next (7) and the final (7) end-effector waypoint."""
+
+    dim = 29
+    history = 1
+
+    def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
+        return np.concatenate([window[..., -1, :], context], axis=-1)
+
+
+class F2:
+    """F2 (175) = F1 (29) + plan-relative terms (21) + the 5 previous observations (5 x 25).
+
+    The paper lists F2's parts but not a layout that gives 175. This one:
+
+    - [0:29]    F1;
+    - [29:36]   the midpoint end-effector pose between the current and the final one
+                (position halfway, orientation by slerp at 0.5);
+    - [36:43]   current end-effector pose minus the next waypoint (all 7 numbers);
+    - [43:50]   current end-effector pose minus the final waypoint;
+    - [50:175]  for each of the 5 previous observations, newest first (t-1 ... t-5): the
+                observation (15), then how the end-effector position (3) and the joints (7)
+                moved from it to the observation after it (10): 25 numbers each.
+
+    The history lets the network see how the robot and door respond, which is what can tell
+    one cabinet hypothesis from another; at an episode's start the window is padded by
+    repeating the first observation (differences 0).
+    """
+
+    dim = 175
+    history = 6
+    previous = 5
+
+    def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
+        current, next_ee, final_ee = window[..., -1, :], context[..., :7], context[..., 7:]
+        ee = current[..., EE]
+        parts = [
+            current,
+            context,
+            interpolate_pose(ee, final_ee, 0.5),
+            ee - next_ee,
+            ee - final_ee,
+        ]
+        for j in range(1, self.previous + 1):
+            older, newer = window[..., -1 - j, :], window[..., -j, :]
+            parts += [older, newer[..., EE_POSITION] - older[..., EE_POSITION], newer[..., JOINTS] - older[..., JOINTS]]
+        return np.concatenate(parts, axis=-1)

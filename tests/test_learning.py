@@ -1,0 +1,181 @@
+"""The meta-policy: datasets, training, the learned selector, and clear errors for bad files."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from mpl.collection import collect
+from mpl.dataset import WINDOW, Dataset, DatasetError
+from mpl.ensemble import create_ensemble
+from mpl.learning import ModelError, ProgressRegressor, featurize, load_regressor, split_by_episode, train_regressor
+from mpl.rng import stream
+from plugins.features import F1, F2
+from plugins.selectors import LearnedSelector
+from tests.conftest import ROOT, compose_config
+
+
+@pytest.fixture(scope="module")
+def small_dataset(tmp_path_factory):
+    cfg = compose_config("+experiment=collect", "eval.n_envs=16", "ensemble.size=4", "eval.workers=1")
+    dataset, records = collect(cfg)
+    path = dataset.save(tmp_path_factory.mktemp("data") / "dataset.npz")
+    return dataset, records, path
+
+
+def test_collection_holds_one_triplet_per_segment(small_dataset):
+    dataset, records, _ = small_dataset
+    assert len(dataset) == sum(r.n_switches + 1 for r in records)
+    assert dataset.n_episodes == 16 and dataset.metadata["split"] == "train"
+    a = dataset.arrays
+    assert a["window"].shape == (len(dataset), WINDOW, 15) and a["context"].shape == (len(dataset), 14)
+    first = a["start"] == 0
+    assert np.all(a["window"][first] == a["window"][first][:, :1])  # padded by repeating the first observation
+    # The label is the door angle the segment closed: within [-pi/2, pi/2] and mostly positive.
+    assert np.all(np.abs(a["progress"]) <= np.pi / 2 + 1e-6) and a["progress"].sum() > 0
+
+
+def test_dataset_round_trips_with_its_schema(small_dataset, tmp_path):
+    dataset, _, path = small_dataset
+    loaded = Dataset.load(path)
+    assert loaded.metadata == dataset.metadata and loaded.digest() == dataset.digest()
+    for name, array in dataset.arrays.items():
+        assert np.array_equal(loaded.arrays[name], array) and loaded.arrays[name].dtype == array.dtype
+    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == 1
+
+
+@pytest.mark.parametrize("damage,message", [
+    ("truncate", "not a readable .npz"),
+    ("nan", "non-finite"),
+    ("schema", "schema version"),
+    ("missing", "not found"),
+])
+def test_bad_datasets_fail_clearly(small_dataset, tmp_path, damage, message):
+    dataset, _, path = small_dataset
+    bad = tmp_path / "bad.npz"
+    if damage == "truncate":
+        bad.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    elif damage == "nan":
+        arrays = {k: v.copy() for k, v in dataset.arrays.items()}
+        arrays["progress"][0] = np.nan
+        np.savez(bad, metadata=np.array(json.dumps(dataset.metadata)), **arrays)
+    elif damage == "schema":
+        np.savez(bad, metadata=np.array(json.dumps({**dataset.metadata, "schema_version": 99})), **dataset.arrays)
+    else:
+        bad = tmp_path / "nothing.npz"
+    with pytest.raises(DatasetError, match=message):
+        Dataset.load(bad)
+
+
+def test_save_is_atomic_and_rejects_bad_arrays(small_dataset, tmp_path):
+    dataset, _, _ = small_dataset
+    target = tmp_path / "d.npz"
+    broken = Dataset({**dataset.arrays, "context": dataset.arrays["context"][:, :3]}, dataset.metadata)
+    with pytest.raises(DatasetError, match="context"):
+        broken.save(target)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_training_lowers_validation_loss(small_dataset):
+    dataset, _, _ = small_dataset
+    for features in (F1(), F2()):
+        x, y = featurize(dataset, features)
+        assert x.shape == (len(dataset), features.dim)
+        train_mask, val_mask = split_by_episode(dataset.arrays["episode"], 0.25, seed=0)
+        assert not set(dataset.arrays["episode"][train_mask]) & set(dataset.arrays["episode"][val_mask])
+        model = ProgressRegressor(features.dim, feature_set=type(features).__name__, history=features.history)
+        result = train_regressor(x, y, train_mask, model, seed=0, epochs=60, patience=60)
+        assert min(result.val_loss) < result.val_loss[0]
+        assert min(result.val_loss) < result.baseline_val_loss
+
+
+def test_network_is_three_layers_with_batch_norm():
+    model = ProgressRegressor(29)
+    linear = [m for m in model.net if isinstance(m, __import__("torch").nn.Linear)]
+    norms = [m for m in model.net if isinstance(m, __import__("torch").nn.BatchNorm1d)]
+    assert [(m.in_features, m.out_features) for m in linear] == [(29, 64), (64, 64), (64, 1)]
+    assert len(norms) == 2
+
+
+def test_learned_selector_picks_the_argmax(small_dataset, components, tmp_path):
+    dataset, _, _ = small_dataset
+    features = F2()
+    x, y = featurize(dataset, features)
+    model = ProgressRegressor(features.dim, feature_set="F2", history=features.history)
+    train_regressor(x, y, np.ones(len(y), bool), model, seed=0, epochs=5)
+    path = model.save(tmp_path / "model.pt")
+    selector = LearnedSelector(str(path), features)
+    sim = components.simulator
+    sim.reset(3)
+    ensemble = create_ensemble(components.planner, sim.estimate(), components.task.goal, 5, (0, 3))
+    history = [sim.observe()]
+    scores = selector.best(history, ensemble, stream(0))
+    from mpl.execution import plan_context
+    from mpl.features import observation_window
+    window = observation_window(history, features.history)
+    expected = [load_regressor(str(path)).predict(features(window, plan_context(history[0], p)))[0] for p in ensemble]
+    assert np.allclose(scores, expected, atol=1e-5)
+    from mpl.execution import run_episode
+    from plugins.switching import ProgressRule
+    episode = run_episode(sim, ensemble, selector, ProgressRule(), components.task.goal, 5, stream(0),
+                          history_length=selector.history)
+    assert episode.segments[0].plan == int(np.argmax(scores))
+    assert episode.segments[0].score == pytest.approx(float(np.max(scores)), abs=1e-5)
+
+
+def test_model_that_does_not_fit_the_features_is_rejected(tmp_path):
+    path = ProgressRegressor(29, feature_set="F1").save(tmp_path / "f1.pt")
+    with pytest.raises(ModelError, match="trained on F1"):
+        LearnedSelector(str(path), F2())
+    with pytest.raises(ModelError, match="no model file"):
+        LearnedSelector(str(tmp_path / "missing.pt"), F1())
+    (tmp_path / "junk.pt").write_bytes(b"not a model")
+    with pytest.raises(ModelError, match="not an mpl model file"):
+        LearnedSelector(str(tmp_path / "junk.pt"), F1())
+
+
+def _run(tmp_path, *overrides):
+    db = tmp_path / "m.db"
+    out = tmp_path / "out"
+    cmd = [sys.executable, str(ROOT / "run.py"), f"hydra.run.dir={out}", f"tracking.uri=sqlite:///{db}", *overrides]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=300), out, db
+
+
+def _has_runs(db):
+    if not db.exists():
+        return False
+    from mlflow import MlflowClient
+    client = MlflowClient(f"sqlite:///{db}")
+    return any(client.search_runs([e.experiment_id]) for e in client.search_experiments())
+
+
+def test_missing_model_fails_clearly_and_writes_nothing(tmp_path):
+    proc, out, db = _run(tmp_path, "method=learned_f1", "models.f1=/no/such/model.pt", "eval.n_envs=1")
+    assert proc.returncode != 0 and "no model file at /no/such/model.pt" in proc.stderr
+    assert not (out / "summary.json").exists() and not _has_runs(db)
+
+
+def test_corrupt_dataset_fails_clearly_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"PK\x03\x04 truncated")
+    proc, out, db = _run(tmp_path, "+experiment=train", f"train.dataset={bad}")
+    assert proc.returncode != 0 and "not a readable .npz" in proc.stderr
+    assert not (out / "summary.json").exists() and not (out / "model.pt").exists() and not _has_runs(db)
+
+
+def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(small_dataset, tmp_path):
+    _, _, path = small_dataset
+    proc, out, db = _run(tmp_path, "+experiment=train", "features=f2", f"train.dataset={path}", "train.epochs=20")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["features"] == "F2" and summary["input_dim"] == 175 and summary["registered_model"] == "mpl-best-f2"
+    from mlflow import MlflowClient
+    client = MlflowClient(f"sqlite:///{db}")
+    (run,) = client.search_runs([client.get_experiment_by_name("train").experiment_id])
+    assert run.info.status == "FINISHED"
+    assert len(client.get_metric_history(run.info.run_id, "val_loss")) == summary["epochs"]
+    assert run.inputs.dataset_inputs and run.inputs.dataset_inputs[0].dataset.source.endswith("dataset.npz")
+    selector = LearnedSelector("models:/mpl-best-f2/latest", F2(), tracking_uri=f"sqlite:///{db}")
+    assert selector.model.input_dim == 175
