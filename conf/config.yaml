@@ -36,6 +36,12 @@ eval:
   max_steps: 200      # timesteps per episode (T in Algorithm 1)
   workers: null       # parallel episode workers; null means one per CPU core
 
+# Rerun recordings (.rrd, one per episode): which episode indices; `auto` is [0, 1] for a
+# single run and none for sweeps. `dir` null puts them in <output dir>/recordings.
+record:
+  episodes: auto
+  dir: null
+
 tracking:
   enabled: true
   uri: ${mpl_store:}  # the project's SQLite store (outputs/mlflow.db); or e.g. http://127.0.0.1:5000

@@ -7,8 +7,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from mpl.collection import collect
 from mpl.components import build_components
@@ -58,6 +59,18 @@ def check_eval(cfg: DictConfig) -> None:
     split_root(cfg, cfg.eval.split)
 
 
+def resolve_recording(cfg: DictConfig, out: Path) -> None:
+    """Fill ``record.episodes`` (``auto``: [0, 1] unless in a sweep) and ``record.dir``."""
+    episodes = cfg.record.episodes
+    if episodes == "auto":
+        multirun = HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
+        episodes = [] if multirun else [0, 1]
+    if not isinstance(episodes, (list, ListConfig)) or any(isinstance(i, bool) or not isinstance(i, int) or i < 0 for i in episodes):
+        raise ValueError(f"record.episodes must be 'auto' or a list of episode indices >= 0, got {episodes!r}")
+    cfg.record.episodes = list(episodes)
+    cfg.record.dir = str(Path(cfg.record.dir or out / "recordings").resolve())
+
+
 def _start(cfg: DictConfig, out: Path, label: str, run: JobRun | None) -> None:
     if run:
         run.log_params(job_params(cfg, label))
@@ -66,6 +79,7 @@ def _start(cfg: DictConfig, out: Path, label: str, run: JobRun | None) -> None:
 
 def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     check_eval(cfg)
+    resolve_recording(cfg, out)
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}", out) as run:
@@ -85,6 +99,12 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
             run.log_metrics({**summary, "wall_time": extra["wall_time"]})
             for path in (out / "episodes.csv", out / "summary.json", figure):
                 run.log_artifact(path)
+            for record in records:
+                if record.recording:
+                    run.log_artifact(Path(record.recording), "recordings")
+    recordings = [r.recording for r in records if r.recording]
+    if recordings:
+        print(f"recordings (open with `rerun FILE`): {', '.join(recordings)}")
     print(f"\n{cfg.name}: uncertainty {cfg.task.uncertainty} m, {cfg.eval.split} split -> {out}")
     print(format_table({label: summary}))
     return summary
@@ -92,6 +112,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
 
 def collect_job(cfg: DictConfig, out: Path) -> dict:
     check_eval(cfg)
+    resolve_recording(cfg, out)
     components = build_components(cfg)
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out) as run:

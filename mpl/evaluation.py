@@ -5,6 +5,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import time
+from pathlib import Path
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -14,6 +15,7 @@ from tqdm import tqdm
 from mpl.components import Components, build_components
 from mpl.ensemble import create_ensemble
 from mpl.execution import Episode, run_episode
+from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
 
 SPLITS = ("train", "val", "test")
@@ -33,6 +35,7 @@ class EpisodeRecord:
     switch_steps: str
     planning_time: float
     wall_time: float
+    recording: str = ""
 
 
 def split_root(cfg: DictConfig, split: str) -> int:
@@ -59,6 +62,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         max_hypotheses=int(cfg.ensemble.max_hypotheses),
     )
     planning_time = time.perf_counter() - start
+    recorder = EpisodeRecorder(sim) if index in recorded_episodes(cfg) else None
     episode = run_episode(
         sim,
         ensemble,
@@ -69,7 +73,15 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         rng=stream(int(cfg.seed), env_seed, "select"),
         planner=components.planner,
         history_length=getattr(components.selector, "history", 1),
+        observer=recorder,
     )
+    recording = ""
+    if recorder:
+        recording = str(recorder.write(
+            Path(cfg.record.dir) / f"episode_{index:04d}.rrd", episode, ensemble, components.task.goal,
+            sim.control_dt, title=f"{cfg.name} {cfg.eval.split} episode {index}",
+            predicts_progress=getattr(components.selector, "predicts_progress", False),
+        ))
     record = EpisodeRecord(
         index=index,
         env_seed=env_seed,
@@ -81,8 +93,15 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         switch_steps=" ".join(map(str, episode.switch_steps)),
         planning_time=planning_time,
         wall_time=time.perf_counter() - start,
+        recording=recording,
     )
     return record, episode
+
+
+def recorded_episodes(cfg: DictConfig) -> list[int]:
+    """``record.episodes`` once a job has resolved it; ``auto`` left unresolved records nothing."""
+    episodes = cfg.record.episodes
+    return [] if isinstance(episodes, str) or episodes is None else list(episodes)
 
 
 def resolve_workers(workers: int | None, n_tasks: int) -> int:

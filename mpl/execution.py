@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -60,17 +60,21 @@ def run_episode(
     rng: np.random.Generator,
     planner: Planner | None = None,
     history_length: int = 1,
+    observer: Callable[[int, Observation], None] | None = None,
 ) -> Episode:
     """Run one episode of Algorithm 1 in the simulator's current environment.
 
     With a single plan and a rule with ``unstick_noise``, each re-selection after the first
     executes a copy of the plan shifted by random end-effector noise (needs ``planner``).
+    ``observer(t, obs)`` sees every observation (for recordings); it must not act.
     """
     if max_steps < 1:
         raise ValueError(f"eval.max_steps must be >= 1, got {max_steps}")
     ensemble = list(ensemble)
     base_path = ensemble[0].path
     obs = sim.observe()
+    if observer:
+        observer(0, obs)
     trace = [obs.vector()]
     history: deque[Observation] = deque([obs], maxlen=max(1, history_length))
     segments: list[Segment] = []
@@ -90,6 +94,8 @@ def run_episode(
             sim.execute(policy.act(obs))
             t += 1
             obs = sim.observe()
+            if observer:
+                observer(t, obs)
             trace.append(obs.vector())
             history.append(obs)
             if goal.reached(obs) or not rule.progress(obs, policy, goal):

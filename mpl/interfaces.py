@@ -41,6 +41,20 @@ class Observation:
 
 
 @dataclass(frozen=True)
+class Shape:
+    """Collision geometry of one simulated body, for recordings: a triangle mesh or a box.
+
+    ``local_pose`` (position, quaternion w-x-y-z) places it in the body's frame.
+    """
+
+    body: str
+    local_pose: np.ndarray
+    vertices: np.ndarray | None = None
+    triangles: np.ndarray | None = None
+    half_size: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
 class WorldState:
     """A full world state: the robot's own (known) state plus the objects' (estimated) state.
 
@@ -134,6 +148,12 @@ class Simulator(Protocol):
     def execute(self, action: np.ndarray) -> None: ...
 
     def close(self) -> None: ...
+
+    def shapes(self) -> list[Shape]:
+        """The collision geometry of every body of the current environment (for recordings)."""
+
+    def body_poses(self) -> dict[str, np.ndarray]:
+        """World pose (position, quaternion w-x-y-z) of every body named in ``shapes()``."""
 
 
 class Planner(Protocol):

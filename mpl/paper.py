@@ -101,9 +101,10 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
             folders[step.name], reused[step.name] = run_step(step, root, version)
         done += len(pending)
     wall = time.perf_counter() - start
-    report = write_report(folders, reused, wall, out / "report.md")
-    shutil.copy(report, root / "report.md")
-    print(f"\n[paper] {done} steps in {wall:.0f} s; report: {report} (and {root / 'report.md'})")
+    report = write_report(folders, reused, wall, out)
+    for name in (report.name, *FIGURES.values()):
+        shutil.copy(out / name, root / name)
+    print(f"\n[paper] {done} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
     return {"report": str(report), "wall_time": wall}
 
 
@@ -200,7 +201,13 @@ def pivot(rows: list[dict], metric: str, std: str, fmt: str) -> str:
     return "\n".join(lines)
 
 
-def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, path: Path) -> Path:
+FIGURES = {"ablation": "ablation.png", "meta_policy": "meta_policy.png"}
+
+
+def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path) -> Path:
+    """``out/report.md``, with the sweeps' figures copied beside it and linked relatively."""
+    for step, name in FIGURES.items():
+        shutil.copy(folders[step] / name, out / name)
     ablation, meta = _rows(folders["ablation"]), _rows(folders["meta_policy"])
     collect = json.loads((folders["collect"] / "summary.json").read_text())
     trains = {f: json.loads((folders[f"train_{f}"] / "summary.json").read_text()) for f in ("f1", "f2")}
@@ -216,7 +223,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "",
         "## 1. Plan ensembles and the progress rule (±10 cm)",
         "",
-        f"![ablation]({folders['ablation'] / 'ablation.png'})",
+        f"![ablation]({FIGURES['ablation']})",
         "",
         "```", table(ablation), "```",
         "",
@@ -232,7 +239,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         *[f"| {t['features']} | {t['input_dim']} | {t['n_train']} / {t['n_val']} | {t['best_val_loss']:.4f} | "
           f"{t['baseline_val_loss']:.4f} | {t['best_epoch']} |" for t in trains.values()],
         "",
-        f"![meta-policy]({folders['meta_policy'] / 'meta_policy.png'})",
+        f"![meta-policy]({FIGURES['meta_policy']})",
         "",
         "Success rate:", "", pivot(meta, "success_rate", "success_std", ".2f"),
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f"),
@@ -241,5 +248,6 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "Against the paper:", "", *meta_claims(meta),
         "",
     ]
+    path = out / "report.md"
     path.write_text("\n".join(lines))
     return path

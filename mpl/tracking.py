@@ -50,8 +50,16 @@ def client_for(uri: str):
 
 
 def experiment_id(client, name: str) -> str:
+    """The experiment's id, creating it if needed. With a SQLite store its artifacts go beside
+    the database (``<db folder>/mlartifacts/<name>``), not under the working directory."""
     experiment = client.get_experiment_by_name(name)
-    return experiment.experiment_id if experiment else client.create_experiment(name)
+    if experiment:
+        return experiment.experiment_id
+    uri = client.tracking_uri
+    location = None
+    if uri.startswith("sqlite:///"):
+        location = (Path(uri.removeprefix("sqlite:///")).parent / "mlartifacts" / name).resolve().as_uri()
+    return client.create_experiment(name, artifact_location=location)
 
 
 def git_commit() -> str:

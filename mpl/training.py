@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import torch  # noqa: E402
 from hydra.utils import instantiate  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
@@ -48,6 +50,7 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
     x, y = featurize(dataset, features)
     train_mask, _ = split_by_episode(dataset.arrays["episode"], float(cfg.train.val_fraction), int(cfg.seed))
     t = cfg.train
+    torch.manual_seed(int(cfg.seed))  # the initial weights come from torch's global stream
     result = train_regressor(x, y, train_mask, build_model(cfg, features), seed=int(cfg.seed), epochs=int(t.epochs),
                              batch_size=int(t.batch_size), lr=float(t.lr), weight_decay=float(t.weight_decay),
                              patience=int(t.patience))
@@ -81,7 +84,9 @@ def _register(run: JobRun, result: TrainResult, name: str, uri: str) -> None:
 
     mlflow.set_tracking_uri(uri)
     mlflow.set_registry_uri(uri)
-    with mlflow.start_run(run_id=run.run_id):
+    with mlflow.start_run(run_id=run.run_id), warnings.catch_warnings():
+        # The model is this project's own class, pickled by design (loaded only from our store).
+        warnings.filterwarnings("ignore", message=".*serialization_format.*")
         mlflow.pytorch.log_model(result.model, name="model", registered_model_name=name,
                                  pip_requirements=["torch==2.13.0"], await_registration_for=0,
                                  serialization_format="pickle")

@@ -30,6 +30,8 @@ class LearnedSelector:
     It must have been trained on ``features``; otherwise loading fails with a clear error.
     """
 
+    predicts_progress = True
+
     def __init__(self, model: str, features: FeatureSet, tracking_uri: str | None = None) -> None:
         import torch
 

@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+import torch
 
 from mpl.collection import collect
 from mpl.dataset import WINDOW, Dataset, DatasetError
@@ -85,6 +86,7 @@ def test_training_lowers_validation_loss(small_dataset):
         assert x.shape == (len(dataset), features.dim)
         train_mask, val_mask = split_by_episode(dataset.arrays["episode"], 0.25, seed=0)
         assert not set(dataset.arrays["episode"][train_mask]) & set(dataset.arrays["episode"][val_mask])
+        torch.manual_seed(0)
         model = ProgressRegressor(features.dim, feature_set=type(features).__name__, history=features.history)
         result = train_regressor(x, y, train_mask, model, seed=0, epochs=60, patience=60)
         assert min(result.val_loss) < result.val_loss[0]
@@ -93,8 +95,8 @@ def test_training_lowers_validation_loss(small_dataset):
 
 def test_network_is_three_layers_with_batch_norm():
     model = ProgressRegressor(29)
-    linear = [m for m in model.net if isinstance(m, __import__("torch").nn.Linear)]
-    norms = [m for m in model.net if isinstance(m, __import__("torch").nn.BatchNorm1d)]
+    linear = [m for m in model.net if isinstance(m, torch.nn.Linear)]
+    norms = [m for m in model.net if isinstance(m, torch.nn.BatchNorm1d)]
     assert [(m.in_features, m.out_features) for m in linear] == [(29, 64), (64, 64), (64, 1)]
     assert len(norms) == 2
 
@@ -179,3 +181,17 @@ def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(sm
     assert run.inputs.dataset_inputs and run.inputs.dataset_inputs[0].dataset.source.endswith("dataset.npz")
     selector = LearnedSelector("models:/mpl-best-f2/latest", F2(), tracking_uri=f"sqlite:///{db}")
     assert selector.model.input_dim == 175
+
+
+def test_training_is_deterministic(small_dataset, tmp_path):
+    from mpl.training import train
+
+    dataset, _, _ = small_dataset
+    cfg = compose_config("+experiment=train", "train.epochs=15", "tracking.enabled=false")
+    runs = []
+    for name in ("a", "b"):
+        (tmp_path / name).mkdir()
+        result, _ = train(cfg, dataset, F2(), tmp_path / name, None)
+        runs.append((result.val_loss, result.model.state_dict()))
+    assert runs[0][0] == runs[1][0]
+    assert all(np.array_equal(runs[0][1][k], runs[1][1][k]) for k in runs[0][1])

@@ -10,7 +10,7 @@ import pytest
 
 from tests.conftest import ROOT
 
-TIMING_COLUMNS = {"planning_time", "wall_time"}
+TIMING_COLUMNS = {"planning_time", "wall_time", "recording"}  # timings, and paths that name the output dir
 
 
 def run(tmp_path, *overrides, env=None):

@@ -13,3 +13,5 @@ hydra:
     params:
       ensemble.size: 1,10
       switching: fixed,progress
+record:
+  episodes: []

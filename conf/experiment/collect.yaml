@@ -13,3 +13,5 @@ ensemble:
 eval:
   split: train
   n_envs: 1000
+record:
+  episodes: []

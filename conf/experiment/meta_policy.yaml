@@ -12,3 +12,5 @@ hydra:
     params:
       method: rand_no_progress,rand_progress,learned_f1,learned_f2
       task.uncertainty: 0.0,0.02,0.05,0.10
+record:
+  episodes: []

@@ -8,3 +8,5 @@ ensemble:
   size: 1
 eval:
   n_envs: 100
+record:
+  episodes: []

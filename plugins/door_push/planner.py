@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
-from plugins.cabinet import CabinetDoorTask, CabinetPose, door_surface_point
+from plugins.cabinet import CabinetDoorTask, CabinetPose, door_box_pose, door_surface_point
 from plugins.door_push.collision import CabinetCollisionModel
 from plugins.door_push.policy import PANDA_ACCELERATION_LIMIT, TrackingGains, TrackingPolicy, time_parameterise
 from plugins.panda import PandaModel
@@ -160,7 +160,7 @@ class DoorPushPlanner:
             object_joints=np.array(angles)[:, None],
             ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
             info={"cabinet_position": np.asarray(pose.position).tolist(), "cabinet_yaw": pose.yaw,
-                  "contact": contact, "hypothesis": hypothesis},
+                  "contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(pose, start_angle)},
         )
 
     def _hand_target(self, pose: CabinetPose, angle: float, contact: Contact, standoff: float) -> pin.SE3:
@@ -169,6 +169,16 @@ class DoorPushPlanner:
         rot = np.column_stack([np.cross(y_axis, z_axis), y_axis, z_axis])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
+
+    def _ghost(self, pose: CabinetPose, angle: float) -> list[dict]:
+        """The hypothesised cabinet as boxes (for recordings): the body and the door at ``angle``."""
+        g = self.geometry
+        door_rot, door_center = door_box_pose(g, pose, angle)
+        return [
+            {"center": pose.to_world(g.body_center), "half_size": g.body_half_size,
+             "quaternion": quat_from_matrix(pose.rotation())},
+            {"center": door_center, "half_size": g.door_half_size, "quaternion": quat_from_matrix(door_rot)},
+        ]
 
     def _ee_pose(self, q: np.ndarray) -> np.ndarray:
         pose = self.robot.frame_pose(q)

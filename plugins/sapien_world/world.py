@@ -22,7 +22,7 @@ with warnings.catch_warnings():
     import sapien
 
 from mpl.geometry import canonical, quat_from_matrix
-from mpl.interfaces import Observation, WorldState
+from mpl.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
 
@@ -67,6 +67,7 @@ class SapienWorld:
         self.door_mass = float(door_mass)
         self.env: Environment | None = None
         self._scene: sapien.Scene | None = None
+        self._body_links: dict | None = None
 
     # -- building -----------------------------------------------------------------------
     def reset(self, seed: int) -> None:
@@ -76,6 +77,7 @@ class SapienWorld:
         scene.set_timestep(self.timestep)
         scene.add_ground(0.0, render=False)
         self._scene = scene
+        self._body_links = None
         self._build_robot(scene)
         self._build_cabinet(scene, self.env)
 
@@ -142,6 +144,32 @@ class SapienWorld:
 
     def close(self) -> None:
         self._scene = None
+
+    # -- for recordings -----------------------------------------------------------------
+    def _bodies(self) -> dict[str, sapien.physx.PhysxArticulationLinkComponent]:
+        """Every link with collision geometry, by recording name (built once per scene)."""
+        if self._body_links is None:
+            links = [(f"robot/{link.name}", link) for link in self._robot.links]
+            links += [(f"cabinet/{link.name.removeprefix('cabinet_')}", link) for link in self._cabinet.links]
+            self._body_links = {name: link for name, link in links if link.collision_shapes}
+        return self._body_links
+
+    def shapes(self) -> list[Shape]:
+        out = []
+        for name, link in self._bodies().items():
+            for shape in link.collision_shapes:
+                pose = shape.local_pose
+                local = np.concatenate([pose.p, pose.q]).astype(float)
+                if isinstance(shape, sapien.physx.PhysxCollisionShapeBox):
+                    out.append(Shape(name, local, half_size=np.asarray(shape.half_size, dtype=float)))
+                elif isinstance(shape, sapien.physx.PhysxCollisionShapeConvexMesh):
+                    vertices = np.asarray(shape.vertices, dtype=float) * np.asarray(shape.scale, dtype=float)
+                    out.append(Shape(name, local, vertices=vertices, triangles=np.asarray(shape.triangles)))
+        return out
+
+    def body_poses(self) -> dict[str, np.ndarray]:
+        return {name: np.concatenate([link.entity_pose.p, link.entity_pose.q]).astype(float)
+                for name, link in self._bodies().items()}
 
     # -- Algorithm 1's observe / execute ------------------------------------------------
     def estimate(self) -> WorldState:
