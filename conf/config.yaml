@@ -1,7 +1,8 @@
 # Root config. Swappable parts are config groups (one option each per file); every key can be
 # overridden on the command line, e.g. `python run.py task.uncertainty=0.05 ensemble.size=1`.
 defaults:
-  - _self_            # first: the groups below (and +experiment) override these values
+  - mpl_schema        # types of every key (mpl/schema.py); ranges are checked before a run starts
+  - _self_            # then these values; the groups below (and +experiment) override them
   - task: cabinet_door
   - simulator: sapien
   - planner: door_push
@@ -35,6 +36,29 @@ eval:
   n_envs: 4           # environments (episodes) to run
   max_steps: 200      # timesteps per episode (T in Algorithm 1)
   workers: null       # parallel episode workers; null means one per CPU core
+  executor: local     # local (worker processes) | ray (Ray actors)
+  ray:                # for executor=ray
+    address: null     # null: start a local Ray instance; "auto" or ray://HOST:10001: an existing cluster
+    num_cpus: 1       # CPUs each episode actor reserves (fractions allowed)
+    temp_dir: null    # Ray's session folder (default /tmp/ray)
+
+# Caches under `dir`: finished episodes (an interrupted run resumes where it stopped; the
+# same command run again reuses them) and plans (sweep points that share environments plan
+# each hypothesis once). Keys cover every setting that changes a result, and the code version.
+cache:
+  dir: ${mpl_root:}/outputs/cache
+  episodes: true
+  plans: true
+
+# Deliberate failures for testing the failure paths: episode indices whose run raises, whose
+# simulator returns NaN, whose planner finds no IK solution, or whose worker process dies (once);
+# `job: true` makes the job itself fail once its MLflow run is open.
+faults:
+  exception: []
+  nan: []
+  ik: []
+  crash: []
+  job: false
 
 # Rerun recordings (.rrd, one per episode): which episode indices; `auto` is [0, 1] for a
 # single run and none for sweeps. `dir` null puts them in <output dir>/recordings.
@@ -75,6 +99,8 @@ sweep_plot: methods
 
 hydra:
   callbacks:
+    check_config:
+      _target_: mpl.schema.CheckConfig
     sweep_report:
       _target_: mpl.sweep.SweepReport
   run:

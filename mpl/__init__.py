@@ -12,3 +12,5 @@ OmegaConf.register_new_resolver("mpl_root", lambda: str(PROJECT_ROOT), replace=T
 OmegaConf.register_new_resolver(
     "mpl_store", lambda: f"sqlite:///{PROJECT_ROOT / 'outputs' / 'mlflow.db'}", replace=True
 )
+
+from mpl import schema  # noqa: E402,F401 - registers the config schema conf/config.yaml builds on

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -14,8 +15,12 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 from mpl.collection import collect
 from mpl.components import build_components
 from mpl.dataset import Dataset
-from mpl.evaluation import iter_episodes, resolve_workers, split_root
+from mpl.execution import Episode
+from mpl.faults import fail_job
+from mpl.evaluation import iter_episodes
 from mpl.plots import plot_door_angles
+from mpl.schema import validate
+from mpl.store import job_key
 from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config
 
@@ -49,16 +54,6 @@ def job_params(cfg: DictConfig, label: str) -> dict[str, object]:
     return params
 
 
-def check_eval(cfg: DictConfig) -> None:
-    """Reject bad evaluation settings before anything is written."""
-    for key in ("n_envs", "max_steps"):
-        value = cfg.eval[key]
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ValueError(f"eval.{key} must be an integer >= 1, got {value!r}")
-    resolve_workers(cfg.eval.workers, 1)
-    split_root(cfg, cfg.eval.split)
-
-
 def resolve_recording(cfg: DictConfig, out: Path) -> None:
     """Fill ``record.episodes`` (``auto``: [0, 1] unless in a sweep) and ``record.dir``."""
     episodes = cfg.record.episodes
@@ -75,26 +70,36 @@ def _start(cfg: DictConfig, out: Path, label: str, run: JobRun | None) -> None:
     if run:
         run.log_params(job_params(cfg, label))
         log_config(run, cfg, out)
+    fail_job(cfg)
+
+
+def report_errors(records) -> None:
+    failed = [r for r in records if r.error]
+    if failed:
+        print(f"{len(failed)} episode(s) failed with an error (counted as failures; see episodes.csv):")
+        for r in failed[:5]:
+            print(f"  episode {r.index}: {r.error}")
 
 
 def evaluate_job(cfg: DictConfig, out: Path) -> dict:
-    check_eval(cfg)
     resolve_recording(cfg, out)
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
     label = method_label(cfg)
-    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}", out) as run:
+    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}", out, job_key(cfg)) as run:
         _start(cfg, out, label, run)
         start = time.perf_counter()
         records, traces = [], []
         for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=label, components=components):
             records.append(record)
-            traces.append(episode.observations[:, -1])
+            if isinstance(episode, Episode):
+                traces.append(episode.observations[:, -1])
         summary = summarize(records)
         extra = {"method": label, "uncertainty": float(cfg.task.uncertainty), "ensemble_size": int(cfg.ensemble.size),
                  "split": cfg.eval.split, "seed": int(cfg.seed), "wall_time": time.perf_counter() - start}
         write_episodes(out / "episodes.csv", records)
         write_summary(out / "summary.json", summary, {label: summary}, extra)
-        figure = plot_door_angles(traces, [r.success for r in records], out / "door_angle.png", title=label)
+        figure = plot_door_angles(traces, [r.success for r in records if not r.error], out / "door_angle.png",
+                                  title=label)
         if run:
             run.log_metrics({**summary, "wall_time": extra["wall_time"]})
             for path in (out / "episodes.csv", out / "summary.json", figure):
@@ -102,6 +107,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
             for record in records:
                 if record.recording:
                     run.log_artifact(Path(record.recording), "recordings")
+    report_errors(records)
     recordings = [r.recording for r in records if r.recording]
     if recordings:
         print(f"recordings (open with `rerun FILE`): {', '.join(recordings)}")
@@ -111,11 +117,11 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
 
 
 def collect_job(cfg: DictConfig, out: Path) -> dict:
-    check_eval(cfg)
     resolve_recording(cfg, out)
     components = build_components(cfg)
     label = method_label(cfg)
-    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out) as run:
+    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out,
+                 job_key(cfg)) as run:
         _start(cfg, out, label, run)
         dataset, records = collect(cfg, components=components)
         path = dataset.save(out / "dataset.npz")
@@ -140,7 +146,9 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     features = instantiate(cfg.features)
     build_model(cfg, features)
     label = f"best-{type(features).__name__}"
-    with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out) as run:
+    key = job_key(cfg, {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
+                        "model": OmegaConf.to_container(cfg.model, resolve=True)})
+    with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out, key) as run:
         _start(cfg, out, label, run)
         if run:
             log_dataset(run, dataset, Path(cfg.train.dataset))
@@ -171,8 +179,18 @@ JOBS: dict[str, Callable[[DictConfig, Path], dict]] = {
 
 
 def main(cfg: DictConfig) -> dict:
-    if cfg.job not in JOBS:
-        raise ValueError(f"job must be one of {sorted(JOBS)}, got {cfg.job!r}")
+    """Run ``cfg.job``. If it fails before writing any result, its output folder (which then
+    holds only Hydra's own files) is removed, so bad input leaves nothing behind."""
     out = Path(HydraConfig.get().runtime.output_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    return JOBS[cfg.job](cfg, out)
+    try:
+        validate(cfg)
+        out.mkdir(parents=True, exist_ok=True)
+        return JOBS[cfg.job](cfg, out)
+    except Exception:
+        remove_if_only_hydra_files(out)
+        raise
+
+
+def remove_if_only_hydra_files(out: Path) -> None:
+    if out.is_dir() and all(p.name == ".hydra" or p.suffix == ".log" for p in out.iterdir()):
+        shutil.rmtree(out)

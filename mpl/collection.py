@@ -10,8 +10,9 @@ from omegaconf import DictConfig, OmegaConf
 from mpl.components import Components
 from mpl.dataset import SCHEMA_VERSION, WINDOW, Dataset
 from mpl.evaluation import EpisodeRecord, iter_episodes, split_root
+from mpl.execution import Episode
 from mpl.features import trace_window
-from mpl.tracking import git_commit
+from mpl.version import git_commit
 
 
 def collect(cfg: DictConfig, desc: str = "collect", components: Components | None = None) -> tuple[Dataset, list[EpisodeRecord]]:
@@ -20,6 +21,8 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
     records = []
     for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=desc, components=components):
         records.append(record)
+        if not isinstance(episode, Episode):  # a failed episode leaves no triplets
+            continue
         for segment in episode.segments:
             columns["window"].append(trace_window(episode.observations, segment.start, WINDOW))
             columns["context"].append(segment.context)

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pathlib import Path
+
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 
 from mpl.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
+from mpl.store import PlanCache, plan_key_base
 
 
 @dataclass
@@ -17,6 +20,7 @@ class Components:
     planner: Planner
     selector: Selector
     switching: SwitchingRule
+    plan_cache: PlanCache | None = None
 
 
 def build_components(cfg: DictConfig) -> Components:
@@ -30,4 +34,5 @@ def build_components(cfg: DictConfig) -> Components:
         planner=planner,
         selector=instantiate(cfg.selector, _convert_="all"),
         switching=instantiate(cfg.switching, _convert_="all"),
+        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg)) if cfg.cache.plans else None,
     )

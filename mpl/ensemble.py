@@ -6,6 +6,7 @@ import numpy as np
 
 from mpl.interfaces import Goal, Planner, PlanningError, PlanPolicy, WorldState
 from mpl.rng import stream
+from mpl.store import PlanCache
 
 
 def create_ensemble(
@@ -15,16 +16,27 @@ def create_ensemble(
     size: int,
     seed: tuple[int | str, ...],
     max_hypotheses: int = 20,
+    cache: PlanCache | None = None,
 ) -> list[PlanPolicy]:
     """``size`` plans, each for its own world hypothesis drawn around ``estimate``.
 
     Plan ``i`` uses its own random stream, so an ensemble of one is the first plan of an
     ensemble of ten. A hypothesis for which the planner finds no path is replaced by a fresh
-    draw, up to ``max_hypotheses`` per plan.
+    draw, up to ``max_hypotheses`` per plan. With a ``cache``, a plan made before from the same
+    estimate, stream and settings is loaded instead of planned again.
     """
     if size < 1:
         raise ValueError(f"ensemble.size must be >= 1, got {size}")
-    return [_plan_one(planner, estimate, goal, stream(*seed, i), max_hypotheses) for i in range(size)]
+    ensemble = []
+    for i in range(size):
+        key = cache.key(estimate, (*seed, i)) if cache else None
+        policy = cache.get(key) if cache else None
+        if policy is None:
+            policy = _plan_one(planner, estimate, goal, stream(*seed, i), max_hypotheses)
+            if cache:
+                cache.put(key, policy)
+        ensemble.append(policy)
+    return ensemble
 
 
 def _plan_one(

@@ -1,24 +1,29 @@
-"""Run episodes of Algorithm 1 over a split's environments, in parallel worker processes."""
+"""Run episodes of Algorithm 1 over a split's environments, in parallel and resumably."""
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
 import time
-from pathlib import Path
+import traceback
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from mpl.components import Components, build_components
 from mpl.ensemble import create_ensemble
 from mpl.execution import Episode, run_episode
+from mpl.executors import InlineExecutor, ProcessExecutor, RayExecutor
+from mpl.faults import inject
 from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
+from mpl.store import EpisodeStore, episode_key
 
 SPLITS = ("train", "val", "test")
+EXECUTORS = ("local", "ray")
 
 
 @dataclass
@@ -36,6 +41,7 @@ class EpisodeRecord:
     planning_time: float
     wall_time: float
     recording: str = ""
+    error: str = ""
 
 
 def split_root(cfg: DictConfig, split: str) -> int:
@@ -47,12 +53,19 @@ def split_root(cfg: DictConfig, split: str) -> int:
     return int(cfg.seeds[split])
 
 
+def recorded_episodes(cfg: DictConfig) -> list[int]:
+    """``record.episodes`` once a job has resolved it; ``auto`` left unresolved records nothing."""
+    episodes = cfg.record.episodes
+    return [] if isinstance(episodes, str) or episodes is None else list(episodes)
+
+
 def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[EpisodeRecord, Episode]:
-    """Episode ``index`` of the configured split: fresh world, fresh ensemble, one run."""
+    """Episode ``index`` of the configured split: fresh world, the ensemble, one run."""
     start = time.perf_counter()
     env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
     sim = components.simulator
     sim.reset(env_seed)
+    plan_start = time.perf_counter()
     ensemble = create_ensemble(
         components.planner,
         sim.estimate(),
@@ -60,8 +73,9 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         size=int(cfg.ensemble.size),
         seed=(int(cfg.seed), env_seed, "ensemble"),
         max_hypotheses=int(cfg.ensemble.max_hypotheses),
+        cache=components.plan_cache,
     )
-    planning_time = time.perf_counter() - start
+    planning_time = time.perf_counter() - plan_start
     recorder = EpisodeRecorder(sim) if index in recorded_episodes(cfg) else None
     episode = run_episode(
         sim,
@@ -98,10 +112,21 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
     return record, episode
 
 
-def recorded_episodes(cfg: DictConfig) -> list[int]:
-    """``record.episodes`` once a job has resolved it; ``auto`` left unresolved records nothing."""
-    episodes = cfg.record.episodes
-    return [] if isinstance(episodes, str) or episodes is None else list(episodes)
+def failed_record(cfg: DictConfig, index: int, error: str) -> EpisodeRecord:
+    """A failed episode: no success, the step limit used up, the door counted as untouched."""
+    env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
+    initial = float(OmegaConf.select(cfg, "task.initial_door_angle", default=np.pi / 2))
+    return EpisodeRecord(index, env_seed, False, int(cfg.eval.max_steps), initial, 0, "", "", 0.0, 0.0, "", error)
+
+
+def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int, in_worker: bool):
+    """:func:`run_one` with the configured faults; an exception becomes a failed episode."""
+    try:
+        return run_one(inject(cfg, components, index, attempt, in_worker), cfg, index)
+    except Exception as err:  # noqa: BLE001 - one bad episode must not stop a sweep
+        message = f"{type(err).__name__}: {err}"
+        detail = traceback.format_exc(limit=3)
+        return failed_record(cfg, index, message), {"error": message, "traceback": detail}
 
 
 def resolve_workers(workers: int | None, n_tasks: int) -> int:
@@ -112,25 +137,19 @@ def resolve_workers(workers: int | None, n_tasks: int) -> int:
     return max(1, min(workers, n_tasks))
 
 
-_WORKER: tuple[Components, DictConfig] | BaseException | None = None
-
-
-def _init_worker(cfg_dict: dict) -> None:
-    """Build the worker's plugins. A failure is kept and re-raised by the first task: an
-    exception escaping a Pool initializer would make the pool respawn workers forever."""
-    global _WORKER
-    try:
-        cfg = OmegaConf.create(cfg_dict)
-        _WORKER = (build_components(cfg), cfg)
-    except Exception as err:  # noqa: BLE001 - handed to the parent through the first task
-        _WORKER = err
-
-
-def _run_in_worker(index: int) -> tuple[EpisodeRecord, Episode]:
-    if isinstance(_WORKER, BaseException):
-        raise _WORKER
-    assert _WORKER is not None
-    return run_one(_WORKER[0], _WORKER[1], index)
+def _executor(cfg: DictConfig, n: int, components: Components):
+    on_death = lambda index: (failed_record(cfg, index, "WorkerDied: the worker process died"), None)  # noqa: E731
+    kind = cfg.eval.executor
+    if kind not in EXECUTORS:
+        raise ValueError(f"eval.executor must be one of {list(EXECUTORS)}, got {kind!r}")
+    if kind == "local" and n == 1 and not cfg.faults.crash:
+        return InlineExecutor(components, cfg, run_safely)
+    cfg_dict = OmegaConf.to_container(cfg, resolve=True)
+    if kind == "local":
+        return ProcessExecutor(cfg_dict, n, run_safely, build_components, on_death)
+    ray_cfg = cfg.eval.ray
+    return RayExecutor(cfg_dict, n, run_safely, build_components, on_death, address=ray_cfg.address,
+                       num_cpus=float(ray_cfg.num_cpus), temp_dir=ray_cfg.temp_dir)
 
 
 def iter_episodes(
@@ -139,26 +158,37 @@ def iter_episodes(
     workers: int | None = None,
     desc: str = "episodes",
     components: Components | None = None,
-) -> Iterator[tuple[EpisodeRecord, Episode]]:
-    """Episodes in index order. Each depends only on its index, so results do not depend on
-    ``workers``; worker processes are spawned fresh and build their own plugins.
+) -> Iterator[tuple[EpisodeRecord, Episode | dict]]:
+    """Episodes in index order; a failed one comes with ``{"error", "traceback"}`` instead of an Episode.
 
+    Episodes finished by an earlier run of the same configuration (``cache.episodes``) are
+    reused, and every new one is stored as soon as it finishes, so an interrupted run resumes.
     ``components`` (built from ``cfg`` if not given) run the episodes when there is one worker;
     building them first also checks every plugin's settings before any work starts.
     """
     n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
     components = components or build_components(cfg)
-    bar = tqdm(total=len(indices), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
+    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg)) if cfg.cache.episodes else None
+    recorded = set(recorded_episodes(cfg))
+    results: dict[int, tuple] = {}
+    if store:
+        for index in indices:
+            if index not in recorded and (hit := store.get_episode(index)) is not None:
+                results[index] = hit
+    todo = [i for i in indices if i not in results]
+    bar = tqdm(total=len(indices), initial=len(results), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
+    executor = _executor(cfg, n, components) if todo else None
+    pending = iter(executor.map(todo)) if executor else iter(())
     try:
-        if n == 1:
-            for index in indices:
-                yield run_one(components, cfg, index)
+        for index in indices:
+            while index not in results:
+                done, result = next(pending)
+                results[done] = result
                 bar.update()
-            return
-        cfg_dict = OmegaConf.to_container(cfg, resolve=True)
-        with mp.get_context("spawn").Pool(n, initializer=_init_worker, initargs=(cfg_dict,)) as pool:
-            for item in pool.imap(_run_in_worker, indices):
-                yield item
-                bar.update()
+                if store and not result[0].error.startswith("WorkerDied"):
+                    store.put_episode(done, result)
+            yield results.pop(index)
     finally:
         bar.close()
+        if executor:
+            executor.close()

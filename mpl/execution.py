@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, Simulator, SwitchingRule
+from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, SimulationError, Simulator, SwitchingRule
 
 
 def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
@@ -94,6 +94,8 @@ def run_episode(
             sim.execute(policy.act(obs))
             t += 1
             obs = sim.observe()
+            if not np.all(np.isfinite(obs.vector())):
+                raise SimulationError(f"the simulator returned a non-finite observation at timestep {t}")
             if observer:
                 observer(t, obs)
             trace.append(obs.vector())

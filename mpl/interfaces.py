@@ -175,6 +175,10 @@ class PlanningError(RuntimeError):
     """No feasible path was found for a hypothesis."""
 
 
+class SimulationError(RuntimeError):
+    """The simulator produced something unusable (for example a non-finite observation)."""
+
+
 class SwitchingRule(Protocol):
     """Decides how long the chosen plan keeps control: ``progress`` in Algorithm 1, line 9."""
 

@@ -22,7 +22,7 @@ from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
 from mpl.sweep import table
-from mpl.tracking import git_commit
+from mpl.version import code_version
 
 DONE = "DONE"
 
@@ -32,15 +32,6 @@ class Step:
     name: str
     args: list[str]
     multirun: bool = False
-
-
-def code_version() -> str:
-    """Commit plus a hash of uncommitted changes to tracked files (so edits invalidate the cache)."""
-    commit = git_commit()
-    if not commit.endswith("-dirty"):
-        return commit
-    diff = subprocess.run(["git", "diff", "HEAD"], cwd=PROJECT_ROOT, capture_output=True, timeout=30).stdout
-    return f"{commit}-{hashlib.sha256(diff).hexdigest()[:12]}"
 
 
 def step_key(step: Step, version: str) -> str:

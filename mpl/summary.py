@@ -31,6 +31,7 @@ def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
         "mean_distance_to_goal": float(distance.mean()),
         "std_distance_to_goal": float(distance.std()),
         "mean_switches": float(np.mean([r.n_switches for r in records])),
+        "n_errors": sum(1 for r in records if r.error),
     }
 
 

@@ -15,11 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from mpl.plots import plot_against, plot_methods
 from mpl.summary import format_table
-from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, experiment_id, git_commit, tracking_uri
+from mpl.store import digest
+from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, tracking_uri
+from mpl.version import code_version, git_commit
 
 PLOTS = ("methods", "uncertainty")
 
@@ -50,6 +52,13 @@ def table(rows: Sequence[Mapping]) -> str:
     return format_table({row_label(r, rows): r for r in rows})
 
 
+def sweep_key(config: DictConfig) -> str:
+    """The same sweep command (overrides and grid) and code give the same parent run."""
+    params = OmegaConf.to_container(config.hydra.sweeper.params, resolve=False) if config.hydra.sweeper.get("params") else {}
+    return digest({"name": config.name, "overrides": list(config.hydra.overrides.task), "grid": params,
+                   "code": code_version()})
+
+
 class SweepReport(Callback):
     """``hydra.callbacks.sweep_report``: see the module docstring."""
 
@@ -65,12 +74,12 @@ class SweepReport(Callback):
         client = client_for(tracking_uri(config))
         tags = {TAG_ROLE: "sweep", "mpl.sweep_status": "incomplete", TAG_COMMIT: git_commit(),
                 "mpl.sweep_dir": str(sweep_dir.resolve())}
-        run = client.create_run(experiment_id(client, str(config.tracking.experiment)),
-                                tags=tags, run_name=f"{config.name} sweep {sweep_dir.name}")
+        run_id = open_run(client, str(config.tracking.experiment), sweep_key(config),
+                          f"{config.name} sweep", tags)
         # The parent only groups its jobs: it is closed at once, so an interrupted sweep never
-        # leaves it RUNNING, and reopened for its artifacts at the end.
-        client.set_terminated(run.info.run_id, "FINISHED")
-        (sweep_dir / PARENT_FILE).write_text(run.info.run_id)
+        # leaves it RUNNING, and updated with its artifacts at the end.
+        client.set_terminated(run_id, "FINISHED")
+        (sweep_dir / PARENT_FILE).write_text(run_id)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)

@@ -3,14 +3,15 @@
 The default store (``${mpl_store:}``) is a SQLite file in the project's ``outputs/`` folder, by absolute URI
 (MLflow otherwise picks a store from the working directory). ``tracking.uri`` points elsewhere,
 e.g. ``tracking.uri=http://127.0.0.1:5000``. A run always ends FINISHED, FAILED (an exception)
-or KILLED (Ctrl-C or SIGTERM), never left RUNNING.
+or KILLED (Ctrl-C or SIGTERM), never left RUNNING; a job run again (after an interruption,
+even a SIGKILL) reopens its earlier run, found by a key of its configuration, instead of
+adding a duplicate.
 """
 
 from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -18,7 +19,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from mpl import PROJECT_ROOT
+from mpl.version import git_commit
 
 os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")
 
@@ -28,6 +29,7 @@ TAG_SWEEP = "mpl.sweep"
 TAG_ROLE = "mpl.role"
 TAG_COMMIT = "mlflow.source.git.commit"
 TAG_PARENT = "mlflow.parentRunId"
+TAG_KEY = "mpl.job_key"
 
 
 class Terminated(BaseException):
@@ -60,18 +62,6 @@ def experiment_id(client, name: str) -> str:
     if uri.startswith("sqlite:///"):
         location = (Path(uri.removeprefix("sqlite:///")).parent / "mlartifacts" / name).resolve().as_uri()
     return client.create_experiment(name, artifact_location=location)
-
-
-def git_commit() -> str:
-    """The project's commit, with ``-dirty`` when the work tree has changes; ``unknown`` outside git."""
-    try:
-        run = lambda *args: subprocess.run(  # noqa: E731
-            ["git", *args], cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=10, check=True
-        ).stdout.strip()
-        commit = run("rev-parse", "HEAD")
-        return commit + ("-dirty" if run("status", "--porcelain", "--untracked-files=no") else "")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def flatten(cfg: Mapping, prefix: str = "") -> dict[str, str]:
@@ -136,8 +126,24 @@ def sweep_parent(output_dir: Path) -> str | None:
     return marker.read_text().strip() if marker.is_file() else None
 
 
+def open_run(client, experiment: str, key: str, run_name: str, tags: Mapping[str, str]) -> str:
+    """The run for ``key``: the one an earlier run of the same job left (interrupted, failed or
+    finished), reopened, or a new one. So rerunning a job never duplicates its run."""
+    exp = experiment_id(client, experiment)
+    earlier = client.search_runs([exp], f"tags.`{TAG_KEY}` = '{key}'", order_by=["attributes.start_time DESC"],
+                                 max_results=1)
+    tags = {**tags, TAG_KEY: key}
+    if earlier:
+        run_id = earlier[0].info.run_id
+        resumed = int(earlier[0].data.tags.get("mpl.resumed", "0")) + 1
+        client.update_run(run_id, status="RUNNING", name=run_name)
+        JobRun(client, run_id).set_tags({**tags, "mpl.resumed": resumed})
+        return run_id
+    return client.create_run(exp, tags=tags, run_name=run_name).info.run_id
+
+
 @contextmanager
-def job_run(cfg: DictConfig, run_name: str, output_dir: Path) -> Iterator[JobRun | None]:
+def job_run(cfg: DictConfig, run_name: str, output_dir: Path, key: str) -> Iterator[JobRun | None]:
     """Open the job's run (or yield None when tracking is off) and always close it."""
     if not cfg.tracking.enabled:
         yield None
@@ -147,17 +153,17 @@ def job_run(cfg: DictConfig, run_name: str, output_dir: Path) -> Iterator[JobRun
     parent = sweep_parent(output_dir)
     if parent:
         tags.update({TAG_PARENT: parent, TAG_SWEEP: parent})
-    run = client.create_run(experiment_id(client, str(cfg.tracking.experiment)), tags=tags, run_name=run_name)
+    run_id = open_run(client, str(cfg.tracking.experiment), key, run_name, tags)
     status = "FAILED"
     try:
         with _sigterm_as_exception():
-            yield JobRun(client, run.info.run_id)
+            yield JobRun(client, run_id)
         status = "FINISHED"
     except (KeyboardInterrupt, Terminated):
         status = "KILLED"
         raise
     finally:
-        client.set_terminated(run.info.run_id, status)
+        client.set_terminated(run_id, status)
 
 
 def log_config(run: JobRun, cfg: DictConfig, output_dir: Path) -> None:

@@ -8,6 +8,7 @@ meshes) for the 7 arm joints; the finger joints are locked closed, as the simula
 from __future__ import annotations
 
 import functools
+import math
 import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
@@ -121,25 +122,22 @@ class PandaModel:
         frame = self.ee_frame if frame is None else frame
         q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
         model, data = self.model, self.data
+        regulariser = damping * np.eye(6)
         err_norm = np.inf
         for it in range(1, max_iters + 1):
             pin.framesForwardKinematics(model, data, q)
             i_m_d = data.oMf[frame].actInv(target)
             err = pin.log6(i_m_d).vector
-            err_norm = float(np.linalg.norm(err))
+            err_norm = math.sqrt(float(err @ err))
             if err_norm < tol:
                 return IKResult(q, True, err_norm, it)
-            jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
-            jac = pin.Jlog6(i_m_d.inverse()) @ jac
-            free = np.ones(self.nq, dtype=bool)
-            for _ in range(2):
+            jac = pin.Jlog6(i_m_d.inverse()) @ pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + regulariser, err)
+            blocked = ((q <= self.lower + 1e-9) & (dq < 0)) | ((q >= self.upper - 1e-9) & (dq > 0))
+            if blocked.any():
+                free = ~blocked
                 jf = jac[:, free]
-                dq_free = jf.T @ np.linalg.solve(jf @ jf.T + damping * np.eye(6), err)
                 dq = np.zeros(self.nq)
-                dq[free] = dq_free
-                blocked = ((q <= self.lower + 1e-9) & (dq < 0)) | ((q >= self.upper - 1e-9) & (dq > 0))
-                if not blocked.any():
-                    break
-                free &= ~blocked
+                dq[free] = jf.T @ np.linalg.solve(jf @ jf.T + regulariser, err)
             q = np.clip(q + step * dq, self.lower, self.upper)
         return IKResult(q, False, err_norm, max_iters)

@@ -1,10 +1,14 @@
 import os
+import subprocess
+import sys
+import tempfile
 import warnings
 from pathlib import Path
 
 import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
+
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
@@ -13,9 +17,31 @@ os.environ.setdefault("MLFLOW_DISABLE_TELEMETRY", "true")
 warnings.filterwarnings("ignore", message=".*libvulkan.*")
 
 
+#: Caches of in-process runs (compose_config) go here, never into the project's outputs/.
+TEST_CACHE = tempfile.mkdtemp(prefix="mpl-test-cache-")
+
+
 def compose_config(*overrides: str) -> DictConfig:
     with initialize_config_dir(str(CONF), version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+        return compose("config", overrides=[f"cache.dir={TEST_CACHE}", f"tracking.uri=sqlite:///{TEST_CACHE}/mlflow.db",
+                                            *overrides])
+
+
+def run_command(tmp_path: Path, *overrides: str, multirun: bool = False) -> tuple[list[str], Path, Path]:
+    """A ``run.py`` command line kept inside ``tmp_path``: output folder, MLflow store, caches."""
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    out, db = tmp_path / ("sweep" if multirun else "out"), tmp_path / "mlflow.db"
+    dir_key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
+    cmd = [sys.executable, str(ROOT / "run.py"), *(["-m"] if multirun else []), f"{dir_key}={out}",
+           f"tracking.uri=sqlite:///{db}", f"cache.dir={tmp_path / 'cache'}", *overrides]
+    return cmd, out, db
+
+
+def run_py(tmp_path: Path, *overrides: str, multirun: bool = False, env: dict | None = None):
+    """Run ``run.py`` (see :func:`run_command`); returns the finished process, output folder and store."""
+    cmd, out, db = run_command(tmp_path, *overrides, multirun=multirun)
+    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
+    return proc, out, db
 
 
 @pytest.fixture(scope="session")

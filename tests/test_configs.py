@@ -4,6 +4,7 @@ import pytest
 from hydra.errors import ConfigCompositionException, MissingConfigException
 
 from mpl.components import build_components
+from mpl.learning import ProgressRegressor
 from tests.conftest import CONF, compose_config
 
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir() and p.name != "experiment")
@@ -17,17 +18,27 @@ def test_contract_groups_exist():
     assert ("simulator", "sapien") in OPTIONS and ("planner", "door_push") in OPTIONS
 
 
+@pytest.fixture(scope="module")
+def model_overrides(tmp_path_factory):
+    """Real (untrained) model files for the learned selectors, so no config depends on what
+    some MLflow store happens to hold."""
+    folder = tmp_path_factory.mktemp("models")
+    f1 = ProgressRegressor(29, feature_set="F1").save(folder / "f1.pt")
+    f2 = ProgressRegressor(175, feature_set="F2", history=6).save(folder / "f2.pt")
+    return [f"models.f1={f1}", f"models.f2={f2}"]
+
+
 @pytest.mark.parametrize("group,option", OPTIONS)
-def test_every_option_instantiates(group, option):
-    cfg = compose_config(f"{group}={option}")
+def test_every_option_instantiates(group, option, model_overrides):
+    cfg = compose_config(f"{group}={option}", *model_overrides)
     components = build_components(cfg)
     assert components.simulator.control_dt > 0
     assert cfg.eval.max_steps == 200
 
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)
-def test_every_experiment_composes(experiment):
-    cfg = compose_config(f"+experiment={experiment}")
+def test_every_experiment_composes(experiment, model_overrides):
+    cfg = compose_config(f"+experiment={experiment}", *model_overrides)
     assert cfg.name == experiment
     build_components(cfg)
 

@@ -1,8 +1,6 @@
 """The meta-policy: datasets, training, the learned selector, and clear errors for bad files."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -15,7 +13,7 @@ from mpl.learning import ModelError, ProgressRegressor, featurize, load_regresso
 from mpl.rng import stream
 from plugins.features import F1, F2
 from plugins.selectors import LearnedSelector
-from tests.conftest import ROOT, compose_config
+from tests.conftest import compose_config, run_py
 
 
 @pytest.fixture(scope="module")
@@ -138,13 +136,6 @@ def test_model_that_does_not_fit_the_features_is_rejected(tmp_path):
         LearnedSelector(str(tmp_path / "junk.pt"), F1())
 
 
-def _run(tmp_path, *overrides):
-    db = tmp_path / "m.db"
-    out = tmp_path / "out"
-    cmd = [sys.executable, str(ROOT / "run.py"), f"hydra.run.dir={out}", f"tracking.uri=sqlite:///{db}", *overrides]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300), out, db
-
-
 def _has_runs(db):
     if not db.exists():
         return False
@@ -154,7 +145,7 @@ def _has_runs(db):
 
 
 def test_missing_model_fails_clearly_and_writes_nothing(tmp_path):
-    proc, out, db = _run(tmp_path, "method=learned_f1", "models.f1=/no/such/model.pt", "eval.n_envs=1")
+    proc, out, db = run_py(tmp_path, "method=learned_f1", "models.f1=/no/such/model.pt", "eval.n_envs=1")
     assert proc.returncode != 0 and "no model file at /no/such/model.pt" in proc.stderr
     assert not (out / "summary.json").exists() and not _has_runs(db)
 
@@ -162,14 +153,14 @@ def test_missing_model_fails_clearly_and_writes_nothing(tmp_path):
 def test_corrupt_dataset_fails_clearly_and_writes_nothing(tmp_path):
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"PK\x03\x04 truncated")
-    proc, out, db = _run(tmp_path, "+experiment=train", f"train.dataset={bad}")
+    proc, out, db = run_py(tmp_path, "+experiment=train", f"train.dataset={bad}")
     assert proc.returncode != 0 and "not a readable .npz" in proc.stderr
     assert not (out / "summary.json").exists() and not (out / "model.pt").exists() and not _has_runs(db)
 
 
 def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(small_dataset, tmp_path):
     _, _, path = small_dataset
-    proc, out, db = _run(tmp_path, "+experiment=train", "features=f2", f"train.dataset={path}", "train.epochs=20")
+    proc, out, db = run_py(tmp_path, "+experiment=train", "features=f2", f"train.dataset={path}", "train.epochs=20")
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["features"] == "F2" and summary["input_dim"] == 175 and summary["registered_model"] == "mpl-best-f2"

@@ -14,7 +14,7 @@ import pytest
 from mlflow import MlflowClient
 from rerun.chunk import RrdReader
 
-from tests.conftest import ROOT
+from tests.conftest import ROOT, run_py
 
 RERUN = Path(sys.executable).with_name("rerun")
 #: The rerun CLI keeps its usage analytics off on CI; tests never let it phone home.
@@ -23,11 +23,8 @@ QUIET = {**os.environ, "CI": "1"}
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("rec")
-    out, db = tmp / "out", tmp / "m.db"
-    cmd = [sys.executable, str(ROOT / "run.py"), f"hydra.run.dir={out}", f"tracking.uri=sqlite:///{db}",
-           "eval.n_envs=3", "ensemble.size=4", "eval.workers=2", "name=rec"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    proc, out, db = run_py(tmp_path_factory.mktemp("rec"), "eval.n_envs=3", "ensemble.size=4", "eval.workers=2",
+                           "name=rec")
     assert proc.returncode == 0, proc.stderr
     return out, db, proc
 
@@ -78,9 +75,8 @@ def test_recordings_are_logged_to_the_mlflow_run(short_run):
 
 
 def test_sweeps_record_nothing_by_default(tmp_path):
-    cmd = [sys.executable, str(ROOT / "run.py"), "-m", f"hydra.sweep.dir={tmp_path / 's'}", "tracking.enabled=false",
-           "eval.n_envs=1", "ensemble.size=1,2", "eval.workers=1"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    proc, _, _ = run_py(tmp_path, "tracking.enabled=false", "eval.n_envs=1", "ensemble.size=1,2", "eval.workers=1",
+                        multirun=True)
     assert proc.returncode == 0, proc.stderr
     assert list(tmp_path.rglob("*.rrd")) == []
 

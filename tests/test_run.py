@@ -3,22 +3,12 @@
 import csv
 import json
 import os
-import subprocess
-import sys
 
 import pytest
 
-from tests.conftest import ROOT
+from tests.conftest import ROOT, run_py
 
 TIMING_COLUMNS = {"planning_time", "wall_time", "recording"}  # timings, and paths that name the output dir
-
-
-def run(tmp_path, *overrides, env=None):
-    tmp_path.mkdir(parents=True, exist_ok=True)
-    out = tmp_path / "out"
-    cmd = [sys.executable, str(ROOT / "run.py"), f"hydra.run.dir={out}", *overrides]
-    proc = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env)
-    return proc, out
 
 
 def episodes(out):
@@ -27,7 +17,7 @@ def episodes(out):
 
 
 def test_short_episode_through_run_py(tmp_path):
-    proc, out = run(tmp_path, "eval.n_envs=2", "ensemble.size=2", "eval.workers=1")
+    proc, out, _ = run_py(tmp_path, "eval.n_envs=2", "ensemble.size=2", "eval.workers=1")
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     for key in ("n_episodes", "success_rate", "success_std", "mean_steps", "std_steps",
@@ -42,15 +32,15 @@ def test_short_episode_through_run_py(tmp_path):
 
 def test_same_command_twice_gives_identical_episodes(tmp_path):
     args = ("eval.n_envs=3", "ensemble.size=3", "eval.workers=2", "task.uncertainty=0.1")
-    first, out1 = run(tmp_path / "a", *args)
-    second, out2 = run(tmp_path / "b", *args)
+    first, out1, _ = run_py(tmp_path / "a", *args)  # separate caches: both really run
+    second, out2, _ = run_py(tmp_path / "b", *args)
     assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
     assert episodes(out1) == episodes(out2)
 
 
 def test_outside_plugin_is_picked_up_from_the_search_path(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT / "tests" / "plugin_example")}
-    proc, out = run(
+    proc, out, _ = run_py(
         tmp_path, "hydra.searchpath=[pkg://mpl_example_plugin.conf]", "selector=first_plan",
         "eval.n_envs=1", "ensemble.size=3", "eval.workers=1", env=env,
     )
@@ -66,7 +56,7 @@ def test_outside_plugin_is_picked_up_from_the_search_path(tmp_path):
     ("eval.workers=0", "eval.workers must be"),
 ])
 def test_bad_input_fails_with_a_clear_error(tmp_path, override, needle):
-    proc, out = run(tmp_path, override, "eval.n_envs=1")
+    proc, out, _ = run_py(tmp_path, override, "eval.n_envs=1")
     assert proc.returncode != 0
     assert needle in proc.stderr
     assert not (out / "summary.json").exists()

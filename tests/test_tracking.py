@@ -10,15 +10,7 @@ import pytest
 from mlflow import MlflowClient
 
 from mpl.report import main as report_main
-from tests.conftest import ROOT
-
-
-def run_py(tmp_path, db, *overrides, multirun=False):
-    out = tmp_path / ("multi" if multirun else "out")
-    dir_key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
-    cmd = [sys.executable, str(ROOT / "run.py"), *(["-m"] if multirun else []), f"{dir_key}={out}",
-           f"tracking.uri=sqlite:///{db}", "name=trk", *overrides]
-    return cmd, out
+from tests.conftest import run_command, run_py
 
 
 def runs(db, experiment="trk"):
@@ -37,9 +29,7 @@ def has_run(db) -> bool:
 
 
 def test_job_run_holds_params_metrics_artifacts_and_commit(tmp_path):
-    db = tmp_path / "m.db"
-    cmd, _ = run_py(tmp_path, db, "eval.n_envs=2", "ensemble.size=2", "eval.workers=1", "switching=fixed")
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    proc, _, db = run_py(tmp_path, "name=trk", "eval.n_envs=2", "ensemble.size=2", "eval.workers=1", "switching=fixed")
     assert proc.returncode == 0, proc.stderr
     client, found = runs(db)
     (run,) = found
@@ -59,20 +49,16 @@ def test_job_run_holds_params_metrics_artifacts_and_commit(tmp_path):
 
 
 def test_error_inside_a_job_leaves_its_run_failed(tmp_path):
-    db = tmp_path / "m.db"
-    cmd, _ = run_py(tmp_path, db, "eval.n_envs=1", "eval.workers=1", "ensemble.max_hypotheses=1",
-                    "task.nominal_position=[3.0,0.0,0.0]")
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    proc, _, db = run_py(tmp_path, "name=trk", "eval.n_envs=1", "eval.workers=1", "faults.job=true")
     assert proc.returncode != 0
-    assert "no feasible plan" in proc.stderr
+    assert "job failure injected" in proc.stderr
     _, found = runs(db)
     assert [r.info.status for r in found] == ["FAILED"]
 
 
 @pytest.mark.parametrize("sig,status", [(signal.SIGINT, "KILLED"), (signal.SIGTERM, "KILLED")])
 def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
-    db = tmp_path / "m.db"
-    cmd, _ = run_py(tmp_path, db, "eval.n_envs=200", "eval.workers=1")
+    cmd, _, db = run_command(tmp_path, "name=trk", "eval.n_envs=200", "eval.workers=1")
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.time() + 120
@@ -89,9 +75,8 @@ def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
 
 
 def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path):
-    db = tmp_path / "m.db"
-    cmd, out = run_py(tmp_path, db, "ensemble.size=1,2", "eval.n_envs=1", "eval.workers=1", multirun=True)
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    proc, out, db = run_py(tmp_path, "name=trk", "ensemble.size=1,2", "eval.n_envs=1", "eval.workers=1",
+                           multirun=True)
     assert proc.returncode == 0, proc.stderr
     client, found = runs(db)
     parents = [r for r in found if r.data.tags.get("mpl.role") == "sweep"]

@@ -165,8 +165,9 @@ class DoorPushPlanner:
 
     def _hand_target(self, pose: CabinetPose, angle: float, contact: Contact, standoff: float) -> pin.SE3:
         point, normal = door_surface_point(self.geometry, pose, angle, contact.distance, contact.height)
-        y_axis, z_axis = -normal, -_UP
-        rot = np.column_stack([np.cross(y_axis, z_axis), y_axis, z_axis])
+        # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
+        nx, ny, nz = normal
+        rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
 

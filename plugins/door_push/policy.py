@@ -62,8 +62,10 @@ def time_parameterise(
             toppra.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1)),
         ],
         spline,
+        # An even grid of twice the waypoints (at least 100): toppra's own gridpoint search
+        # costs more than the parameterisation itself and changes nothing that matters here.
+        gridpoints=np.linspace(0.0, ss[-1], max(100, 2 * len(path)) + 1),
         parametrizer="ParametrizeConstAccel",
-        gridpt_min_nb_points=max(100, 2 * len(path)),
     )
     trajectory = instance.compute_trajectory()
     if trajectory is None:

@@ -3,8 +3,9 @@
 See :class:`plugins.cabinet.CabinetDoorTask` for the task's description, randomisations and
 success condition. This module only adds the physics: a fresh scene per episode (SAPIEN's
 state restore is not bitwise exact, a fresh build is), the Panda from example-robot-data's
-URDF with joint-position drives and gravity compensation, and the cabinet as a fixed-base
-articulation whose door hinge has the environment's friction and damping.
+URDF with joint-position drives and its links exempt from gravity (ideal gravity compensation,
+which a per-step passive-force call would only approximate at a cost), and the cabinet as a
+fixed-base articulation whose door hinge has the environment's friction and damping.
 
 Control. One timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 ``round(control_dt / timestep)`` physics steps; the drive targets move linearly from the last
@@ -62,12 +63,14 @@ class SapienWorld:
             raise ValueError(f"simulator.home must list {len(panda.ARM_JOINTS)} joint angles, got {home}")
         self.timestep = float(timestep)
         self.substeps = max(1, round(control_dt / timestep))
+        self._fractions = np.arange(1, self.substeps + 1) / self.substeps
         self.control_dt = self.substeps * self.timestep
         self.drive = (float(stiffness), float(damping), float(force_limit))
         self.door_mass = float(door_mass)
         self.env: Environment | None = None
         self._scene: sapien.Scene | None = None
         self._body_links: dict | None = None
+        self._builder = None
 
     # -- building -----------------------------------------------------------------------
     def reset(self, seed: int) -> None:
@@ -81,17 +84,24 @@ class SapienWorld:
         self._build_robot(scene)
         self._build_cabinet(scene, self.env)
 
+    def _robot_builder(self, scene: sapien.Scene):
+        """The Panda's articulation builder, parsed from the URDF once and reused for every scene."""
+        if self._builder is None:
+            builder = scene.create_urdf_loader().load_file_as_articulation_builder(
+                str(panda.urdf_path()), package_dir=str(panda.package_dir())
+            )
+            for link in builder.link_builders:
+                link.visual_records = []
+                # No self-collision in physics: the convex hulls of neighbouring links (hand and
+                # link 7 sit across the fixed link 8) overlap. The planner checks self-collision.
+                link.collision_groups[2] |= _ROBOT_GROUP
+            self._builder = builder
+        return self._builder.set_scene(scene)
+
     def _build_robot(self, scene: sapien.Scene) -> None:
-        loader = scene.create_urdf_loader()
-        builder = loader.load_file_as_articulation_builder(
-            str(panda.urdf_path()), package_dir=str(panda.package_dir())
-        )
-        for link in builder.link_builders:
-            link.visual_records = []
-            # No self-collision in physics: the convex hulls of neighbouring links (hand and
-            # link 7 sit across the fixed link 8) overlap. The planner checks self-collision.
-            link.collision_groups[2] |= _ROBOT_GROUP
-        robot = builder.build(fix_root_link=True)
+        robot = self._robot_builder(scene).build(fix_root_link=True)
+        for link in robot.links:  # ideal gravity compensation, without a per-step Python call
+            link.disable_gravity = True
         robot.set_name("panda")
         joints = {j.name: j for j in robot.active_joints}
         stiffness, damping, force_limit = self.drive
@@ -107,6 +117,7 @@ class SapienWorld:
             joint.set_drive_target(qpos[i])
         robot.set_qpos(qpos)
         self._arm_index = np.array([robot.active_joints.index(j) for j in self._arm])
+        self._drive_setters = [j.set_drive_target for j in self._arm]
         self._robot = robot
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
         self._target = self.home.copy()
@@ -144,6 +155,13 @@ class SapienWorld:
 
     def close(self) -> None:
         self._scene = None
+
+    @property
+    def scene(self) -> sapien.Scene:
+        """The current SAPIEN scene (for benchmarks and debugging)."""
+        if self._scene is None:
+            raise RuntimeError("no scene yet: call reset(seed) first")
+        return self._scene
 
     # -- for recordings -----------------------------------------------------------------
     def _bodies(self) -> dict[str, sapien.physx.PhysxArticulationLinkComponent]:
@@ -190,12 +208,10 @@ class SapienWorld:
         action = np.asarray(action, dtype=float)
         if action.shape != self.home.shape or not np.all(np.isfinite(action)):
             raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
-        start = self._target
-        robot, scene = self._robot, self._scene
-        for i in range(1, self.substeps + 1):
-            target = start + (action - start) * (i / self.substeps)
-            for joint, value in zip(self._arm, target):
-                joint.set_drive_target(value)
-            robot.set_qf(robot.compute_passive_force(gravity=True, coriolis_and_centrifugal=True))
+        scene, setters = self._scene, self._drive_setters
+        targets = self._target + np.outer(self._fractions, action - self._target)
+        for row in targets.tolist():  # Python floats: the cheapest way into SAPIEN's setters
+            for set_target, value in zip(setters, row):
+                set_target(value)
             scene.step()
         self._target = action.copy()

@@ -1,0 +1,143 @@
+"""Benchmark: where the time goes, against the targets in the README.
+
+    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep]
+
+Prints, on this machine:
+1. raw physics steps per second: the same scene stepped with no controller at all;
+2. full episode timesteps per second, planning, control, features (the learned F2 selector)
+   and MLflow logging included, and the share of that time the physics itself takes (timed
+   inside the episodes), with plans made fresh and with plans from the plan cache;
+3. the median time to build a 10-plan ensemble (no plan cache);
+4. the ablation sweep's wall time with 1 and with 2 workers (caches off).
+Not a test: the numbers depend on the machine and what else runs on it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+
+from mpl.components import build_components
+from mpl.ensemble import create_ensemble
+from mpl.evaluation import run_one
+from mpl.learning import ProgressRegressor
+from mpl.rng import environment_seed
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def config(*overrides: str):
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        return compose("config", overrides=["eval.split=val", "cache.episodes=false", "cache.plans=false",
+                                            "record.episodes=[]", *overrides])
+
+
+def raw_physics(cfg, seconds: float = 3.0) -> float:
+    """Steps per second of the scene stepped bare: no controller, nothing moving."""
+    sim = build_components(cfg).simulator
+    sim.reset(environment_seed(cfg.seeds.val, 0))
+    scene, steps, start = sim.scene, 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        for _ in range(240):
+            scene.step()
+        steps += 240
+    return steps / (time.perf_counter() - start)
+
+
+class PhysicsClock:
+    """Times every ``sapien.Scene.step`` call: the physics itself, inside real episodes."""
+
+    def __init__(self) -> None:
+        import sapien
+
+        self.seconds, self.steps = 0.0, 0
+        original = sapien.Scene.step
+
+        def step(scene):
+            start = time.perf_counter()
+            original(scene)
+            self.seconds += time.perf_counter() - start
+            self.steps += 1
+
+        sapien.Scene.step = step
+
+
+def full_episodes(cfg, n: int, clock: PhysicsClock, tmp: Path, label: str) -> None:
+    from mpl.tracking import JobRun, client_for, experiment_id
+
+    components = build_components(cfg)
+    run_one(components, cfg, n)  # warm-up: first scene build, imports
+    client = client_for(f"sqlite:///{tmp / 'bench.db'}")
+    run = JobRun(client, client.create_run(experiment_id(client, "bench")).info.run_id)
+    clock.seconds, clock.steps = 0.0, 0
+    start = time.perf_counter()
+    records = [run_one(components, cfg, i)[0] for i in range(n)]
+    steps = sum(r.steps for r in records)
+    run.log_metrics({"success_rate": sum(r.success for r in records) / n, "mean_steps": steps / n})
+    client.set_terminated(run.run_id, "FINISHED")
+    wall = time.perf_counter() - start
+    planning = sum(r.planning_time for r in records)
+    print(f"2. full episodes, {label}: {steps / wall:5.0f} timesteps/s = {clock.steps / wall:5.0f} physics steps/s; "
+          f"inside them the physics alone runs at {clock.steps / clock.seconds:5.0f} steps/s. Time: physics "
+          f"{100 * clock.seconds / wall:3.0f}%, planning {100 * planning / wall:3.0f}%, the rest (control, features, "
+          f"selection, logging) {100 * (wall - clock.seconds - planning) / wall:3.0f}%   [target: physics >= 70%]")
+
+
+def ensemble_time(cfg, n: int) -> None:
+    components = build_components(cfg)
+    sim, times = components.simulator, []
+    for i in range(n + 1):
+        sim.reset(environment_seed(cfg.seeds.val, i))
+        start = time.perf_counter()
+        create_ensemble(components.planner, sim.estimate(), components.task.goal, 10, (0, "bench", i))
+        times.append(time.perf_counter() - start)
+    times = times[1:]
+    print(f"3. 10-plan ensemble: median {1e3 * statistics.median(times):.0f} ms, "
+          f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: < 250 ms]")
+
+
+def sweep_time(workers: int, n_envs: int, tmp: Path) -> float:
+    cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", f"eval.workers={workers}",
+           f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s.db",
+           f"hydra.sweep.dir={tmp}/sweep{workers}"]
+    start = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--sweep-envs", type=int, default=100)
+    parser.add_argument("--no-sweep", action="store_true")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        model = ProgressRegressor(175, feature_set="F2", history=6).save(tmp / "f2.pt")
+        cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
+        rate = raw_physics(cfg)
+        print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
+        clock = PhysicsClock()
+        label = f"{args.episodes} x LearnedF2 with 10 plans"
+        full_episodes(cfg, args.episodes, clock, tmp, f"{label}, plans made fresh")
+        cached = [f"cache.plans=true", f"cache.dir={tmp}/cache"]
+        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, clock, tmp,
+                      f"{label}, no plans cached yet")
+        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, clock, tmp,
+                      f"{label}, plans from the cache (as in a sweep's later points)")
+        ensemble_time(config(), args.episodes)
+        if not args.no_sweep:
+            one, two = sweep_time(1, args.sweep_envs, tmp), sweep_time(2, args.sweep_envs, tmp)
+            print(f"4. ablation sweep ({args.sweep_envs} envs per point): 1 worker {one:.0f} s, 2 workers {two:.0f} s, "
+                  f"speed-up {one / two:.2f}x   [target: >= 1.6x]")
+
+
+if __name__ == "__main__":
+    main()

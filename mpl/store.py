@@ -1,0 +1,133 @@
+"""On-disk caches that make interrupted work resumable and shared work free.
+
+- :class:`EpisodeStore`: every finished episode of a job, keyed by everything that determines
+  it (the episode-relevant config and the code version) and its index. Running the same
+  command again after an interruption reuses the finished episodes, so the final numbers are
+  those of an uninterrupted run.
+- :class:`PlanCache`: every plan policy, keyed by everything that determines it (planner and
+  task config, the estimate it was planned from, its random stream, the code version). Sweep
+  points that share environments (single vs multi, fixed vs progress, the four methods) plan
+  each hypothesis once.
+
+Entries are pickles written to a temporary name and renamed, so a crash never leaves a torn one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import pickle
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from mpl.version import code_version
+
+#: Config sections that decide what an episode does (not how it is run, logged or recorded).
+EPISODE_KEYS = ("task", "simulator", "planner", "switching", "selector", "features", "ensemble", "seeds", "seed",
+                "faults")
+EPISODE_EVAL_KEYS = ("split", "max_steps")
+
+
+def canonical(obj: Any) -> Any:
+    """JSON-ready form with full float precision: arrays to lists, dataclasses to dicts."""
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, (list, tuple)):
+        return [canonical(o) for o in obj]
+    if isinstance(obj, dict):
+        return {str(k): canonical(v) for k, v in obj.items()}
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+def digest(payload: Any) -> str:
+    return hashlib.sha256(json.dumps(canonical(payload), sort_keys=True, default=str).encode()).hexdigest()[:20]
+
+
+def _section(cfg: DictConfig, key: str) -> Any:
+    node = OmegaConf.select(cfg, key)
+    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+
+
+def episode_key(cfg: DictConfig) -> str:
+    """Hash of the episode-relevant config, the files it names (a model's bytes) and the code."""
+    payload = {k: _section(cfg, k) for k in EPISODE_KEYS}
+    payload["eval"] = {k: cfg.eval[k] for k in EPISODE_EVAL_KEYS}
+    model = OmegaConf.select(cfg, "selector.model")
+    if model and Path(str(model)).is_file():
+        payload["model_sha256"] = hashlib.sha256(Path(str(model)).read_bytes()).hexdigest()
+    payload["code"] = code_version()
+    return digest(payload)
+
+
+def job_key(cfg: DictConfig, extra: Any = None) -> str:
+    """Hash of what a job computes: its episodes' key, the job and its scale, and ``extra``."""
+    return digest({"episodes": episode_key(cfg), "job": cfg.job, "name": cfg.name, "n_envs": cfg.eval.n_envs,
+                   "label": cfg.get("label"), "extra": extra})
+
+
+def plan_key_base(cfg: DictConfig) -> str:
+    """Hash of what, beside the estimate and the random stream, decides a plan."""
+    return digest({"planner": _section(cfg, "planner"), "task": _section(cfg, "task"),
+                   "simulator": _section(cfg, "simulator"), "max_hypotheses": cfg.ensemble.max_hypotheses,
+                   "faults": _section(cfg, "faults"), "code": code_version()})
+
+
+class _PickleDir:
+    def __init__(self, root: Path) -> None:
+        self.root = Path(root)
+
+    def _path(self, key: str) -> Path:
+        return self.root / key[:2] / f"{key}.pkl"
+
+    def get(self, key: str) -> Any | None:
+        path = self._path(key)
+        try:
+            with path.open("rb") as f:
+                return pickle.load(f)
+        except FileNotFoundError:
+            return None
+        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError):
+            path.unlink(missing_ok=True)  # unreadable (e.g. from other code): recompute it
+            return None
+
+    def put(self, key: str, value: Any) -> None:
+        path = self._path(key)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        with tmp.open("wb") as f:
+            pickle.dump(value, f, protocol=pickle.HIGHEST_PROTOCOL)
+        tmp.replace(path)
+
+
+class EpisodeStore(_PickleDir):
+    """Finished episodes of one job configuration (see the module docstring)."""
+
+    def __init__(self, root: Path, key: str) -> None:
+        super().__init__(Path(root) / "episodes")
+        self.key = key
+
+    def get_episode(self, index: int) -> Any | None:
+        return self.get(f"{self.key}-{index}")
+
+    def put_episode(self, index: int, value: Any) -> None:
+        self.put(f"{self.key}-{index}", value)
+
+
+class PlanCache(_PickleDir):
+    """Plan policies by the key of everything that determines them (see the module docstring)."""
+
+    def __init__(self, root: Path, base: str) -> None:
+        super().__init__(Path(root) / "plans")
+        self.base = base
+
+    def key(self, estimate: Any, stream_keys: tuple) -> str:
+        return digest({"base": self.base, "estimate": estimate, "stream": list(stream_keys)})

@@ -1,0 +1,73 @@
+"""Failures inside episodes are recorded and do not stop the run; interrupted work resumes."""
+
+import csv
+import json
+import signal
+import subprocess
+import time
+
+import numpy as np
+from mlflow import MlflowClient
+
+from mpl.dataset import Dataset
+from tests.conftest import run_command, run_py
+
+
+def rows(out):
+    with (out / "episodes.csv").open() as f:
+        return {int(r["index"]): r for r in csv.DictReader(f)}
+
+
+def test_episode_failures_are_recorded_and_a_dead_worker_is_replaced(tmp_path):
+    proc, out, _ = run_py(tmp_path, "eval.n_envs=6", "ensemble.size=3", "eval.workers=2", "tracking.enabled=false",
+                          "faults.exception=[1]", "faults.nan=[2]", "faults.ik=[3]", "faults.crash=[0,4]")
+    assert proc.returncode == 0, proc.stderr
+    table = rows(out)
+    assert table[1]["error"].startswith("InjectedFault")
+    assert table[2]["error"].startswith("SimulationError") and "non-finite" in table[2]["error"]
+    assert table[3]["error"].startswith("PlanningError")
+    for index in (1, 2, 3):
+        assert table[index]["success"] == "False"
+    # The crashed workers' episodes ran again in fresh workers, and finished like undisturbed ones.
+    clean, clean_out, _ = run_py(tmp_path / "clean", "eval.n_envs=6", "ensemble.size=3", "eval.workers=2",
+                                 "tracking.enabled=false")
+    assert clean.returncode == 0, clean.stderr
+    for index in (0, 4, 5):
+        assert table[index]["error"] == ""
+        assert {k: v for k, v in table[index].items() if k not in ("planning_time", "wall_time", "recording")} == \
+               {k: v for k, v in rows(clean_out)[index].items() if k not in ("planning_time", "wall_time", "recording")}
+    assert json.loads((out / "summary.json").read_text())["n_errors"] == 3
+
+
+def collect_args(n=10):
+    return ("+experiment=collect", f"eval.n_envs={n}", "ensemble.size=3", "eval.workers=1", "name=resume")
+
+
+def stored_episodes(cache):
+    return len(list((cache / "episodes").rglob("*.pkl"))) if cache.exists() else 0
+
+
+def test_killed_collection_resumes_to_the_same_dataset(tmp_path):
+    cmd, out, db = run_command(tmp_path / "killed", *collect_args())
+    cache = tmp_path / "killed" / "cache"
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 240
+    while stored_episodes(cache) < 4 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done_before = stored_episodes(cache)
+    assert 4 <= done_before < 10 and not (out / "dataset.npz").exists()
+    # The same command again: finished episodes are reused, the rest are run.
+    resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    fresh, fresh_out, _ = run_py(tmp_path / "fresh", *collect_args())
+    assert fresh.returncode == 0, fresh.stderr
+    a, b = Dataset.load(out / "dataset.npz"), Dataset.load(fresh_out / "dataset.npz")
+    assert a.digest() == b.digest() and len(a) == len(b)
+    for name in a.arrays:
+        assert np.array_equal(a.arrays[name], b.arrays[name])
+    client = MlflowClient(f"sqlite:///{db}")
+    runs = client.search_runs([client.get_experiment_by_name("resume").experiment_id])
+    assert [r.info.status for r in runs] == ["FINISHED"]  # the killed run was reopened, not duplicated
+    assert runs[0].data.tags["mpl.resumed"] == "1"
