@@ -61,7 +61,7 @@ def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
 def steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """The pipeline; later steps name the files earlier ones produced."""
     extra = list(cfg.paper.overrides)
-    common = [f"seed={cfg.seed}", f"tracking.uri={cfg.tracking.uri}", *extra]
+    common = [f"seed={cfg.seed}", f"tracking.uri={cfg.tracking.uri}", f"cache.dir={cfg.cache.dir}", *extra]
     pipeline = [
         Step("ablation", ["+experiment=ablation", *common], multirun=True),
         Step("collect", ["+experiment=collect", f"eval.n_envs={cfg.paper.collect_envs}", *common]),
