@@ -33,7 +33,7 @@ def timed(components, cfg, index: int, record_dir: str | None) -> float:
 
 def main(n: int, overrides: list[str]) -> None:
     with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=["eval.split=val", *overrides])
+        cfg = compose("config", overrides=["eval.split=val", "cache.episodes=false", "cache.plans=false", *overrides])
     components = build_components(cfg)
     with tempfile.TemporaryDirectory() as tmp:
         # Warm-up: the first scene build and rerun's first recording stream in a process

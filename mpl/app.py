@@ -19,13 +19,15 @@ from mpl.execution import Episode
 from mpl.faults import fail_job
 from mpl.evaluation import iter_episodes
 from mpl.plots import plot_door_angles
+from mpl import schema
 from mpl.schema import validate
 from mpl.store import job_key
 from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
-PARAM_KEYS = ("job", "name", "seed", "task.uncertainty", "ensemble.size", "eval.split", "eval.n_envs", "eval.max_steps")
+PARAM_KEYS = ("job", "name", "seed", "task.uncertainty", "task.yaw_uncertainty", "ensemble.size", "eval.split",
+              "eval.n_envs", "eval.max_steps")
 GROUPS = ("task", "simulator", "planner", "switching", "selector", "features")
 
 
@@ -94,7 +96,9 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
             if isinstance(episode, Episode):
                 traces.append(episode.observations[:, -1])
         summary = summarize(records)
-        extra = {"method": label, "uncertainty": float(cfg.task.uncertainty), "ensemble_size": int(cfg.ensemble.size),
+        extra = {"method": label, "uncertainty": float(cfg.task.uncertainty),
+                 "yaw_uncertainty": float(cfg.task.get("yaw_uncertainty", 0.0)),
+                 "simulator": choices(cfg)["simulator"], "ensemble_size": int(cfg.ensemble.size),
                  "split": cfg.eval.split, "seed": int(cfg.seed), "wall_time": time.perf_counter() - start}
         write_episodes(out / "episodes.csv", records)
         write_summary(out / "summary.json", summary, {label: summary}, extra)
@@ -164,7 +168,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     return summary
 
 
-def paper_job(cfg: DictConfig, out: Path) -> dict:
+def pipeline_job(cfg: DictConfig, out: Path) -> dict:
     from mpl.paper import run_pipeline
 
     return run_pipeline(cfg, out)
@@ -174,8 +178,12 @@ JOBS: dict[str, Callable[[DictConfig, Path], dict]] = {
     "evaluate": evaluate_job,
     "collect": collect_job,
     "train": train_job,
-    "paper": paper_job,
+    "paper": pipeline_job,
+    "transfer": pipeline_job,
 }
+
+
+assert set(JOBS) == set(schema.JOBS), "mpl.schema.JOBS must name the jobs defined here"
 
 
 def main(cfg: DictConfig) -> dict:

@@ -20,10 +20,9 @@ from mpl.executors import InlineExecutor, ProcessExecutor, RayExecutor
 from mpl.faults import inject
 from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
+from mpl.schema import EXECUTORS, SPLITS
 from mpl.store import EpisodeStore, episode_key
 
-SPLITS = ("train", "val", "test")
-EXECUTORS = ("local", "ray")
 
 
 @dataclass

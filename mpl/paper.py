@@ -1,6 +1,9 @@
-"""``+experiment=paper``: the whole reproduction, step by step, and a report against the paper.
+"""Pipelines of steps with a report: ``+experiment=paper`` (the whole reproduction, against the
+paper's claims) and ``+experiment=transfer`` (the learned ``best`` across simulators).
 
-Steps: the ablation sweep, data collection, training on F1 and on F2, the meta-policy sweep.
+Paper steps: the ablation sweep, data collection, training on F1 and on F2, the meta-policy
+sweep. Transfer steps: collection and F2 training in each simulator, then every model (and
+RandProgress) evaluated in every simulator.
 Each runs as its own ``run.py`` process (exactly the command a user would type) in a folder
 ``<paper.root>/<step>-<key>``, where the key hashes the step's command line, the config files
 and the code version. A folder that holds a ``DONE`` marker is reused; one without it (an
@@ -45,58 +48,92 @@ def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
     """The step's folder, and whether it was reused."""
     folder = root / f"{step.name}-{step_key(step, version)}"
     if (folder / DONE).is_file():
-        print(f"[paper] {step.name}: reusing {folder}", flush=True)
+        print(f"[{step.name}] reusing {folder}", flush=True)
         return folder, True
     if folder.exists():
         shutil.rmtree(folder)
     dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
     cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
-    print(f"[paper] {step.name}: {' '.join(cmd[1:])}", flush=True)
+    print(f"[{step.name}] {' '.join(cmd[1:])}", flush=True)
     start = time.perf_counter()
     subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
     (folder / DONE).write_text(json.dumps({"wall_time": time.perf_counter() - start, "cmd": cmd}))
     return folder, False
 
 
-def steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
-    """The pipeline; later steps name the files earlier ones produced."""
-    extra = list(cfg.paper.overrides)
-    common = [f"seed={cfg.seed}", f"tracking.uri={cfg.tracking.uri}", f"cache.dir={cfg.cache.dir}", *extra]
-    pipeline = [
-        Step("ablation", ["+experiment=ablation", *common], multirun=True),
-        Step("collect", ["+experiment=collect", f"eval.n_envs={cfg.paper.collect_envs}", *common]),
-    ]
+def _common(cfg: DictConfig) -> list[str]:
+    """Overrides every step gets: the run's seed, store and cache, and ``paper.overrides``."""
+    return [f"seed={cfg.seed}", f"tracking.enabled={str(cfg.tracking.enabled).lower()}", f"tracking.uri={cfg.tracking.uri}",
+            f"cache.dir={cfg.cache.dir}", *cfg.paper.overrides]
+
+
+def _collect(name: str, cfg: DictConfig, *args: str) -> Step:
+    return Step(name, ["+experiment=collect", *args, f"eval.n_envs={cfg.paper.collect_envs}", *_common(cfg)])
+
+
+def _train(name: str, cfg: DictConfig, features: str, data: Path) -> Step:
+    return Step(name, ["+experiment=train", f"features={features}", f"train.dataset={data}", *_common(cfg)])
+
+
+def paper_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
+    """The reproduction; later steps name the files earlier ones produced."""
+    pipeline = [Step("ablation", ["+experiment=ablation", *_common(cfg)], multirun=True), _collect("collect", cfg)]
     if "collect" in folders:
-        data = folders["collect"] / "dataset.npz"
-        pipeline += [Step(f"train_{f}", ["+experiment=train", f"features={f}", f"train.dataset={data}", *common])
-                     for f in ("f1", "f2")]
+        pipeline += [_train(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in ("f1", "f2")]
     if "train_f1" in folders and "train_f2" in folders:
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
-        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", *models, *common], multirun=True))
+        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", *models, *_common(cfg)], multirun=True))
+    return pipeline
+
+
+#: The simulators of the transfer experiment; the first is the default one, so its collection
+#: and training steps are the paper's own (and reused from it).
+TRANSFER_SIMULATORS = ("sapien", "mujoco")
+
+
+def transfer_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
+    """Collect and train F2 in each simulator, then evaluate each model in both (and RandProgress)."""
+    def suffix(sim: str) -> str:
+        return "" if sim == TRANSFER_SIMULATORS[0] else f"_{sim}"
+
+    pipeline = [_collect(f"collect{suffix(sim)}", cfg, *([f"simulator={sim}"] if suffix(sim) else []))
+                for sim in TRANSFER_SIMULATORS]
+    pipeline += [_train(f"train_f2{suffix(sim)}", cfg, "f2", folders[f"collect{suffix(sim)}"] / "dataset.npz")
+                 for sim in TRANSFER_SIMULATORS if f"collect{suffix(sim)}" in folders]
+    evaluate = ["+experiment=transfer_eval", *_common(cfg)]
+    if all(f"train_f2{suffix(sim)}" in folders for sim in TRANSFER_SIMULATORS):
+        pipeline += [Step(f"eval_trained_in_{sim}", ["method=learned_f2", f"label=LearnedF2-{sim}",
+                                                     f"models.f2={folders[f'train_f2{suffix(sim)}'] / 'model.pt'}",
+                                                     *evaluate], multirun=True) for sim in TRANSFER_SIMULATORS]
+        pipeline.append(Step("eval_baseline", ["method=rand_progress", *evaluate], multirun=True))
     return pipeline
 
 
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
+    """Run ``cfg.job``'s pipeline (``paper`` or ``transfer``) and write its report."""
+    steps, write, figures = PIPELINES[cfg.job]
     root = Path(str(cfg.paper.root))
     root.mkdir(parents=True, exist_ok=True)
     version = code_version()
     folders: dict[str, Path] = {}
     reused: dict[str, bool] = {}
     start = time.perf_counter()
-    done = 0
-    while True:
-        pending = [s for s in steps(cfg, folders) if s.name not in folders]
-        if not pending:
-            break
+    while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
         for step in pending:
             folders[step.name], reused[step.name] = run_step(step, root, version)
-        done += len(pending)
     wall = time.perf_counter() - start
-    report = write_report(folders, reused, wall, out)
-    for name in (report.name, *FIGURES.values()):
-        shutil.copy(out / name, root / name)
-    print(f"\n[paper] {done} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
+    for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
+        shutil.copy(folders[step] / name, out / f"{step}.png")
+    report = write(folders, reused, wall, out)
+    for path in (report, *(out / f"{step}.png" for step in figures)):
+        shutil.copy(path, root / path.name)
+    print(f"\n[{cfg.job}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
     return {"report": str(report), "wall_time": wall}
+
+
+def _steps_table(folders: dict[str, Path], reused: dict[str, bool]) -> list[str]:
+    return ["| step | folder | |", "| --- | --- | --- |",
+            *[f"| {name} | `{folder}` | {'reused' if reused[name] else 'ran'} |" for name, folder in folders.items()]]
 
 
 # -- the report ---------------------------------------------------------------------------
@@ -192,17 +229,15 @@ def pivot(rows: list[dict], metric: str, std: str, fmt: str) -> str:
     return "\n".join(lines)
 
 
+#: Sweep figures a report shows: step -> the figure's file name in that step's folder.
 FIGURES = {"ablation": "ablation.png", "meta_policy": "meta_policy.png"}
 
 
 def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path) -> Path:
-    """``out/report.md``, with the sweeps' figures copied beside it and linked relatively."""
-    for step, name in FIGURES.items():
-        shutil.copy(folders[step] / name, out / name)
+    """``out/report.md``; the sweeps' figures lie beside it and are linked relatively."""
     ablation, meta = _rows(folders["ablation"]), _rows(folders["meta_policy"])
     collect = json.loads((folders["collect"] / "summary.json").read_text())
     trains = {f: json.loads((folders[f"train_{f}"] / "summary.json").read_text()) for f in ("f1", "f2")}
-    step_lines = [f"| {name} | `{folder}` | {'reused' if reused[name] else 'ran'} |" for name, folder in folders.items()]
     lines = [
         "# mpl: reproduction of *Meta-Policy Learning over Plan Ensembles*",
         "",
@@ -210,11 +245,11 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "Every number below was measured by this run's steps on the test split (100 environments per point unless",
         "overridden); error bars in the figures are 0.25 standard deviation, as in the paper.",
         "",
-        "| step | folder | |", "| --- | --- | --- |", *step_lines,
+        *_steps_table(folders, reused),
         "",
         "## 1. Plan ensembles and the progress rule (±10 cm)",
         "",
-        f"![ablation]({FIGURES['ablation']})",
+        "![ablation](ablation.png)",
         "",
         "```", table(ablation), "```",
         "",
@@ -230,7 +265,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         *[f"| {t['features']} | {t['input_dim']} | {t['n_train']} / {t['n_val']} | {t['best_val_loss']:.4f} | "
           f"{t['baseline_val_loss']:.4f} | {t['best_epoch']} |" for t in trains.values()],
         "",
-        f"![meta-policy]({FIGURES['meta_policy']})",
+        "![meta-policy](meta_policy.png)",
         "",
         "Success rate:", "", pivot(meta, "success_rate", "success_std", ".2f"),
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f"),
@@ -242,3 +277,43 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
     path = out / "report.md"
     path.write_text("\n".join(lines))
     return path
+
+
+TRANSFER_FIGURES = {f"eval_trained_in_{sim}": "transfer.png" for sim in TRANSFER_SIMULATORS}
+
+
+def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path) -> Path:
+    """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps."""
+    rows = [r for step in ("eval_baseline", *TRANSFER_FIGURES) for r in _rows(folders[step])]
+    sims = list(TRANSFER_SIMULATORS)
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    cell = {(r["method"], r["simulator"]): r for r in rows}
+    head = "| policy | " + " | ".join(f"in {s}: success / steps / distance" for s in sims) + " |"
+    table = [head, "|" + " --- |" * (len(sims) + 1)]
+    for m in methods:
+        table.append(f"| {m} | " + " | ".join(
+            f"{cell[m, s]['success_rate']:.2f} ± {cell[m, s]['success_std']:.2f} / {cell[m, s]['mean_steps']:.1f} / "
+            f"{cell[m, s]['mean_distance_to_goal']:.3f}" for s in sims) + " |")
+    gaps = []
+    for target in sims:
+        native, foreign = cell[f"LearnedF2-{target}", target], [cell[f"LearnedF2-{s}", target] for s in sims if s != target]
+        base = cell["RandProgress", target]
+        for f in foreign:
+            gaps.append(f"- In {target}: trained there {native['success_rate']:.2f}, trained in the other simulator "
+                        f"{f['success_rate']:.2f} (gap {native['success_rate'] - f['success_rate']:+.2f}); "
+                        f"RandProgress {base['success_rate']:.2f}.")
+    lines = [
+        "# Cross-simulator transfer of the learned best (F2, ±10 cm, 100 test environments each)",
+        "", f"Generated by `python run.py +experiment=transfer` in {wall:.0f} s.", "", *_steps_table(folders, reused),
+        "", *table, "", "Gaps (success rate, in-simulator minus transferred):", "", *gaps, "",
+        *[f"![{step}]({step}.png)" for step in TRANSFER_FIGURES], "",
+    ]
+    path = out / "transfer_report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+PIPELINES = {
+    "paper": (paper_steps, write_report, FIGURES),
+    "transfer": (transfer_steps, write_transfer_report, TRANSFER_FIGURES),
+}

@@ -3,7 +3,7 @@
     .venv/bin/python -m mpl.report --experiment ablation [--sweep RUN_ID] [--uri URI] [--out FILE]
 
 Without ``--sweep`` the experiment's latest sweep is used; ``--plot`` is ``methods`` (bars per
-configuration) or ``uncertainty`` (lines against the position error).
+configuration), ``uncertainty`` or ``yaw_uncertainty`` (lines against that error).
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ def sweep_rows(client, experiment: str, sweep: str | None) -> tuple[str, list[di
                               order_by=["attributes.start_time ASC"])
     rows = [
         {"method": r.data.params["method"], "uncertainty": float(r.data.params["task.uncertainty"]),
+         "yaw_uncertainty": float(r.data.params.get("task.yaw_uncertainty", 0.0)),
+         "simulator": r.data.params.get("simulator"),
          "n_episodes": int(r.data.params["eval.n_envs"]), **{m: r.data.metrics[m] for m in METRICS}}
         for r in runs if r.info.status == "FINISHED"
     ]

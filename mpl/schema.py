@@ -22,8 +22,9 @@ from omegaconf import MISSING, DictConfig, ListConfig
 
 SPLITS = ("train", "val", "test")
 EXECUTORS = ("local", "ray")
-PLOTS = ("methods", "uncertainty")
-JOBS = ("evaluate", "collect", "train", "paper")
+AXIS_PLOTS = ("uncertainty", "yaw_uncertainty")  # sweep figures with lines against these summary keys
+PLOTS = ("methods", *AXIS_PLOTS)
+JOBS = ("evaluate", "collect", "train", "paper", "transfer")
 
 
 class ConfigError(ValueError):

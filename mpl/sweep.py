@@ -18,17 +18,27 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from mpl.plots import plot_against, plot_methods
+from mpl.schema import AXIS_PLOTS, PLOTS
 from mpl.summary import format_table
 from mpl.store import digest
 from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, tracking_uri
 from mpl.version import code_version, git_commit
 
-PLOTS = ("methods", "uncertainty")
+#: Axis labels of the figures drawn against a summary key (``sweep_plot``).
+AXES = {"uncertainty": "cabinet position error (+- m)", "yaw_uncertainty": "cabinet yaw error (+- rad)"}
+assert set(AXES) == set(AXIS_PLOTS)
+#: Row fields that tell sweep points apart in labels, with their short names.
+VARYING = {"uncertainty": "u", "yaw_uncertainty": "yaw", "simulator": "sim"}
 
 
 def row_label(row: Mapping, rows: Sequence[Mapping]) -> str:
-    several = len({r["uncertainty"] for r in rows}) > 1
-    return f"{row['method']} u={row['uncertainty']:.2f}" if several else str(row["method"])
+    """The method, plus whichever of uncertainty, yaw error and simulator vary across ``rows``."""
+    parts = [str(row["method"])]
+    for key, short in VARYING.items():
+        if len({r.get(key) for r in rows}) > 1:
+            value = row.get(key)
+            parts.append(f"{short}={value:.2f}" if isinstance(value, float) else f"{short}={value}")
+    return " ".join(parts)
 
 
 def collect_rows(sweep_dir: Path) -> list[dict]:
@@ -43,8 +53,8 @@ def collect_rows(sweep_dir: Path) -> list[dict]:
 def draw(rows: Sequence[Mapping], plot: str, path: Path, title: str) -> Path:
     if plot not in PLOTS:
         raise ValueError(f"sweep_plot must be one of {list(PLOTS)}, got {plot!r}")
-    if plot == "uncertainty":
-        return plot_against(rows, "uncertainty", path, "cabinet position error (+- m)", title)
+    if plot in AXES:
+        return plot_against(rows, plot, path, AXES[plot], title)
     return plot_methods([dict(r, method=row_label(r, rows)) for r in rows], path, title)
 
 

@@ -9,7 +9,7 @@ sticking straight out of the front. The door's outer face is the one a closing p
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -77,6 +77,17 @@ class CabinetPose:
         return CabinetPose(np.asarray(self.position) + np.asarray(offset), self.yaw)
 
 
+@dataclass(frozen=True)
+class Cabinet:
+    """A cabinet as the world holds it or as a hypothesis believes it: pose and geometry."""
+
+    pose: CabinetPose
+    geometry: CabinetGeometry
+
+    def translated(self, offset: np.ndarray) -> "Cabinet":
+        return Cabinet(self.pose.translated(offset), self.geometry)
+
+
 def rot_z(angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -112,10 +123,10 @@ def door_surface_point(
 
 @dataclass(frozen=True)
 class Environment:
-    """One drawn environment: where the cabinet really is and how its door really moves."""
+    """One drawn environment: the cabinet as it really is, and how its door really moves."""
 
     seed: int
-    cabinet_pose: CabinetPose
+    cabinet: Cabinet
     door_friction: float
     door_damping: float
 
@@ -137,8 +148,10 @@ class CabinetDoorTask:
     **Randomisations (per environment seed).** The cabinet's true position is the nominal one plus
     an independent uniform error in [-uncertainty, +uncertainty] metres on each of x, y and z;
     the door hinge's friction and damping are drawn uniformly from ``friction`` and ``damping``.
-    The robot knows its own state and the cabinet's geometry, believes the cabinet is at the
-    nominal pose, and never sees the true pose or the door's dynamics.
+    Off by default (the paper's setting): a yaw error U(+-yaw_uncertainty) rad about the vertical,
+    and a width error U(+-width_uncertainty) m of the cabinet and its door. The robot knows its
+    own state, believes the cabinet is at the nominal pose with the nominal geometry, and never
+    sees the true pose, geometry or door dynamics; its hypotheses are drawn from the same errors.
 
     **Success.** The door angle falls to ``success_threshold`` radians or below (distance to goal
     is the door angle: 0 closed, pi/2 untouched), within the episode's step limit.
@@ -154,17 +167,27 @@ class CabinetDoorTask:
         damping: tuple[float, float],
         success_threshold: float,
         initial_door_angle: float = np.pi / 2,
+        yaw_uncertainty: float = 0.0,
+        width_uncertainty: float = 0.0,
     ) -> None:
-        if not isinstance(uncertainty, (int, float)) or isinstance(uncertainty, bool) or uncertainty < 0:
-            raise ValueError(f"task.uncertainty must be a number >= 0 (metres), got {uncertainty!r}")
+        for name, value in (("uncertainty", uncertainty), ("yaw_uncertainty", yaw_uncertainty),
+                            ("width_uncertainty", width_uncertainty)):
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or value < 0:
+                raise ValueError(f"task.{name} must be a number >= 0, got {value!r}")
         if not 0 < success_threshold < initial_door_angle:
             raise ValueError(
                 f"task.success_threshold must be in (0, initial_door_angle={initial_door_angle}), "
                 f"got {success_threshold}"
             )
         self.geometry = geometry if isinstance(geometry, CabinetGeometry) else CabinetGeometry(**geometry)
-        self.estimate = CabinetPose(np.asarray(nominal_position, dtype=float), float(nominal_yaw))
+        if width_uncertainty >= self.geometry.width / 2:
+            raise ValueError(f"task.width_uncertainty must be below half the width ({self.geometry.width / 2}), "
+                             f"got {width_uncertainty}")
+        self.estimate = Cabinet(CabinetPose(np.asarray(nominal_position, dtype=float), float(nominal_yaw)),
+                                self.geometry)
         self.uncertainty = float(uncertainty)
+        self.yaw_uncertainty = float(yaw_uncertainty)
+        self.width_uncertainty = float(width_uncertainty)
         self.friction = _range("friction", friction)
         self.damping = _range("damping", damping)
         self.success_threshold = float(success_threshold)
@@ -174,15 +197,27 @@ class CabinetDoorTask:
         """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""
         return rng.uniform(-self.uncertainty, self.uncertainty, size=3)
 
+    def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
+        """``cabinet`` with a yaw and a width error drawn, each only when its uncertainty is on
+        (so the paper's setting draws exactly the numbers it always drew)."""
+        if self.yaw_uncertainty > 0:
+            yaw = cabinet.pose.yaw + rng.uniform(-self.yaw_uncertainty, self.yaw_uncertainty)
+            cabinet = Cabinet(CabinetPose(cabinet.pose.position, yaw), cabinet.geometry)
+        if self.width_uncertainty > 0:
+            width = cabinet.geometry.width + rng.uniform(-self.width_uncertainty, self.width_uncertainty)
+            cabinet = Cabinet(cabinet.pose, replace(cabinet.geometry, width=width))
+        return cabinet
+
+    def hypothesis(self, estimate: Cabinet, rng: np.random.Generator) -> Cabinet:
+        """One cabinet hypothesis around ``estimate``, from the same errors as the world's."""
+        return self.shape_error(estimate.translated(self.position_error(rng)), rng)
+
     def sample_environment(self, seed: int) -> Environment:
         rng = np.random.default_rng(np.random.SeedSequence([seed, 0xCAB]))
-        pose = self.estimate.translated(self.position_error(rng))
-        return Environment(
-            seed=seed,
-            cabinet_pose=pose,
-            door_friction=float(rng.uniform(*self.friction)),
-            door_damping=float(rng.uniform(*self.damping)),
-        )
+        cabinet = self.estimate.translated(self.position_error(rng))
+        friction, damping = float(rng.uniform(*self.friction)), float(rng.uniform(*self.damping))
+        return Environment(seed=seed, cabinet=self.shape_error(cabinet, rng), door_friction=friction,
+                           door_damping=damping)
 
     @property
     def goal(self) -> Goal:

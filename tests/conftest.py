@@ -52,6 +52,17 @@ def components():
     return build_components(compose_config())
 
 
+SIMULATORS = sorted(f.stem for f in (CONF / "simulator").glob("*.yaml"))
+
+
+@pytest.fixture(scope="session", params=SIMULATORS)
+def world_components(request):
+    """The default plugins with each simulator plugin in turn: simulator tests run on all."""
+    from mpl.components import build_components
+
+    return build_components(compose_config(f"simulator={request.param}"))
+
+
 @pytest.fixture(scope="session")
 def exact_components():
     """The same plugins with no position error: a plan for the estimate fits the world."""

@@ -24,7 +24,7 @@ def test_sample_world_draws_within_the_uncertainty(components):
     sim.reset(0)
     estimate = sim.estimate()
     rng = stream(1)
-    offsets = np.array([planner.sample_world(estimate, rng).objects.position - estimate.objects.position for _ in range(100)])
+    offsets = np.array([planner.sample_world(estimate, rng).objects.pose.position - estimate.objects.pose.position for _ in range(100)])
     assert np.all(np.abs(offsets) <= task.uncertainty) and offsets.std(axis=0).min() > task.uncertainty / 3
 
 
@@ -138,3 +138,30 @@ def test_contact_sample_is_on_the_door(components, planned):
     contact: Contact = path.info["contact"]
     assert planner.contact_distance[0] <= contact.distance <= planner.contact_distance[1]
     assert planner.contact_height[0] <= contact.height <= planner.contact_height[1]
+
+
+def test_hypotheses_carry_yaw_and_width_errors_when_on(components):
+    from plugins.cabinet import CabinetDoorTask
+
+    task, planner, sim = components.task, components.planner, components.simulator
+    on = CabinetDoorTask(task.geometry, task.estimate.pose.position, task.estimate.pose.yaw, task.uncertainty,
+                         task.friction, task.damping, task.success_threshold, yaw_uncertainty=0.1,
+                         width_uncertainty=0.03)
+    planner.task, saved = on, planner.task
+    try:
+        sim.reset(0)
+        rng = stream(4)
+        hypothesis = planner.sample_world(sim.estimate(), rng)
+        cabinet = hypothesis.objects
+        assert cabinet.pose.yaw != task.estimate.pose.yaw and cabinet.geometry.width != task.geometry.width
+        path = planner.plan(hypothesis, task.goal, rng)
+        planner.collision.set_cabinet(cabinet)
+        assert np.isclose(planner.collision.geometry.width, cabinet.geometry.width)
+        assert all(planner.collision.colliding_pairs(q, a) == [] for q, a in zip(path.joints, path.object_joints[:, 0]))
+        contact = path.info["contact"]
+        final = planner._hand_target(cabinet, path.object_joints[-1, 0], contact, 0.0)
+        reached = planner.robot.frame_pose(path.joints[-1], planner.robot.hand_frame)
+        assert np.linalg.norm(reached.translation - final.translation) < 1e-3
+    finally:
+        planner.task = saved
+        planner.collision.set_cabinet(task.estimate)

@@ -3,7 +3,7 @@
 # and F2, meta-policy sweep; then a Markdown report that sets each result beside the paper's
 # claims. Steps whose command, configs and code are unchanged are reused, not rerun.
 #   python run.py +experiment=paper
-#   python run.py +experiment=paper 'paper.overrides=[eval.n_envs=10]' paper.collect_envs=50   # a quick pass
+#   python run.py +experiment=paper 'paper.overrides=["eval.n_envs=10"]' paper.collect_envs=50   # a quick pass
 name: paper
 job: paper
 paper:

@@ -11,6 +11,8 @@ geometry:
 nominal_position: [0.60, -0.40, 0.0]
 nominal_yaw: 3.141592653589793   # pi
 uncertainty: 0.10            # half-width (m) of the uniform position error, on x, y and z independently
+yaw_uncertainty: 0.0         # half-width (rad) of a uniform yaw error about the vertical (off: the paper's setting)
+width_uncertainty: 0.0       # half-width (m) of a uniform error of the cabinet's and door's width (off)
 friction: [0.02, 0.10]       # door hinge friction (N m), drawn uniformly per environment
 damping: [0.2, 1.0]          # door hinge damping (N m s/rad), drawn uniformly per environment
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed

@@ -8,7 +8,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from plugins.cabinet import CabinetGeometry, CabinetPose, door_box_pose
+from plugins.cabinet import Cabinet, CabinetGeometry, door_box_pose
 from plugins.panda import PandaModel
 
 
@@ -40,21 +40,27 @@ class CabinetCollisionModel:
                 geom.addCollisionPair(pin.CollisionPair(gid, self._door))
         self.geom = geom
         self.data = geom.createData()
-        self._pose: CabinetPose | None = None
+        self._cabinet: Cabinet | None = None
 
     @staticmethod
     def _add_box(geom: pin.GeometryModel, name: str, half_size: np.ndarray) -> int:
         box = coal.Box(*(2 * np.asarray(half_size, dtype=float)))
         return geom.addGeometryObject(pin.GeometryObject(name, 0, pin.SE3.Identity(), box))
 
-    def set_cabinet(self, pose: CabinetPose) -> None:
-        g = self.geometry
-        body = self.geom.geometryObjects[self._body]
-        body.placement = pin.SE3(pose.rotation(), pose.to_world(g.body_center))
-        self._pose = pose
+    def set_cabinet(self, cabinet: Cabinet) -> None:
+        """Place the hypothesised cabinet; resize its boxes if its geometry differs."""
+        g = cabinet.geometry
+        if g != self.geometry:
+            for gid, half_size in ((self._body, g.body_half_size), (self._door, g.door_half_size)):
+                self.geom.geometryObjects[gid].geometry = coal.Box(*(2 * np.asarray(half_size, dtype=float)))
+            self.geometry = g
+            self.data = self.geom.createData()  # collision objects are made from the geometries
+        pose = cabinet.pose
+        self.geom.geometryObjects[self._body].placement = pin.SE3(pose.rotation(), pose.to_world(g.body_center))
+        self._cabinet = cabinet
 
     def _place_door(self, angle: float) -> None:
-        rot, center = door_box_pose(self.geometry, self._pose, angle)
+        rot, center = door_box_pose(self.geometry, self._cabinet.pose, angle)
         self.geom.geometryObjects[self._door].placement = pin.SE3(rot, center)
 
     def collides(self, q: np.ndarray, door_angle: float) -> bool:

@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
-from plugins.cabinet import CabinetDoorTask, CabinetPose, door_box_pose, door_surface_point
+from plugins.cabinet import Cabinet, CabinetDoorTask, door_box_pose, door_surface_point
 from plugins.door_push.collision import CabinetCollisionModel
 from plugins.door_push.policy import PANDA_ACCELERATION_LIMIT, TrackingGains, TrackingPolicy, time_parameterise
 from plugins.panda import PandaModel
@@ -114,8 +114,7 @@ class DoorPushPlanner:
 
     # -- Algorithm 1, line 4 ------------------------------------------------------------
     def sample_world(self, estimate: WorldState, rng: np.random.Generator) -> WorldState:
-        pose: CabinetPose = estimate.objects
-        return replace(estimate, objects=pose.translated(self.task.position_error(rng)))
+        return replace(estimate, objects=self.task.hypothesis(estimate.objects, rng))
 
     # -- Algorithm 1, line 5 ------------------------------------------------------------
     def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
@@ -131,21 +130,22 @@ class DoorPushPlanner:
 
     def plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | None:
         """The path for one contact sample, or None where it is infeasible."""
-        pose: CabinetPose = hypothesis.objects
-        self.collision.set_cabinet(pose)
+        cabinet: Cabinet = hypothesis.objects
+        pose, geometry = cabinet.pose, cabinet.geometry
+        self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
         end_angle = float(goal.object_joints[0]) - self.push_past / contact.distance
-        pre = self._hand_target(pose, start_angle, contact, self.approach_offset)
+        pre = self._hand_target(cabinet, start_angle, contact, self.approach_offset)
         solved = self.robot.ik(pre, hypothesis.joints, self.robot.hand_frame, max_iters=300)
         if not solved.success:
             return None
         joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
                   for t in np.linspace(0, 1, self.n_approach + 1)]
         angles = [start_angle] * len(joints)
-        targets = [self._hand_target(pose, start_angle, contact, self.approach_offset * (1 - t))
+        targets = [self._hand_target(cabinet, start_angle, contact, self.approach_offset * (1 - t))
                    for t in np.linspace(0, 1, self.n_insert + 1)[1:]]
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
-        targets += [self._hand_target(pose, a, contact, 0.0) for a in push_angles]
+        targets += [self._hand_target(cabinet, a, contact, 0.0) for a in push_angles]
         angles += [start_angle] * self.n_insert + list(push_angles)
         for target in targets:
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
@@ -160,20 +160,21 @@ class DoorPushPlanner:
             object_joints=np.array(angles)[:, None],
             ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
             info={"cabinet_position": np.asarray(pose.position).tolist(), "cabinet_yaw": pose.yaw,
-                  "contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(pose, start_angle)},
+                  "cabinet_width": geometry.width, "contact": contact, "hypothesis": hypothesis,
+                  "ghost": self._ghost(cabinet, start_angle)},
         )
 
-    def _hand_target(self, pose: CabinetPose, angle: float, contact: Contact, standoff: float) -> pin.SE3:
-        point, normal = door_surface_point(self.geometry, pose, angle, contact.distance, contact.height)
+    def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
+        point, normal = door_surface_point(cabinet.geometry, cabinet.pose, angle, contact.distance, contact.height)
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
         nx, ny, nz = normal
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
 
-    def _ghost(self, pose: CabinetPose, angle: float) -> list[dict]:
+    def _ghost(self, cabinet: Cabinet, angle: float) -> list[dict]:
         """The hypothesised cabinet as boxes (for recordings): the body and the door at ``angle``."""
-        g = self.geometry
+        g, pose = cabinet.geometry, cabinet.pose
         door_rot, door_center = door_box_pose(g, pose, angle)
         return [
             {"center": pose.to_world(g.body_center), "half_size": g.body_half_size,

@@ -7,9 +7,7 @@ URDF with joint-position drives and its links exempt from gravity (ideal gravity
 which a per-step passive-force call would only approximate at a cost), and the cabinet as a
 fixed-base articulation whose door hinge has the environment's friction and damping.
 
-Control. One timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
-``round(control_dt / timestep)`` physics steps; the drive targets move linearly from the last
-action to the new one across them.
+Control: see :class:`plugins.world_base.CabinetDoorWorld`.
 """
 
 from __future__ import annotations
@@ -23,9 +21,10 @@ with warnings.catch_warnings():
     import sapien
 
 from mpl.geometry import canonical, quat_from_matrix
-from mpl.interfaces import Observation, Shape, WorldState
+from mpl.interfaces import Observation, Shape
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
+from plugins.world_base import CabinetDoorWorld
 
 sapien.set_log_level("off")
 
@@ -41,48 +40,24 @@ _ROBOT_GROUP = 1 << 30
 _HINGE_AXIS = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 
 
-class SapienWorld:
+class SapienWorld(CabinetDoorWorld):
     """Simulator plugin ``simulator=sapien``: see the module docstring."""
 
-    def __init__(
-        self,
-        task: CabinetDoorTask,
-        home: list[float],
-        timestep: float = 1 / 240,
-        control_dt: float = 0.05,
-        stiffness: float = 1000.0,
-        damping: float = 100.0,
-        force_limit: float = 100.0,
-        door_mass: float = 2.0,
-    ) -> None:
-        if timestep <= 0 or control_dt < timestep:
-            raise ValueError(f"simulator: need 0 < timestep <= control_dt, got {timestep}, {control_dt}")
-        self.task = task
-        self.home = np.asarray(home, dtype=float)
-        if self.home.shape != (len(panda.ARM_JOINTS),):
-            raise ValueError(f"simulator.home must list {len(panda.ARM_JOINTS)} joint angles, got {home}")
-        self.timestep = float(timestep)
-        self.substeps = max(1, round(control_dt / timestep))
-        self._fractions = np.arange(1, self.substeps + 1) / self.substeps
-        self.control_dt = self.substeps * self.timestep
-        self.drive = (float(stiffness), float(damping), float(force_limit))
-        self.door_mass = float(door_mass)
-        self.env: Environment | None = None
+    def __init__(self, task: CabinetDoorTask, home: list[float], **settings: float) -> None:
+        super().__init__(task, home, **settings)
         self._scene: sapien.Scene | None = None
         self._body_links: dict | None = None
         self._builder = None
 
     # -- building -----------------------------------------------------------------------
-    def reset(self, seed: int) -> None:
-        self.close()
-        self.env = self.task.sample_environment(seed)
+    def _build(self, env: Environment) -> None:
         scene = sapien.Scene([sapien.physx.PhysxCpuSystem()])
         scene.set_timestep(self.timestep)
         scene.add_ground(0.0, render=False)
         self._scene = scene
         self._body_links = None
         self._build_robot(scene)
-        self._build_cabinet(scene, self.env)
+        self._build_cabinet(scene, env)
 
     def _robot_builder(self, scene: sapien.Scene):
         """The Panda's articulation builder, parsed from the URDF once and reused for every scene."""
@@ -120,10 +95,9 @@ class SapienWorld:
         self._drive_setters = [j.set_drive_target for j in self._arm]
         self._robot = robot
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
-        self._target = self.home.copy()
 
     def _build_cabinet(self, scene: sapien.Scene, env: Environment) -> None:
-        g: CabinetGeometry = self.task.geometry
+        g: CabinetGeometry = env.cabinet.geometry
         builder = scene.create_articulation_builder()
         body = builder.create_link_builder()
         body.set_name("cabinet_body")
@@ -146,7 +120,7 @@ class SapienWorld:
         )
         cabinet = builder.build(fix_root_link=True)
         cabinet.set_name("cabinet")
-        pose = env.cabinet_pose
+        pose = env.cabinet.pose
         cabinet.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
         hinge = cabinet.active_joints[0]
         hinge.set_friction(env.door_friction)
@@ -189,12 +163,7 @@ class SapienWorld:
         return {name: np.concatenate([link.entity_pose.p, link.entity_pose.q]).astype(float)
                 for name, link in self._bodies().items()}
 
-    # -- Algorithm 1's observe / execute ------------------------------------------------
-    def estimate(self) -> WorldState:
-        """The robot's belief: its own state exactly, the cabinet at its nominal pose."""
-        obs = self.observe()
-        return WorldState(obs.joints, obs.object_joints, self.task.estimate)
-
+    # -- Algorithm 1's observe, and the physics of execute ---------------------------------
     def observe(self) -> Observation:
         pose = self._ee.entity_pose
         return Observation(
@@ -203,15 +172,7 @@ class SapienWorld:
             object_joints=np.asarray(self._cabinet.qpos, dtype=float),
         )
 
-    def execute(self, action: np.ndarray) -> None:
-        """One timestep: drive the arm towards the joint targets ``action``."""
-        action = np.asarray(action, dtype=float)
-        if action.shape != self.home.shape or not np.all(np.isfinite(action)):
-            raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
-        scene, setters = self._scene, self._drive_setters
-        targets = self._target + np.outer(self._fractions, action - self._target)
-        for row in targets.tolist():  # Python floats: the cheapest way into SAPIEN's setters
-            for set_target, value in zip(setters, row):
-                set_target(value)
-            scene.step()
-        self._target = action.copy()
+    def _substep(self, targets: list[float]) -> None:
+        for set_target, value in zip(self._drive_setters, targets):  # Python floats: cheapest for SAPIEN
+            set_target(value)
+        self._scene.step()

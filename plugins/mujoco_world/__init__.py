@@ -1,0 +1,3 @@
+from plugins.mujoco_world.world import MujocoWorld
+
+__all__ = ["MujocoWorld"]

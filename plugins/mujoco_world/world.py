@@ -1,0 +1,138 @@
+"""The cabinet-door task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
+
+See :class:`plugins.cabinet.CabinetDoorTask` for the task and
+:class:`plugins.world_base.CabinetDoorWorld` for the control period. The same Panda, read from
+example-robot-data's URDF by MuJoCo's own URDF importer (collision meshes, which MuJoCo
+collides as convex hulls, as SAPIEN does); joint-position actuators with the same stiffness,
+damping and force limit; gravity compensated on the robot's bodies (``gravcomp``); the robot's
+links collide with the cabinet but not with each other, as in SAPIEN. The cabinet is built from
+the same geometry config, its door a hinge with the environment's damping and friction loss.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+
+import mujoco
+import numpy as np
+
+from mpl.geometry import canonical, quat_from_matrix
+from mpl.interfaces import Observation, Shape
+from plugins import panda
+from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
+from plugins.world_base import CabinetDoorWorld
+
+#: contype/conaffinity bits: robot geoms touch cabinet geoms, neither touches its own kind.
+_ROBOT_BITS, _CABINET_BITS = (2, 1), (1, 2)
+
+
+@functools.cache
+def panda_urdf_text() -> str:
+    """The published URDF, readable by MuJoCo: absolute mesh paths, no visuals, no fused links."""
+    text = panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/")
+    text = re.sub(r"<visual>.*?</visual>", "", text, flags=re.S)
+    compiler = '<mujoco><compiler fusestatic="false" discardvisual="true" strippath="false"/></mujoco>'
+    return re.sub(r"(<robot [^>]*>)", r"\1" + compiler, text, count=1)
+
+
+class MujocoWorld(CabinetDoorWorld):
+    """Simulator plugin ``simulator=mujoco``: see the module docstring."""
+
+    def __init__(self, task: CabinetDoorTask, home: list[float], integrator: str = "implicitfast",
+                 **settings: float) -> None:
+        super().__init__(task, home, **settings)
+        integrators = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+                       "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
+        if integrator not in integrators:
+            raise ValueError(f"simulator.integrator must be one of {sorted(integrators)}, got {integrator!r}")
+        self.integrator = integrators[integrator]
+        self.model: mujoco.MjModel | None = None
+        self.data: mujoco.MjData | None = None
+
+    # -- building -----------------------------------------------------------------------
+    def _build(self, env: Environment) -> None:
+        spec = mujoco.MjSpec.from_string(panda_urdf_text())
+        spec.option.timestep = self.timestep
+        spec.option.integrator = self.integrator
+        for body in spec.bodies[1:]:
+            body.gravcomp = 1.0
+        for geom in spec.geoms:
+            geom.contype, geom.conaffinity = _ROBOT_BITS
+        self._add_actuators(spec)
+        self._add_cabinet(spec, env)
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
+        self._door_q = model.jnt_qposadr[model.joint("door_hinge").id]
+        data.qpos[self._arm_q] = self.home
+        data.qpos[self._door_q] = self.task.initial_door_angle
+        data.ctrl[: len(panda.ARM_JOINTS)] = self.home
+        mujoco.mj_forward(model, data)
+        self.model, self.data = model, data
+        self._tcp = model.body(panda.EE_FRAME).id
+
+    def _add_actuators(self, spec: mujoco.MjSpec) -> None:
+        stiffness, damping, force_limit = self.drive
+        for name in (*panda.ARM_JOINTS, *panda.FINGER_JOINTS):
+            actuator = spec.add_actuator(name=f"drive_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            actuator.set_to_position(kp=stiffness, kv=damping)
+            actuator.forcelimited = True
+            actuator.forcerange = [-force_limit, force_limit]
+
+    def _add_cabinet(self, spec: mujoco.MjSpec, env: Environment) -> None:
+        g: CabinetGeometry = env.cabinet.geometry
+        pose = env.cabinet.pose
+        body = spec.worldbody.add_body(name="cabinet_body", pos=pose.position, quat=quat_from_matrix(rot_z(pose.yaw)))
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=g.body_center, size=g.body_half_size,
+                      contype=_CABINET_BITS[0], conaffinity=_CABINET_BITS[1])
+        door = body.add_body(name="cabinet_door", pos=g.hinge_origin)
+        door.add_joint(name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, -1.0],
+                       range=[0.0, np.pi / 2], damping=env.door_damping, frictionloss=env.door_friction)
+        door.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=g.door_center_in_door, size=g.door_half_size,
+                      mass=self.door_mass, contype=_CABINET_BITS[0], conaffinity=_CABINET_BITS[1])
+
+    def close(self) -> None:
+        self.model = self.data = None
+
+    # -- for recordings -----------------------------------------------------------------
+    def _bodies(self) -> dict[str, int]:
+        m = self.model
+        with_geoms = set(m.geom_bodyid.tolist())
+        names = {"cabinet_body": "cabinet/body", "cabinet_door": "cabinet/door"}
+        return {names.get(m.body(b).name, f"robot/{m.body(b).name}"): b for b in sorted(with_geoms) if b > 0}
+
+    def shapes(self) -> list[Shape]:
+        m, out = self.model, []
+        bodies = {b: name for name, b in self._bodies().items()}
+        for gid in range(m.ngeom):
+            body = bodies.get(int(m.geom_bodyid[gid]))
+            if body is None:
+                continue
+            local = np.concatenate([m.geom_pos[gid], m.geom_quat[gid]])
+            if m.geom_type[gid] == mujoco.mjtGeom.mjGEOM_BOX:
+                out.append(Shape(body, local, half_size=m.geom_size[gid].copy()))
+            elif m.geom_type[gid] == mujoco.mjtGeom.mjGEOM_MESH:
+                mesh = m.geom_dataid[gid]
+                v0, nv = m.mesh_vertadr[mesh], m.mesh_vertnum[mesh]
+                f0, nf = m.mesh_faceadr[mesh], m.mesh_facenum[mesh]
+                out.append(Shape(body, local, vertices=m.mesh_vert[v0 : v0 + nv].astype(float),
+                                 triangles=m.mesh_face[f0 : f0 + nf].copy()))
+        return out
+
+    def body_poses(self) -> dict[str, np.ndarray]:
+        d = self.data
+        return {name: np.concatenate([d.xpos[b], d.xquat[b]]) for name, b in self._bodies().items()}
+
+    # -- Algorithm 1's observe, and the physics of execute ---------------------------------
+    def observe(self) -> Observation:
+        d = self.data
+        return Observation(
+            ee_pose=np.concatenate([d.xpos[self._tcp], canonical(d.xquat[self._tcp])]),
+            joints=d.qpos[self._arm_q].copy(),
+            object_joints=d.qpos[[self._door_q]].copy(),
+        )
+
+    def _substep(self, targets: list[float]) -> None:
+        self.data.ctrl[: len(targets)] = targets
+        mujoco.mj_step(self.model, self.data)

@@ -1,0 +1,92 @@
+"""What every simulator of the cabinet-door task shares, whatever engine steps it.
+
+The task itself (description, randomisations, success) is :class:`plugins.cabinet.CabinetDoorTask`.
+Here: one fresh world per ``reset(seed)``, the robot's estimate, and the control period: one
+timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
+``round(control_dt / timestep)`` physics steps, across which the joint-drive targets move
+linearly from the last action to the new one.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from mpl.interfaces import Observation, Shape, WorldState
+from plugins import panda
+from plugins.cabinet import CabinetDoorTask, Environment
+
+
+class CabinetDoorWorld(ABC):
+    """A simulator plugin for :class:`CabinetDoorTask`; engines implement the abstract methods."""
+
+    def __init__(
+        self,
+        task: CabinetDoorTask,
+        home: list[float],
+        timestep: float = 1 / 240,
+        control_dt: float = 0.05,
+        stiffness: float = 1000.0,
+        damping: float = 100.0,
+        force_limit: float = 100.0,
+        door_mass: float = 2.0,
+    ) -> None:
+        if timestep <= 0 or control_dt < timestep:
+            raise ValueError(f"simulator: need 0 < timestep <= control_dt, got {timestep}, {control_dt}")
+        if min(stiffness, damping, force_limit, door_mass) <= 0:
+            raise ValueError("simulator.stiffness, damping, force_limit and door_mass must be > 0")
+        self.task = task
+        self.home = np.asarray(home, dtype=float)
+        if self.home.shape != (len(panda.ARM_JOINTS),):
+            raise ValueError(f"simulator.home must list {len(panda.ARM_JOINTS)} joint angles, got {home}")
+        self.timestep = float(timestep)
+        self.substeps = max(1, round(control_dt / timestep))
+        self.control_dt = self.substeps * self.timestep
+        self._fractions = np.arange(1, self.substeps + 1) / self.substeps
+        self.drive = (float(stiffness), float(damping), float(force_limit))
+        self.door_mass = float(door_mass)
+        self.env: Environment | None = None
+        self._target = self.home.copy()
+
+    def reset(self, seed: int) -> None:
+        """A fresh world for environment ``seed``: the robot at home, the door open."""
+        self.close()
+        self.env = self.task.sample_environment(seed)
+        self._build(self.env)
+        self._target = self.home.copy()
+
+    def estimate(self) -> WorldState:
+        """The robot's belief: its own state exactly, the cabinet at its nominal pose."""
+        obs = self.observe()
+        return WorldState(obs.joints, obs.object_joints, self.task.estimate)
+
+    def execute(self, action: np.ndarray) -> None:
+        """One timestep: drive the arm towards the joint targets ``action``."""
+        action = np.asarray(action, dtype=float)
+        if action.shape != self.home.shape or not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
+        targets = self._target + np.outer(self._fractions, action - self._target)
+        for row in targets.tolist():
+            self._substep(row)
+        self._target = action.copy()
+
+    @abstractmethod
+    def _build(self, env: Environment) -> None:
+        """Build the world of ``env``: the Panda at ``home`` and the cabinet with its door open."""
+
+    @abstractmethod
+    def _substep(self, targets: list[float]) -> None:
+        """Set the arm's drive targets and advance the physics by one ``timestep``."""
+
+    @abstractmethod
+    def observe(self) -> Observation: ...
+
+    @abstractmethod
+    def shapes(self) -> list[Shape]: ...
+
+    @abstractmethod
+    def body_poses(self) -> dict[str, np.ndarray]: ...
+
+    @abstractmethod
+    def close(self) -> None: ...
