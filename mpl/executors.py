@@ -1,5 +1,8 @@
 """Where episodes run: in this process, in local worker processes, or as Ray actors.
 
+Worker processes outlive a job: Hydra runs a sweep's jobs one after another in one process,
+and they all use the same workers, which rebuild their plugins when the configuration changes.
+
 Every executor yields ``(index, result)`` in any order; :func:`mpl.evaluation.iter_episodes`
 puts them back in index order. Each episode depends only on its index, so results do not
 depend on the executor or the number of workers. A worker that dies is replaced and its
@@ -8,6 +11,8 @@ episodes run again (up to ``max_restarts`` times each), then recorded as failed.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -35,72 +40,78 @@ class InlineExecutor:
         pass
 
 
-_WORKER: Any = None
+#: In a worker process: the plugins built for each configuration seen, by its digest.
+_BUILT: dict[str, Any] = {}
 
 
-def _init_worker(cfg_dict: dict, build: Callable[[DictConfig], Any]) -> None:
-    """Build the worker's plugins once. A failure is kept and re-raised by every task:
-    an exception escaping an initializer would make the pool respawn workers forever."""
-    global _WORKER
-    try:
+def _run_in_worker(key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
+    """Build the plugins for this configuration once per worker, then run the episode."""
+    if key not in _BUILT:
+        _BUILT.clear()  # one configuration at a time: a sweep's jobs come one after another
         cfg = OmegaConf.create(cfg_dict)
-        _WORKER = (build(cfg), cfg)
-    except Exception as err:  # noqa: BLE001 - handed to the parent through the tasks
-        _WORKER = err
-
-
-def _run_in_worker(work: Work, index: int, attempt: int) -> Result:
-    if isinstance(_WORKER, BaseException):
-        raise _WORKER
-    components, cfg = _WORKER
+        _BUILT[key] = (build(cfg), cfg)
+    components, cfg = _BUILT[key]
     return work(components, cfg, index, attempt, True)
 
 
+#: The worker processes, kept between the jobs of a sweep that Hydra runs in one process,
+#: so each job does not pay again for starting workers and importing the simulators.
+_POOL: tuple[int, ProcessPoolExecutor] | None = None
+
+
+def _pool(workers: int, fresh: bool = False) -> ProcessPoolExecutor:
+    global _POOL
+    if _POOL is not None and (fresh or _POOL[0] != workers):
+        _POOL[1].shutdown(wait=True, cancel_futures=True)
+        _POOL = None
+    if _POOL is None:
+        _POOL = (workers, ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")))
+    return _POOL[1]
+
+
 class ProcessExecutor:
-    """Local worker processes (spawned fresh; each builds its own plugins)."""
+    """Local worker processes (spawned fresh, kept for the next job; each builds its own plugins)."""
 
     def __init__(self, cfg_dict: dict, workers: int, work: Work, build: Callable, on_death: Callable,
                  max_restarts: int = 2) -> None:
         self.cfg_dict, self.workers, self.work, self.build = cfg_dict, workers, work, build
         self.on_death, self.max_restarts = on_death, max_restarts
-        self._pool: ProcessPoolExecutor | None = None
-
-    def _new_pool(self) -> ProcessPoolExecutor:
-        self.close()
-        self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
-                                         initializer=_init_worker, initargs=(self.cfg_dict, self.build))
-        return self._pool
+        self.key = hashlib.sha256(json.dumps(cfg_dict, sort_keys=True, default=str).encode()).hexdigest()
 
     def map(self, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
         queue = deque((i, 0) for i in indices)
-        pool = self._new_pool()
+        pool = _pool(self.workers)
         running: dict[Future, tuple[int, int]] = {}
-        while queue or running:
-            while queue and len(running) < 2 * self.workers:
-                index, attempt = queue.popleft()
-                running[pool.submit(_run_in_worker, self.work, index, attempt)] = (index, attempt)
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
-            broken = False
-            for future in done:
-                index, attempt = running.pop(future)
-                try:
-                    yield index, future.result()
-                except BrokenProcessPool:
-                    broken = True
-                    if attempt < self.max_restarts:
-                        queue.appendleft((index, attempt + 1))
-                    else:
-                        yield index, self.on_death(index)
-            if broken:  # a worker died: every task in flight is lost with the pool
-                for future, (index, attempt) in running.items():
-                    queue.appendleft((index, attempt + 1) if attempt < self.max_restarts else (index, attempt))
-                running.clear()
-                pool = self._new_pool()
+        try:
+            while queue or running:
+                while queue and len(running) < 2 * self.workers:
+                    index, attempt = queue.popleft()
+                    future = pool.submit(_run_in_worker, self.key, self.cfg_dict, self.build, self.work, index, attempt)
+                    running[future] = (index, attempt)
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                broken = False
+                for future in done:
+                    index, attempt = running.pop(future)
+                    try:
+                        yield index, future.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        if attempt < self.max_restarts:
+                            queue.appendleft((index, attempt + 1))
+                        else:
+                            yield index, self.on_death(index)
+                if broken:  # a worker died: every task in flight is lost with the pool
+                    for future, (index, attempt) in running.items():
+                        queue.appendleft((index, attempt + 1) if attempt < self.max_restarts else (index, attempt))
+                    running.clear()
+                    pool = _pool(self.workers, fresh=True)
+        except BaseException:
+            if running:  # drop work still in flight (Ctrl-C, an error downstream)
+                _pool(self.workers, fresh=True)
+            raise
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+        pass
 
 
 class EpisodeActor:

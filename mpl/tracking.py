@@ -153,17 +153,17 @@ def job_run(cfg: DictConfig, run_name: str, output_dir: Path, key: str) -> Itera
     parent = sweep_parent(output_dir)
     if parent:
         tags.update({TAG_PARENT: parent, TAG_SWEEP: parent})
-    run_id = open_run(client, str(cfg.tracking.experiment), key, run_name, tags)
-    status = "FAILED"
-    try:
-        with _sigterm_as_exception():
+    with _sigterm_as_exception():  # before the run exists: no moment where SIGTERM would strand it
+        run_id = open_run(client, str(cfg.tracking.experiment), key, run_name, tags)
+        status = "FAILED"
+        try:
             yield JobRun(client, run_id)
-        status = "FINISHED"
-    except (KeyboardInterrupt, Terminated):
-        status = "KILLED"
-        raise
-    finally:
-        client.set_terminated(run_id, status)
+            status = "FINISHED"
+        except (KeyboardInterrupt, Terminated):
+            status = "KILLED"
+            raise
+        finally:
+            client.set_terminated(run_id, status)
 
 
 def log_config(run: JobRun, cfg: DictConfig, output_dir: Path) -> None:

@@ -9,7 +9,6 @@ import numpy as np
 from mpl.execution import plan_context
 from mpl.features import observation_window
 from mpl.interfaces import FeatureSet, Observation, PlanPolicy
-from mpl.learning import check_compatible, load_regressor
 
 
 class RandomSelector:
@@ -33,7 +32,9 @@ class LearnedSelector:
     predicts_progress = True
 
     def __init__(self, model: str, features: FeatureSet, tracking_uri: str | None = None) -> None:
-        import torch
+        import torch  # here, not at the top: the other selectors never pay for importing torch
+
+        from mpl.learning import check_compatible, load_regressor
 
         torch.set_num_threads(1)
         self.model = load_regressor(model, tracking_uri)
