@@ -51,43 +51,67 @@ def raw_physics(cfg, seconds: float = 3.0) -> float:
     return steps / (time.perf_counter() - start)
 
 
-class PhysicsClock:
-    """Times every ``sapien.Scene.step`` call: the physics itself, inside real episodes."""
+class Clock:
+    """Adds up the time spent in the given methods, patched in place (a call inside another counts once)."""
 
-    def __init__(self) -> None:
-        import sapien
+    def __init__(self, *methods: tuple[type, str]) -> None:
+        self.seconds, self.calls, self._depth = 0.0, 0, 0
+        for owner, name in methods:
+            setattr(owner, name, self._timed(getattr(owner, name)))
 
-        self.seconds, self.steps = 0.0, 0
-        original = sapien.Scene.step
-
-        def step(scene):
+    def _timed(self, original):
+        def timed(*args, **kwargs):
+            self._depth += 1
             start = time.perf_counter()
-            original(scene)
-            self.seconds += time.perf_counter() - start
-            self.steps += 1
+            try:
+                return original(*args, **kwargs)
+            finally:
+                self._depth -= 1
+                if not self._depth:
+                    self.seconds += time.perf_counter() - start
+                    self.calls += 1
 
-        sapien.Scene.step = step
+        return timed
+
+    def reset(self) -> None:
+        self.seconds, self.calls = 0.0, 0
 
 
-def full_episodes(cfg, n: int, clock: PhysicsClock, tmp: Path, label: str) -> None:
+def clocks() -> tuple[Clock, Clock]:
+    """The physics (every ``sapien.Scene.step``) and the planning: ``plan``, ``make_policy``, the
+    time-parameterisation (done when a plan is first entered) and loading plans from the cache."""
+    import sapien
+
+    from mpl.store import PlanCache
+    from plugins.door_push.planner import DoorPushPlanner
+    from plugins.door_push.policy import TimeParameterisation
+
+    planning = Clock((DoorPushPlanner, "plan"), (DoorPushPlanner, "make_policy"),
+                     (TimeParameterisation, "__call__"), (PlanCache, "get"))
+    return Clock((sapien.Scene, "step")), planning
+
+
+def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label: str) -> None:
     from mpl.tracking import JobRun, client_for, experiment_id
 
     components = build_components(cfg)
     run_one(components, cfg, n)  # warm-up: first scene build, imports
     client = client_for(f"sqlite:///{tmp / 'bench.db'}")
     run = JobRun(client, client.create_run(experiment_id(client, "bench")).info.run_id)
-    clock.seconds, clock.steps = 0.0, 0
+    physics.reset()
+    planning.reset()
     start = time.perf_counter()
     records = [run_one(components, cfg, i)[0] for i in range(n)]
     steps = sum(r.steps for r in records)
     run.log_metrics({"success_rate": sum(r.success for r in records) / n, "mean_steps": steps / n})
     client.set_terminated(run.run_id, "FINISHED")
     wall = time.perf_counter() - start
-    planning = sum(r.planning_time for r in records)
-    print(f"2. full episodes, {label}: {steps / wall:5.0f} timesteps/s = {clock.steps / wall:5.0f} physics steps/s; "
-          f"inside them the physics alone runs at {clock.steps / clock.seconds:5.0f} steps/s. Time: physics "
-          f"{100 * clock.seconds / wall:3.0f}%, planning {100 * planning / wall:3.0f}%, the rest (control, features, "
-          f"selection, logging) {100 * (wall - clock.seconds - planning) / wall:3.0f}%   [target: physics >= 70%]")
+    rest = wall - physics.seconds - planning.seconds
+    print(f"2. full episodes, {label}: {steps / wall:5.0f} timesteps/s = {physics.calls / wall:5.0f} physics steps/s; "
+          f"inside them the physics alone runs at {physics.calls / physics.seconds:5.0f} steps/s. Time: physics "
+          f"{100 * physics.seconds / wall:3.0f}%, planning {100 * planning.seconds / wall:3.0f}%, the rest (control, "
+          f"features, selection, logging) {100 * rest / wall:3.0f}%; physics share of what is not planning "
+          f"{100 * physics.seconds / (wall - planning.seconds):3.0f}%   [target: physics >= 70%]")
 
 
 def ensemble_time(cfg, n: int) -> None:
@@ -124,13 +148,13 @@ def main() -> None:
         cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
-        clock = PhysicsClock()
+        physics, planning = clocks()
         label = f"{args.episodes} x LearnedF2 with 10 plans"
-        full_episodes(cfg, args.episodes, clock, tmp, f"{label}, plans made fresh")
+        full_episodes(cfg, args.episodes, physics, planning, tmp, f"{label}, plans made fresh")
         cached = [f"cache.plans=true", f"cache.dir={tmp}/cache"]
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, clock, tmp,
+        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
                       f"{label}, no plans cached yet")
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, clock, tmp,
+        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
                       f"{label}, plans from the cache (as in a sweep's later points)")
         ensemble_time(config(), args.episodes)
         if not args.no_sweep:

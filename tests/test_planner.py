@@ -1,5 +1,7 @@
 """The door-push planner: IK, joint limits, collisions, toppra limits, and the tracking policy."""
 
+import pickle
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -89,11 +91,26 @@ def test_toppra_trajectory_respects_velocity_limits(components, planned):
     planner = components.planner
     _, path = planned
     policy = planner.make_policy(path)
-    reference = policy._ref_q
+    reference, _ = policy.reference
     velocity = np.abs(np.diff(reference, axis=0)) / planner.control_dt
     assert np.all(velocity <= planner.velocity_limit / 0.98 * 1.005)
     assert np.allclose(reference[0], path.joints[0], atol=1e-6)
     assert np.allclose(reference[-1], path.joints[-1], atol=1e-6)
+
+
+def test_policy_time_parameterises_when_entered_and_keeps_it_when_pickled(components, planned):
+    sim, planner = components.simulator, components.planner
+    _, path = planned
+    policy = planner.make_policy(path)
+    assert policy._reference is None  # scoring a plan must not pay for toppra
+    loaded = pickle.loads(pickle.dumps(policy))
+    assert loaded._reference is not None
+    sim.reset(21)
+    obs = sim.observe()
+    policy.enter(obs)
+    loaded.enter(obs)
+    assert np.array_equal(policy.act(obs), loaded.act(obs))
+    assert np.array_equal(policy.reference[0], loaded.reference[0])
 
 
 def test_infeasible_hypothesis_raises(components):

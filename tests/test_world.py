@@ -5,7 +5,6 @@ import pytest
 
 from plugins.cabinet import CabinetPose
 from plugins.door_push.planner import Contact
-from plugins.door_push.policy import time_parameterise
 
 
 def test_environment_randomisation_is_seeded_and_bounded(components):
@@ -62,9 +61,7 @@ def test_door_closes_under_a_scripted_push(world_components):
     truth = type(truth)(truth.joints, truth.object_joints, sim.env.cabinet)
     path = planner.plan_contact(truth, task.goal, Contact(distance=0.2, height=0.2))
     assert path is not None
-    reference, _ = time_parameterise(
-        path, planner.velocity_limit, planner.acceleration_limit, sim.control_dt
-    )
+    reference, _ = planner.parameterise(path)
     for q in reference:
         sim.execute(q)
     for _ in range(10):

@@ -30,7 +30,12 @@ from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetDoorTask, door_box_pose, door_surface_point
 from plugins.door_push.collision import CabinetCollisionModel
-from plugins.door_push.policy import PANDA_ACCELERATION_LIMIT, TrackingGains, TrackingPolicy, time_parameterise
+from plugins.door_push.policy import (
+    PANDA_ACCELERATION_LIMIT,
+    TimeParameterisation,
+    TrackingGains,
+    TrackingPolicy,
+)
 from plugins.panda import PandaModel
 
 _UP = np.array([0.0, 0.0, 1.0])
@@ -111,6 +116,7 @@ class DoorPushPlanner:
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
         self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT
+        self.parameterise = TimeParameterisation(self.velocity_limit, self.acceleration_limit, self.control_dt)
 
     # -- Algorithm 1, line 4 ------------------------------------------------------------
     def sample_world(self, estimate: WorldState, rng: np.random.Generator) -> WorldState:
@@ -188,8 +194,7 @@ class DoorPushPlanner:
 
     # -- Algorithm 1, line 6 ------------------------------------------------------------
     def make_policy(self, path: Path) -> TrackingPolicy:
-        ref_q, ref_obj = time_parameterise(path, self.velocity_limit, self.acceleration_limit, self.control_dt)
-        return TrackingPolicy(path, ref_q, ref_obj, self.control_dt, self.gains, self.robot.lower, self.robot.upper)
+        return TrackingPolicy(path, self.parameterise, self.gains, self.robot.lower, self.robot.upper)
 
     def perturb(self, path: Path, noise: float, rng: np.random.Generator) -> Path:
         """Re-plan the same contact for the hypothesis shifted by U(+-noise) per axis.

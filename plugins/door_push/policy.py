@@ -37,47 +37,52 @@ class TrackingGains:
             raise ValueError("planner.controller: max_step > 0, lead >= 1 and window >= 1 are required")
 
 
-def time_parameterise(
-    path: Path,
-    velocity_limit: np.ndarray,
-    acceleration_limit: np.ndarray,
-    dt: float,
-    object_velocity_limit: float = 100.0,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Sample the time-optimal trajectory along ``path`` every ``dt`` seconds (toppra).
+class TimeParameterisation:
+    """Samples the time-optimal trajectory along a path every ``dt`` seconds (toppra).
 
     The object joints ride along as extra coordinates with a loose velocity limit, so the
-    reference says which door angle the plan expects at each instant.
+    reference says which door angle the plan expects at each instant. The constraints depend
+    only on the limits, so they are built once here, not for every path.
     """
-    coords = np.hstack([path.joints, path.object_joints])
-    steps = np.linalg.norm(np.diff(coords, axis=0), axis=1)
-    ss = np.concatenate([[0.0], np.cumsum(np.maximum(steps, 1e-6))])
-    n_obj = path.object_joints.shape[1]
-    vmax = np.concatenate([velocity_limit, np.full(n_obj, object_velocity_limit)])
-    amax = np.concatenate([acceleration_limit, np.full(n_obj, 1e3 * object_velocity_limit)])
-    spline = toppra.SplineInterpolator(ss, coords)
-    instance = toppra.algorithm.TOPPRA(
-        [
+
+    def __init__(self, velocity_limit: np.ndarray, acceleration_limit: np.ndarray, dt: float, n_objects: int = 1,
+                 object_velocity_limit: float = 100.0) -> None:
+        self.dt, self.n_objects = float(dt), int(n_objects)
+        vmax = np.concatenate([velocity_limit, np.full(n_objects, object_velocity_limit)])
+        amax = np.concatenate([acceleration_limit, np.full(n_objects, 1e3 * object_velocity_limit)])
+        self.constraints = [
             toppra.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
             toppra.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1)),
-        ],
-        spline,
-        # An even grid of twice the waypoints (at least 100): toppra's own gridpoint search
-        # costs more than the parameterisation itself and changes nothing that matters here.
-        gridpoints=np.linspace(0.0, ss[-1], max(100, 2 * len(path)) + 1),
-        parametrizer="ParametrizeConstAccel",
-    )
-    trajectory = instance.compute_trajectory()
-    if trajectory is None:
-        raise PlanningError("toppra could not time-parameterise the path")
-    duration = float(trajectory.duration)
-    times = np.append(np.arange(0.0, duration, dt), duration)
-    samples = trajectory(times)
-    return samples[:, : path.joints.shape[1]], samples[:, path.joints.shape[1] :]
+        ]
+
+    def __call__(self, path: Path) -> tuple[np.ndarray, np.ndarray]:
+        if path.object_joints.shape[1] != self.n_objects:
+            raise ValueError(f"the path has {path.object_joints.shape[1]} object joints, expected {self.n_objects}")
+        coords = np.hstack([path.joints, path.object_joints])
+        steps = np.linalg.norm(np.diff(coords, axis=0), axis=1)
+        ss = np.concatenate([[0.0], np.cumsum(np.maximum(steps, 1e-6))])
+        instance = toppra.algorithm.TOPPRA(
+            self.constraints,
+            toppra.SplineInterpolator(ss, coords),
+            # An even grid of twice the waypoints (at least 100): toppra's own gridpoint search
+            # costs more than the parameterisation itself and changes nothing that matters here.
+            gridpoints=np.linspace(0.0, ss[-1], max(100, 2 * len(path)) + 1),
+            parametrizer="ParametrizeConstAccel",
+        )
+        trajectory = instance.compute_trajectory()
+        if trajectory is None:
+            raise PlanningError("toppra could not time-parameterise the path")
+        duration = float(trajectory.duration)
+        samples = trajectory(np.append(np.arange(0.0, duration, self.dt), duration))
+        return samples[:, : path.joints.shape[1]], samples[:, path.joints.shape[1] :]
 
 
 class TrackingPolicy:
     """A plan: a sampled reference trajectory and a controller that gives an action for any state.
+
+    The reference is computed when the plan is first entered (or pickled): an ensemble's plans
+    are all scored, on their waypoints, but most are never executed, and toppra is the dearest
+    step of making a plan.
 
     Localisation. The robot is located on the reference by the nearest sample under
     ``|q - q_ref| + object_weight * |door - door_ref|``: over the whole reference when the plan
@@ -94,18 +99,15 @@ class TrackingPolicy:
     def __init__(
         self,
         path: Path,
-        reference_joints: np.ndarray,
-        reference_objects: np.ndarray,
-        dt: float,
+        parameterise: TimeParameterisation,
         gains: TrackingGains,
         lower: np.ndarray,
         upper: np.ndarray,
     ) -> None:
         self.path = path
-        self.duration = dt * (len(reference_joints) - 1)
-        self._ref_q = reference_joints
-        self._ref_obj = reference_objects
-        self._dt = dt
+        self._parameterise = parameterise
+        self._reference: tuple[np.ndarray, np.ndarray] | None = None
+        self._dt = parameterise.dt
         self._gains = gains
         self._lower, self._upper = lower, upper
         self._k = 0
@@ -117,20 +119,33 @@ class TrackingPolicy:
             objects - obs.object_joints
         ).sum(axis=1)
 
+    @property
+    def reference(self) -> tuple[np.ndarray, np.ndarray]:
+        """The reference trajectory: joints and object joints, one sample per timestep."""
+        if self._reference is None:
+            self._reference = self._parameterise(self.path)
+        return self._reference
+
+    def __getstate__(self) -> dict:
+        """A pickled plan (the plan cache) carries its reference: a loaded plan never recomputes it."""
+        self.reference  # noqa: B018 - computes and keeps it
+        return self.__dict__
+
     def locate(self, obs: Observation) -> int:
         return int(np.argmin(self._distance(obs, self.path.joints, self.path.object_joints)))
 
     def enter(self, obs: Observation) -> None:
-        self._k = self._k_loc = int(np.argmin(self._distance(obs, self._ref_q, self._ref_obj)))
+        self._k = self._k_loc = int(np.argmin(self._distance(obs, *self.reference)))
         self._integral[:] = 0.0
 
     def act(self, obs: Observation) -> np.ndarray:
         g = self._gains
-        last = len(self._ref_q) - 1
+        ref_q, ref_obj = self.reference
+        last = len(ref_q) - 1
         lo, hi = max(0, self._k - 2), min(last, self._k + g.window)
-        self._k_loc = lo + int(np.argmin(self._distance(obs, self._ref_q[lo : hi + 1], self._ref_obj[lo : hi + 1])))
+        self._k_loc = lo + int(np.argmin(self._distance(obs, ref_q[lo : hi + 1], ref_obj[lo : hi + 1])))
         self._k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
-        ref = self._ref_q[self._k]
+        ref = ref_q[self._k]
         error = ref - obs.joints
         self._integral = np.clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
         target = ref + g.kp * error + g.ki * self._integral
@@ -139,4 +154,4 @@ class TrackingPolicy:
 
     @property
     def phase(self) -> float:
-        return self._k_loc / max(1, len(self._ref_q) - 1)
+        return self._k_loc / max(1, len(self.reference[0]) - 1)
