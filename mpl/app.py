@@ -26,7 +26,7 @@ from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
-PARAM_KEYS = ("job", "name", "seed", "task.uncertainty", "task.yaw_uncertainty", "ensemble.size", "eval.split",
+PARAM_KEYS = ("job", "name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
               "eval.n_envs", "eval.max_steps")
 GROUPS = ("task", "simulator", "planner", "switching", "selector", "features")
 
@@ -96,8 +96,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
             if isinstance(episode, Episode):
                 traces.append(episode.observations[:, -1])
         summary = summarize(records)
-        extra = {"method": label, "uncertainty": float(cfg.task.uncertainty),
-                 "yaw_uncertainty": float(cfg.task.get("yaw_uncertainty", 0.0)),
+        extra = {"method": label, **{axis: float(cfg.task.get(axis, 0.0)) for axis in schema.AXIS_PLOTS},
                  "simulator": choices(cfg)["simulator"], "ensemble_size": int(cfg.ensemble.size),
                  "split": cfg.eval.split, "seed": int(cfg.seed), "wall_time": time.perf_counter() - start}
         write_episodes(out / "episodes.csv", records)

@@ -3,7 +3,7 @@
     .venv/bin/python -m mpl.report --experiment ablation [--sweep RUN_ID] [--uri URI] [--out FILE]
 
 Without ``--sweep`` the experiment's latest sweep is used; ``--plot`` is ``methods`` (bars per
-configuration), ``uncertainty`` or ``yaw_uncertainty`` (lines against that error).
+configuration), ``uncertainty``, ``yaw_uncertainty`` or ``width_uncertainty`` (lines against that error).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from mpl.schema import AXIS_PLOTS
 from mpl.sweep import PLOTS, draw, table
 from mpl import PROJECT_ROOT
 from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for
@@ -32,8 +33,8 @@ def sweep_rows(client, experiment: str, sweep: str | None) -> tuple[str, list[di
     runs = client.search_runs([exp.experiment_id], f"tags.`{TAG_PARENT}` = '{sweep}'",
                               order_by=["attributes.start_time ASC"])
     rows = [
-        {"method": r.data.params["method"], "uncertainty": float(r.data.params["task.uncertainty"]),
-         "yaw_uncertainty": float(r.data.params.get("task.yaw_uncertainty", 0.0)),
+        {"method": r.data.params["method"],
+         **{axis: float(r.data.params.get(f"task.{axis}", 0.0)) for axis in AXIS_PLOTS},
          "simulator": r.data.params.get("simulator"),
          "n_episodes": int(r.data.params["eval.n_envs"]), **{m: r.data.metrics[m] for m in METRICS}}
         for r in runs if r.info.status == "FINISHED"

@@ -22,7 +22,9 @@ from omegaconf import MISSING, DictConfig, ListConfig
 
 SPLITS = ("train", "val", "test")
 EXECUTORS = ("local", "ray")
-AXIS_PLOTS = ("uncertainty", "yaw_uncertainty")  # sweep figures with lines against these summary keys
+#: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
+#: figures can draw lines against (``sweep_plot``).
+AXIS_PLOTS = ("uncertainty", "yaw_uncertainty", "width_uncertainty")
 PLOTS = ("methods", *AXIS_PLOTS)
 JOBS = ("evaluate", "collect", "train", "paper", "transfer")
 

@@ -25,14 +25,15 @@ from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run
 from mpl.version import code_version, git_commit
 
 #: Axis labels of the figures drawn against a summary key (``sweep_plot``).
-AXES = {"uncertainty": "cabinet position error (+- m)", "yaw_uncertainty": "cabinet yaw error (+- rad)"}
+AXES = {"uncertainty": "cabinet position error (+- m)", "yaw_uncertainty": "cabinet yaw error (+- rad)",
+        "width_uncertainty": "cabinet and door width error (+- m)"}
 assert set(AXES) == set(AXIS_PLOTS)
 #: Row fields that tell sweep points apart in labels, with their short names.
-VARYING = {"uncertainty": "u", "yaw_uncertainty": "yaw", "simulator": "sim"}
+VARYING = {"uncertainty": "u", "yaw_uncertainty": "yaw", "width_uncertainty": "width", "simulator": "sim"}
 
 
 def row_label(row: Mapping, rows: Sequence[Mapping]) -> str:
-    """The method, plus whichever of uncertainty, yaw error and simulator vary across ``rows``."""
+    """The method, plus whichever of the task errors and the simulator vary across ``rows``."""
     parts = [str(row["method"])]
     for key, short in VARYING.items():
         if len({r.get(key) for r in rows}) > 1:

@@ -20,7 +20,7 @@ BAD_INPUTS = [
     (["seeds.val=1000"], "seeds.train, seeds.val and seeds.test must differ"),
     (["switching.window=0"], "switching.window must be an integer >= 1"),
     (["record.episodes=[-1]"], "record.episodes must be 'auto' or a list of episode indices >= 0"),
-    (["sweep_plot=pie"], "sweep_plot must be one of ['methods', 'uncertainty', 'yaw_uncertainty']"),
+    (["sweep_plot=pie"], "sweep_plot must be one of ['methods', 'uncertainty', 'yaw_uncertainty', 'width_uncertainty']"),
     (["planner.velocity_scale=2"], "planner.velocity_scale and acceleration_scale must be in (0, 1]"),
     (["task.success_threshold=-1"], "task.success_threshold must be in (0, initial_door_angle"),
     (["method=learned_f1", "models.f1=/no/such/model.pt"], "selector.model: no model file at /no/such/model.pt"),
