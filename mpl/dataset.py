@@ -29,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mpl.atomic import atomic_path
+
 SCHEMA_VERSION = 1
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
@@ -73,12 +75,10 @@ class Dataset:
         _validate(self.arrays, self.metadata, str(path))
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        with tmp.open("wb") as f:
+        with atomic_path(path) as tmp, tmp.open("wb") as f:
             np.savez(f, metadata=np.array(json.dumps(self.metadata, sort_keys=True)), **self.arrays)
             f.flush()
             os.fsync(f.fileno())
-        tmp.replace(path)
         return path
 
     @classmethod

@@ -16,6 +16,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from mpl.atomic import atomic_path
 from mpl.dataset import WINDOW, Dataset
 from mpl.interfaces import FeatureSet
 
@@ -60,9 +61,8 @@ class ProgressRegressor(nn.Module):
                 "layers": self.layers, "feature_set": self.feature_set, "history": self.history}
 
     def save(self, path: Path) -> Path:
-        tmp = Path(path).with_suffix(".tmp")
-        torch.save({"spec": self.spec(), "state_dict": self.state_dict()}, tmp)
-        tmp.replace(path)
+        with atomic_path(path) as tmp:
+            torch.save({"spec": self.spec(), "state_dict": self.state_dict()}, tmp)
         return Path(path)
 
 

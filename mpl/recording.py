@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mpl.atomic import atomic_path
 from mpl.execution import Episode
 from mpl.interfaces import Goal, Observation, PlanPolicy, Shape, Simulator
 
@@ -115,17 +116,16 @@ class EpisodeRecorder:
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.tmp")
         self._dt = control_dt
-        rec = rr.RecordingStream("mpl", recording_id=f"{title}")
-        rec.save(str(tmp))
-        rec.send_recording_name(title)
-        rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        self._log_bodies(rec, rr, control_dt)
-        self._log_plans(rec, rr, episode, ensemble)
-        self._log_scalars(rec, rr, episode, goal, control_dt, predicts_progress)
-        rec.disconnect()  # flushes everything to the file
-        tmp.replace(path)
+        with atomic_path(path) as tmp:
+            rec = rr.RecordingStream("mpl", recording_id=f"{title}")
+            rec.save(str(tmp))
+            rec.send_recording_name(title)
+            rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+            self._log_bodies(rec, rr, control_dt)
+            self._log_plans(rec, rr, episode, ensemble)
+            self._log_scalars(rec, rr, episode, goal, control_dt, predicts_progress)
+            rec.disconnect()  # flushes everything to the file
         return path
 
     def _at(self, rec, step: int) -> None:

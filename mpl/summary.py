@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mpl.atomic import atomic_path
 from mpl.evaluation import EpisodeRecord
 
 METRICS = ("success", "steps", "distance_to_goal")
@@ -52,16 +53,13 @@ def format_table(rows: Mapping[str, Mapping[str, float]]) -> str:
 
 def write_summary(path: Path, summary: Mapping, breakdown: Mapping[str, Mapping], extra: Mapping) -> None:
     payload = {**summary, "breakdown": dict(breakdown), **extra}
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(payload, indent=2, sort_keys=True))
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(payload, indent=2, sort_keys=True))
 
 
 def write_episodes(path: Path, records: Sequence[EpisodeRecord], method: str | None = None) -> None:
     rows = [{**({"method": method} if method else {}), **asdict(r)} for r in records]
-    tmp = path.with_suffix(".csv.tmp")
-    with tmp.open("w", newline="") as f:
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    tmp.replace(path)
