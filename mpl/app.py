@@ -10,7 +10,7 @@ from pathlib import Path
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from hydra.utils import instantiate
-from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from mpl.collection import collect
 from mpl.components import build_components
@@ -57,13 +57,12 @@ def job_params(cfg: DictConfig, label: str) -> dict[str, object]:
 
 
 def resolve_recording(cfg: DictConfig, out: Path) -> None:
-    """Fill ``record.episodes`` (``auto``: [0, 1] unless in a sweep) and ``record.dir``."""
+    """Fill ``record.episodes`` (``auto``: [0, 1] unless in a sweep; :func:`validate` has checked
+    it) and ``record.dir``."""
     episodes = cfg.record.episodes
     if episodes == "auto":
         multirun = HydraConfig.initialized() and HydraConfig.get().mode == RunMode.MULTIRUN
         episodes = [] if multirun else [0, 1]
-    if not isinstance(episodes, (list, ListConfig)) or any(isinstance(i, bool) or not isinstance(i, int) or i < 0 for i in episodes):
-        raise ValueError(f"record.episodes must be 'auto' or a list of episode indices >= 0, got {episodes!r}")
     cfg.record.episodes = list(episodes)
     cfg.record.dir = str(Path(cfg.record.dir or out / "recordings").resolve())
 

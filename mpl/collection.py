@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
@@ -51,15 +49,3 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
     }
     return Dataset(arrays, metadata), records
 
-
-def dataset_input(dataset: Dataset, path: Path):
-    """The dataset as an MLflow input entity (name, digest, source, schema, profile)."""
-    import json
-
-    from mlflow.entities import Dataset as MlflowDataset
-
-    schema = {k: list(v.shape[1:]) for k, v in dataset.arrays.items()}
-    profile = {"n_samples": len(dataset), "n_episodes": dataset.n_episodes,
-               "split": dataset.metadata.get("split"), "uncertainty": dataset.metadata.get("uncertainty")}
-    return MlflowDataset(name=f"triplets-{dataset.digest()[:8]}", digest=dataset.digest(), source_type="local",
-                         source=str(Path(path).resolve()), schema=json.dumps(schema), profile=json.dumps(profile))

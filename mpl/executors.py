@@ -11,8 +11,6 @@ episodes run again (up to ``max_restarts`` times each), then recorded as failed.
 
 from __future__ import annotations
 
-import hashlib
-import json
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -21,6 +19,8 @@ import multiprocessing as mp
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
+
+from mpl.store import digest
 
 Result = Any  # (EpisodeRecord, Episode | None), built by mpl.evaluation.run_safely
 Work = Callable[[Any, DictConfig, int, int, bool], Result]
@@ -40,17 +40,18 @@ class InlineExecutor:
         pass
 
 
-#: In a worker process: the plugins built for each configuration seen, by its digest.
-_BUILT: dict[str, Any] = {}
+#: In a worker process: the digest of the configuration last seen, its plugins and config.
+#: One at a time: a sweep's jobs come one after another.
+_BUILT: tuple[str, Any, DictConfig] | None = None
 
 
 def _run_in_worker(key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
     """Build the plugins for this configuration once per worker, then run the episode."""
-    if key not in _BUILT:
-        _BUILT.clear()  # one configuration at a time: a sweep's jobs come one after another
+    global _BUILT
+    if _BUILT is None or _BUILT[0] != key:
         cfg = OmegaConf.create(cfg_dict)
-        _BUILT[key] = (build(cfg), cfg)
-    components, cfg = _BUILT[key]
+        _BUILT = (key, build(cfg), cfg)
+    _, components, cfg = _BUILT
     return work(components, cfg, index, attempt, True)
 
 
@@ -76,7 +77,7 @@ class ProcessExecutor:
                  max_restarts: int = 2) -> None:
         self.cfg_dict, self.workers, self.work, self.build = cfg_dict, workers, work, build
         self.on_death, self.max_restarts = on_death, max_restarts
-        self.key = hashlib.sha256(json.dumps(cfg_dict, sort_keys=True, default=str).encode()).hexdigest()
+        self.key = digest(cfg_dict)
 
     def map(self, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
         queue = deque((i, 0) for i in indices)

@@ -15,8 +15,8 @@ def observation_window(history: Sequence[Observation], length: int) -> np.ndarra
     Before ``length`` observations exist, the window is padded by repeating the episode's
     first observation: the robot stood still there, so every difference over the padding is 0.
     """
-    rows = [o.vector() for o in history[-length:]]
-    return np.array([rows[0]] * (length - len(rows)) + rows)
+    trace = np.array([o.vector() for o in history[-length:]])
+    return trace_window(trace, len(trace) - 1, length)
 
 
 def trace_window(trace: np.ndarray, step: int, length: int) -> np.ndarray:

@@ -196,15 +196,14 @@ def meta_claims(rows: list[dict]) -> list[str]:
     best10 = max((r for r in rows if abs(r["uncertainty"] - 0.1) < 1e-9), key=lambda r: r["success_rate"], default=None)
     rand10 = _find(rows, "RandProgress", 0.1)
     learned10 = [r for r in (_find(rows, "LearnedF1", 0.1), _find(rows, "LearnedF2", 0.1)) if r]
-    if rand10 and learned10:
-        top = max(learned10, key=lambda r: r["success_rate"])
+    top = max(learned10, key=lambda r: r["success_rate"], default=None)
+    if rand10 and top:
         lines.append(
             f"- Learned selection beats RandProgress at ±10 cm: {top['method']} {top['success_rate']:.2f} vs "
             f"{rand10['success_rate']:.2f}: {_verdict(top['success_rate'] > rand10['success_rate'])}."
         )
     base = _find(rows, "RandNoProgress", 0.1)
-    if base and learned10:
-        top = max(learned10, key=lambda r: r["success_rate"])
+    if base and top:
         rel = (top["success_rate"] - base["success_rate"]) / max(base["success_rate"], 1e-9)
         lines.append(
             f"- The paper's \"about 40% higher success than the non-learning baseline\": {top['method']} vs "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import warnings
 from pathlib import Path
 
@@ -13,7 +14,6 @@ import torch  # noqa: E402
 from hydra.utils import instantiate  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
-from mpl.collection import dataset_input  # noqa: E402
 from mpl.dataset import Dataset  # noqa: E402
 from mpl.learning import TrainResult, featurize, split_by_episode, train_regressor  # noqa: E402
 from mpl.tracking import JobRun  # noqa: E402
@@ -70,6 +70,17 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
         if cfg.train.register:
             _register(run, result, registered_name(features), cfg.tracking.uri)
     return result, model_path
+
+
+def dataset_input(dataset: Dataset, path: Path):
+    """The dataset as an MLflow input entity (name, digest, source, schema, profile)."""
+    from mlflow.entities import Dataset as MlflowDataset
+
+    schema = {k: list(v.shape[1:]) for k, v in dataset.arrays.items()}
+    profile = {"n_samples": len(dataset), "n_episodes": dataset.n_episodes,
+               "split": dataset.metadata.get("split"), "uncertainty": dataset.metadata.get("uncertainty")}
+    return MlflowDataset(name=f"triplets-{dataset.digest()[:8]}", digest=dataset.digest(), source_type="local",
+                         source=str(Path(path).resolve()), schema=json.dumps(schema), profile=json.dumps(profile))
 
 
 def log_dataset(run: JobRun, dataset: Dataset, path: Path) -> None:
