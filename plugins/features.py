@@ -11,7 +11,6 @@ import numpy as np
 
 from mpl.geometry import interpolate_pose
 
-OBS_DIM = 15
 EE = slice(0, 7)
 EE_POSITION = slice(0, 3)
 JOINTS = slice(7, 14)
@@ -51,7 +50,7 @@ class F2:
     previous = 5
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
-        current, next_ee, final_ee = window[..., -1, :], context[..., :7], context[..., 7:]
+        current, next_ee, final_ee = window[..., -1, :], context[..., EE], context[..., 7:]
         ee = current[..., EE]
         parts = [
             current,

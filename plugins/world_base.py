@@ -48,6 +48,7 @@ class CabinetDoorWorld(ABC):
         self.door_mass = float(door_mass)
         self.env: Environment | None = None
         self._target = self.home.copy()
+        self._recorded: dict | None = None
 
     def reset(self, seed: int) -> None:
         """A fresh world for environment ``seed``: the robot at home, the door open."""
@@ -55,6 +56,14 @@ class CabinetDoorWorld(ABC):
         self.env = self.task.sample_environment(seed)
         self._build(self.env)
         self._target = self.home.copy()
+        self._recorded = None
+
+    def _bodies(self) -> dict:
+        """Every body with collision geometry, by recording name (the engine's own handle as
+        value): found on the first recorded step of an environment, then kept for its others."""
+        if self._recorded is None:
+            self._recorded = self._find_bodies()
+        return self._recorded
 
     def estimate(self) -> WorldState:
         """The robot's belief: its own state exactly, the cabinet at its nominal pose."""
@@ -81,6 +90,10 @@ class CabinetDoorWorld(ABC):
 
     @abstractmethod
     def observe(self) -> Observation: ...
+
+    @abstractmethod
+    def _find_bodies(self) -> dict:
+        """See :meth:`_bodies`."""
 
     @abstractmethod
     def shapes(self) -> list[Shape]: ...

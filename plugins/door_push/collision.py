@@ -12,6 +12,10 @@ from plugins.cabinet import Cabinet, CabinetGeometry, door_box_pose
 from plugins.panda import PandaModel
 
 
+def _box(half_size: np.ndarray) -> coal.Box:
+    return coal.Box(*(2 * np.asarray(half_size, dtype=float)))
+
+
 class CabinetCollisionModel:
     """Self-collision (SRDF pairs) plus every robot link against the cabinet body and door.
 
@@ -44,15 +48,14 @@ class CabinetCollisionModel:
 
     @staticmethod
     def _add_box(geom: pin.GeometryModel, name: str, half_size: np.ndarray) -> int:
-        box = coal.Box(*(2 * np.asarray(half_size, dtype=float)))
-        return geom.addGeometryObject(pin.GeometryObject(name, 0, pin.SE3.Identity(), box))
+        return geom.addGeometryObject(pin.GeometryObject(name, 0, pin.SE3.Identity(), _box(half_size)))
 
     def set_cabinet(self, cabinet: Cabinet) -> None:
         """Place the hypothesised cabinet; resize its boxes if its geometry differs."""
         g = cabinet.geometry
         if g != self.geometry:
             for gid, half_size in ((self._body, g.body_half_size), (self._door, g.door_half_size)):
-                self.geom.geometryObjects[gid].geometry = coal.Box(*(2 * np.asarray(half_size, dtype=float)))
+                self.geom.geometryObjects[gid].geometry = _box(half_size)
             self.geometry = g
             self.data = self.geom.createData()  # collision objects are made from the geometries
         pose = cabinet.pose

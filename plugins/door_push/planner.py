@@ -137,7 +137,6 @@ class DoorPushPlanner:
     def plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | None:
         """The path for one contact sample, or None where it is infeasible."""
         cabinet: Cabinet = hypothesis.objects
-        pose, geometry = cabinet.pose, cabinet.geometry
         self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
         end_angle = float(goal.object_joints[0]) - self.push_past / contact.distance
@@ -165,9 +164,7 @@ class DoorPushPlanner:
             joints=joints_arr,
             object_joints=np.array(angles)[:, None],
             ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
-            info={"cabinet_position": np.asarray(pose.position).tolist(), "cabinet_yaw": pose.yaw,
-                  "cabinet_width": geometry.width, "contact": contact, "hypothesis": hypothesis,
-                  "ghost": self._ghost(cabinet, start_angle)},
+            info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
 
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:

@@ -96,7 +96,7 @@ class MujocoWorld(CabinetDoorWorld):
         self.model = self.data = None
 
     # -- for recordings -----------------------------------------------------------------
-    def _bodies(self) -> dict[str, int]:
+    def _find_bodies(self) -> dict[str, int]:
         m = self.model
         with_geoms = set(m.geom_bodyid.tolist())
         names = {"cabinet_body": "cabinet/body", "cabinet_door": "cabinet/door"}

@@ -46,7 +46,6 @@ class SapienWorld(CabinetDoorWorld):
     def __init__(self, task: CabinetDoorTask, home: list[float], **settings: float) -> None:
         super().__init__(task, home, **settings)
         self._scene: sapien.Scene | None = None
-        self._body_links: dict | None = None
         self._builder = None
 
     # -- building -----------------------------------------------------------------------
@@ -55,7 +54,6 @@ class SapienWorld(CabinetDoorWorld):
         scene.set_timestep(self.timestep)
         scene.add_ground(0.0, render=False)
         self._scene = scene
-        self._body_links = None
         self._build_robot(scene)
         self._build_cabinet(scene, env)
 
@@ -138,13 +136,10 @@ class SapienWorld(CabinetDoorWorld):
         return self._scene
 
     # -- for recordings -----------------------------------------------------------------
-    def _bodies(self) -> dict[str, sapien.physx.PhysxArticulationLinkComponent]:
-        """Every link with collision geometry, by recording name (built once per scene)."""
-        if self._body_links is None:
-            links = [(f"robot/{link.name}", link) for link in self._robot.links]
-            links += [(f"cabinet/{link.name.removeprefix('cabinet_')}", link) for link in self._cabinet.links]
-            self._body_links = {name: link for name, link in links if link.collision_shapes}
-        return self._body_links
+    def _find_bodies(self) -> dict[str, sapien.physx.PhysxArticulationLinkComponent]:
+        links = [(f"robot/{link.name}", link) for link in self._robot.links]
+        links += [(f"cabinet/{link.name.removeprefix('cabinet_')}", link) for link in self._cabinet.links]
+        return {name: link for name, link in links if link.collision_shapes}
 
     def shapes(self) -> list[Shape]:
         out = []
@@ -160,8 +155,8 @@ class SapienWorld(CabinetDoorWorld):
         return out
 
     def body_poses(self) -> dict[str, np.ndarray]:
-        return {name: np.concatenate([link.entity_pose.p, link.entity_pose.q]).astype(float)
-                for name, link in self._bodies().items()}
+        poses = {name: link.entity_pose for name, link in self._bodies().items()}
+        return {name: np.concatenate([pose.p, pose.q]).astype(float) for name, pose in poses.items()}
 
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
     def observe(self) -> Observation:
