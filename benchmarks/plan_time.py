@@ -14,20 +14,14 @@ from __future__ import annotations
 import statistics
 import sys
 import time
-from pathlib import Path
 
-from hydra import compose, initialize_config_dir
-
+from common import config
 from mpl.components import build_components
 from mpl.interfaces import PlanningError
 from mpl.rng import environment_seed, stream
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
-
-
 def main(n: int, overrides: list[str]) -> None:
-    with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=overrides)
+    cfg = config(*overrides)
     c = build_components(cfg)
     plan_times, policy_times, failures = [], [], 0
     for i in range(n):

@@ -14,13 +14,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
+from common import config
 from mpl.components import build_components
 from mpl.evaluation import run_one
-
-CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
 def timed(components, cfg, index: int, record_dir: str | None) -> float:
@@ -32,8 +30,7 @@ def timed(components, cfg, index: int, record_dir: str | None) -> float:
 
 
 def main(n: int, overrides: list[str]) -> None:
-    with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=["eval.split=val", "cache.episodes=false", "cache.plans=false", *overrides])
+    cfg = config(*overrides)
     components = build_components(cfg)
     with tempfile.TemporaryDirectory() as tmp:
         # Warm-up: the first scene build and rerun's first recording stream in a process

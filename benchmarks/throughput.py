@@ -22,22 +22,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
-
+from common import ROOT, config
 from mpl.components import build_components
 from mpl.ensemble import create_ensemble
 from mpl.evaluation import run_one
 from mpl.learning import ProgressRegressor
 from mpl.rng import environment_seed
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def config(*overrides: str):
-    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
-        return compose("config", overrides=["eval.split=val", "cache.episodes=false", "cache.plans=false",
-                                            "record.episodes=[]", *overrides])
-
+from plugins.features import F2
 
 def raw_physics(cfg, seconds: float = 3.0) -> float:
     """Steps per second of the scene stepped bare: no controller, nothing moving."""
@@ -144,14 +135,15 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        model = ProgressRegressor(175, feature_set="F2", history=6).save(tmp / "f2.pt")
+        f2 = F2()
+        model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
         cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
         physics, planning = clocks()
         label = f"{args.episodes} x LearnedF2 with 10 plans"
         full_episodes(cfg, args.episodes, physics, planning, tmp, f"{label}, plans made fresh")
-        cached = [f"cache.plans=true", f"cache.dir={tmp}/cache"]
+        cached = ["cache.plans=true", f"cache.dir={tmp}/cache"]
         full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
                       f"{label}, no plans cached yet")
         full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,

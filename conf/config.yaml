@@ -12,7 +12,7 @@ defaults:
   - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
 
 # What this run does: evaluate (run episodes and summarise them), collect (training data for
-# the learned best), train (fit it), paper (the whole reproduction).
+# the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
 job: evaluate
 # Method name in tables and figures; null derives it (e.g. multi/progress/random).
 label: null

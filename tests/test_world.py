@@ -53,8 +53,8 @@ def test_door_stays_open_when_nothing_touches_it(world_components):
 
 
 def test_door_closes_under_a_scripted_push(world_components):
-    components = world_components
     """Open loop: replay a push computed for the true cabinet pose, no feedback."""
+    components = world_components
     sim, planner, task = components.simulator, components.planner, components.task
     sim.reset(11)
     truth = sim.estimate()

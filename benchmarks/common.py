@@ -1,0 +1,19 @@
+"""What the benchmarks share: the project's configs, composed the way a benchmark runs them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Validation environments (never the test split), nothing cached or recorded: each run does
+#: the work it measures.
+BENCHMARK_OVERRIDES = ("eval.split=val", "cache.episodes=false", "cache.plans=false", "record.episodes=[]")
+
+
+def config(*overrides: str) -> DictConfig:
+    """The project's config with :data:`BENCHMARK_OVERRIDES`, then ``overrides``."""
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        return compose("config", overrides=[*BENCHMARK_OVERRIDES, *overrides])
