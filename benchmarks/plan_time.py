@@ -16,9 +16,11 @@ import sys
 import time
 
 from common import config
+
 from mpl.components import build_components
 from mpl.interfaces import PlanningError
 from mpl.rng import environment_seed, stream
+
 
 def main(n: int, overrides: list[str]) -> None:
     cfg = config(*overrides)

@@ -14,9 +14,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from common import config
 from omegaconf import OmegaConf
 
-from common import config
 from mpl.components import build_components
 from mpl.evaluation import run_one
 

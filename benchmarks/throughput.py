@@ -23,12 +23,14 @@ import time
 from pathlib import Path
 
 from common import ROOT, config
+
 from mpl.components import build_components
 from mpl.ensemble import create_ensemble
 from mpl.evaluation import run_one
 from mpl.learning import ProgressRegressor
 from mpl.rng import environment_seed
 from plugins.features import F2
+
 
 def raw_physics(cfg, seconds: float = 3.0) -> float:
     """Steps per second of the scene stepped bare: no controller, nothing moving."""

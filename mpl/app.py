@@ -12,14 +12,14 @@ from hydra.types import RunMode
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
+from mpl import schema
 from mpl.collection import collect
 from mpl.components import build_components
 from mpl.dataset import Dataset
+from mpl.evaluation import iter_episodes
 from mpl.execution import Episode
 from mpl.faults import fail_job
-from mpl.evaluation import iter_episodes
 from mpl.plots import plot_door_angles
-from mpl import schema
 from mpl.schema import validate
 from mpl.store import job_key
 from mpl.summary import format_table, summarize, write_episodes, write_summary

@@ -82,7 +82,7 @@ class Dataset:
         return path
 
     @classmethod
-    def load(cls, path: Path | str) -> "Dataset":
+    def load(cls, path: Path | str) -> Dataset:
         path = Path(path)
         if not path.is_file():
             raise DatasetError(f"dataset file not found: {path}")

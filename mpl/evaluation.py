@@ -24,7 +24,6 @@ from mpl.schema import EXECUTORS, SPLITS
 from mpl.store import EpisodeStore, episode_key
 
 
-
 @dataclass
 class EpisodeRecord:
     """One row of the per-episode table."""

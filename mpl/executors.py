@@ -11,11 +11,11 @@ episodes run again (up to ``max_restarts`` times each), then recorded as failed.
 
 from __future__ import annotations
 
+import multiprocessing as mp
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-import multiprocessing as mp
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
@@ -102,7 +102,7 @@ class ProcessExecutor:
                         else:
                             yield index, self.on_death(index)
                 if broken:  # a worker died: every task in flight is lost with the pool
-                    for future, (index, attempt) in running.items():
+                    for index, attempt in running.values():
                         queue.appendleft((index, attempt + 1) if attempt < self.max_restarts else (index, attempt))
                     running.clear()
                     pool = _pool(self.workers, fresh=True)

@@ -11,9 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from mpl import PROJECT_ROOT
 from mpl.schema import AXIS_PLOTS
 from mpl.sweep import PLOTS, draw, table
-from mpl import PROJECT_ROOT
 from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for
 
 METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",

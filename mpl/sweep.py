@@ -19,8 +19,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from mpl.plots import plot_against, plot_methods
 from mpl.schema import AXIS_PLOTS, PLOTS
-from mpl.summary import format_table
 from mpl.store import digest
+from mpl.summary import format_table
 from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, tracking_uri
 from mpl.version import code_version, git_commit
 

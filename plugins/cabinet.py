@@ -73,7 +73,7 @@ class CabinetPose:
     def to_world(self, point: np.ndarray) -> np.ndarray:
         return self.rotation() @ np.asarray(point) + np.asarray(self.position)
 
-    def translated(self, offset: np.ndarray) -> "CabinetPose":
+    def translated(self, offset: np.ndarray) -> CabinetPose:
         return CabinetPose(np.asarray(self.position) + np.asarray(offset), self.yaw)
 
 
@@ -84,7 +84,7 @@ class Cabinet:
     pose: CabinetPose
     geometry: CabinetGeometry
 
-    def translated(self, offset: np.ndarray) -> "Cabinet":
+    def translated(self, offset: np.ndarray) -> Cabinet:
         return Cabinet(self.pose.translated(offset), self.geometry)
 
 

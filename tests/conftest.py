@@ -9,7 +9,6 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
-
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
 

@@ -103,7 +103,7 @@ def test_ui_command_serves_the_store_on_loopback(short_run):
                         break
             except OSError:
                 if time.time() > deadline or proc.poll() is not None:
-                    raise AssertionError("MLflow UI did not answer on /health")
+                    raise AssertionError("MLflow UI did not answer on /health") from None
                 time.sleep(1)
         exp = json.load(urllib.request.urlopen(f"{base}/api/2.0/mlflow/experiments/get-by-name?experiment_name=rec"))
         body = json.dumps({"experiment_ids": [exp["experiment"]["experiment_id"]]}).encode()
