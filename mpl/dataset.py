@@ -1,6 +1,6 @@
 """The meta-policy's training data: (state, plan, progress) triplets, one file per collection.
 
-Schema (version 1), one row per segment of execution (a plan chosen, run until it lost control):
+Schema (version 2), one row per segment of execution (a plan chosen, run until it lost control):
 
 | array      | shape            | dtype   | meaning                                                        |
 | ---------- | ---------------- | ------- | -------------------------------------------------------------- |
@@ -31,7 +31,8 @@ import numpy as np
 
 from mpl.atomic import atomic_path
 
-SCHEMA_VERSION = 1
+#: 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
+SCHEMA_VERSION = 2
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
 OBS_DIM = 15

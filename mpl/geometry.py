@@ -1,31 +1,45 @@
-"""Rotation and pose arithmetic on (position, quaternion w-x-y-z) poses, with numpy only."""
+"""Rotation and pose arithmetic on (position, quaternion w-x-y-z) poses.
+
+Conversions between matrices and quaternions are Pinocchio's. A rotation has two quaternions,
+q and -q; :func:`hemisphere` picks, for every rotation, the one within 90 degrees (in 4-D) of a
+fixed reference, so that orientations which change smoothly have quaternions that change
+smoothly. (Picking w >= 0 instead flips the sign of x, y and z by rounding noise whenever the
+rotation is near a half turn, as a hand pointing down is.)
+"""
 
 from __future__ import annotations
 
 import numpy as np
-
-
-def canonical(quat: np.ndarray) -> np.ndarray:
-    """The same rotation with w >= 0, so equal rotations have equal quaternions."""
-    quat = np.asarray(quat, dtype=float)
-    return -quat if quat[0] < 0 else quat
+import pinocchio as pin
 
 
 def quat_from_matrix(rot: np.ndarray) -> np.ndarray:
-    """Unit quaternion (w, x, y, z), w >= 0, of a rotation matrix."""
-    m = np.asarray(rot, dtype=float)
-    w = np.sqrt(max(0.0, 1 + m[0, 0] + m[1, 1] + m[2, 2])) / 2
-    x = np.copysign(np.sqrt(max(0.0, 1 + m[0, 0] - m[1, 1] - m[2, 2])) / 2, m[2, 1] - m[1, 2])
-    y = np.copysign(np.sqrt(max(0.0, 1 - m[0, 0] + m[1, 1] - m[2, 2])) / 2, m[0, 2] - m[2, 0])
-    z = np.copysign(np.sqrt(max(0.0, 1 - m[0, 0] - m[1, 1] + m[2, 2])) / 2, m[1, 0] - m[0, 1])
-    quat = np.array([w, x, y, z])
-    return canonical(quat / np.linalg.norm(quat))
+    """Unit quaternion (w, x, y, z) of a rotation matrix (Pinocchio's conversion)."""
+    quat = pin.Quaternion(np.asarray(rot, dtype=float))
+    quat.normalize()
+    x, y, z, w = quat.coeffs()
+    return np.array([w, x, y, z])
+
+
+def matrix_from_quat(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a quaternion (w, x, y, z), normalised first (Pinocchio's conversion)."""
+    w, x, y, z = np.asarray(quat, dtype=float)
+    return pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
+
+
+def hemisphere(quat: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """``quat`` or ``-quat`` (the same rotation), whichever has a non-negative dot product with
+    ``reference``. Works on single quaternions (4,) and on batches (..., 4)."""
+    quat = np.asarray(quat, dtype=float)
+    return np.where(np.sum(quat * np.asarray(reference), axis=-1, keepdims=True) < 0, -quat, quat)
 
 
 def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
     """Spherical linear interpolation between unit quaternions along the shorter arc.
 
-    Works on single quaternions (4,) and on batches (..., 4); the result has w >= 0.
+    Works on single quaternions (4,) and on batches (..., 4). The result is on the arc that
+    starts at ``q0`` itself (``q1`` is negated if that is shorter), so it keeps ``q0``'s sign:
+    quaternions in one hemisphere give results in the same one.
     """
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     dot = np.sum(q0 * q1, axis=-1, keepdims=True)
@@ -38,8 +52,7 @@ def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
     w0 = np.where(small, 1 - t, np.sin((1 - t) * theta) / safe)
     w1 = np.where(small, t, np.sin(t * theta) / safe)
     out = w0 * q0 + w1 * q1
-    out = out / np.linalg.norm(out, axis=-1, keepdims=True)
-    return np.where(out[..., :1] < 0, -out, out)
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
 
 
 def interpolate_pose(p0: np.ndarray, p1: np.ndarray, t: float) -> np.ndarray:

@@ -23,7 +23,8 @@ POSE_DIM = 7
 class Observation:
     """What the robot observes each timestep: the paper's 15 numbers for the door task.
 
-    ``ee_pose`` is the end-effector position and quaternion (w, x, y, z, with w >= 0),
+    ``ee_pose`` is the end-effector position and quaternion (w, x, y, z; of its two signs, the
+    one the task's orientation rule picks, so that it moves continuously),
     ``joints`` the arm's joint angles, ``object_joints`` the articulated object's joint values
     (the door angle: 0 is closed, pi/2 is open).
     """

@@ -26,6 +26,7 @@ import numpy as np
 
 from mpl.atomic import atomic_path
 from mpl.execution import Episode
+from mpl.geometry import matrix_from_quat
 from mpl.interfaces import Goal, Observation, PlanPolicy, Shape, Simulator
 
 PLAN_COLOR = (150, 150, 160, 255)
@@ -39,15 +40,6 @@ ROBOT_COLOR = (220, 220, 225, 255)
 
 def _xyzw(quat_wxyz: np.ndarray) -> np.ndarray:
     return np.asarray(quat_wxyz)[..., [1, 2, 3, 0]]
-
-
-def _rotation(quat_wxyz: np.ndarray) -> np.ndarray:
-    w, x, y, z = quat_wxyz
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 def _by_body(shapes: Sequence[Shape]) -> dict[str, list[Shape]]:
@@ -85,7 +77,7 @@ def _merge(meshes: Sequence[Shape]) -> tuple[np.ndarray, np.ndarray]:
     """One triangle mesh in the body's frame from several posed ones (one log call per body)."""
     vertices, triangles, offset = [], [], 0
     for mesh in meshes:
-        vertices.append(mesh.vertices @ _rotation(mesh.local_pose[3:]).T + mesh.local_pose[:3])
+        vertices.append(mesh.vertices @ matrix_from_quat(mesh.local_pose[3:]).T + mesh.local_pose[:3])
         triangles.append(np.asarray(mesh.triangles) + offset)
         offset += len(mesh.vertices)
     return np.concatenate(vertices), np.concatenate(triangles)

@@ -9,6 +9,7 @@ sticking straight out of the front. The door's outer face is the one a closing p
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -138,6 +139,13 @@ def _range(name: str, bounds: tuple[float, float]) -> tuple[float, float]:
     return lo, hi
 
 
+def _unit_quaternion(quat: Sequence[float]) -> np.ndarray:
+    q = np.asarray(quat, dtype=float)
+    if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) < 1e-9:
+        raise ValueError(f"task.reference_orientation must be 4 finite numbers (w, x, y, z), not all 0, got {list(quat)}")
+    return q / np.linalg.norm(q)
+
+
 class CabinetDoorTask:
     """Close a cabinet's left door by pushing it.
 
@@ -152,6 +160,11 @@ class CabinetDoorTask:
     and a width error U(+-width_uncertainty) m of the cabinet and its door. The robot knows its
     own state, believes the cabinet is at the nominal pose with the nominal geometry, and never
     sees the true pose, geometry or door dynamics; its hypotheses are drawn from the same errors.
+
+    **Orientations.** Every end-effector quaternion that the method sees (observations and plan
+    waypoints) is the one of its two signs in the hemisphere of ``reference_orientation``
+    (:func:`mpl.geometry.hemisphere`), so that orientations that move smoothly have quaternions
+    that move smoothly.
 
     **Success.** The door angle falls to ``success_threshold`` radians or below (distance to goal
     is the door angle: 0 closed, pi/2 untouched), within the episode's step limit.
@@ -169,6 +182,7 @@ class CabinetDoorTask:
         initial_door_angle: float = np.pi / 2,
         yaw_uncertainty: float = 0.0,
         width_uncertainty: float = 0.0,
+        reference_orientation: Sequence[float] = (0.0, 1.0, 0.0, 0.0),
     ) -> None:
         for name, value in (("uncertainty", uncertainty), ("yaw_uncertainty", yaw_uncertainty),
                             ("width_uncertainty", width_uncertainty)):
@@ -192,6 +206,7 @@ class CabinetDoorTask:
         self.damping = _range("damping", damping)
         self.success_threshold = float(success_threshold)
         self.initial_door_angle = float(initial_door_angle)
+        self.reference_orientation = _unit_quaternion(reference_orientation)
 
     def position_error(self, rng: np.random.Generator) -> np.ndarray:
         """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""

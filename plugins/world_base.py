@@ -13,6 +13,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from mpl.geometry import hemisphere
 from mpl.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, Environment
@@ -49,6 +50,11 @@ class CabinetDoorWorld(ABC):
         self.env: Environment | None = None
         self._target = self.home.copy()
         self._recorded: dict | None = None
+
+    def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
+        """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
+        quat = hemisphere(np.asarray(quat_wxyz, dtype=float), self.task.reference_orientation)
+        return np.concatenate([np.asarray(position, dtype=float), quat])
 
     def reset(self, seed: int) -> None:
         """A fresh world for environment ``seed``: the robot at home, the door open."""

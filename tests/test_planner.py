@@ -38,6 +38,14 @@ def test_path_starts_at_the_current_state_and_ends_closed(components, planned):
     assert path.ee_poses.shape == (len(path), 7)
 
 
+def test_plan_orientations_are_continuous_and_in_the_reference_hemisphere(components, planned):
+    _, path = planned
+    quats = path.ee_poses[:, 3:]
+    assert np.allclose(np.linalg.norm(quats, axis=1), 1)
+    assert np.all(quats @ components.task.reference_orientation > 0.5)
+    assert np.abs(np.diff(quats, axis=0)).max() < 0.2
+
+
 def test_ik_reaches_every_push_waypoint(components, planned):
     planner = components.planner
     hypothesis, path = planned

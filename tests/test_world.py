@@ -62,11 +62,18 @@ def test_door_closes_under_a_scripted_push(world_components):
     path = planner.plan_contact(truth, task.goal, Contact(distance=0.2, height=0.2))
     assert path is not None
     reference, _ = planner.parameterise(path)
+    quats = []
     for q in reference:
         sim.execute(q)
+        quats.append(sim.observe().ee_pose[3:])
     for _ in range(10):
         sim.execute(reference[-1])
     assert sim.observe().object_joints[0] < task.success_threshold
+    # The hand points down all along (a near half turn, w close to 0): its observed quaternions
+    # stay in the task's reference hemisphere and move continuously (no sign flips).
+    quats = np.array(quats)
+    assert np.all(quats @ task.reference_orientation > 0.5)
+    assert np.abs(np.diff(quats, axis=0)).max() < 0.1
 
 
 def test_bad_action_is_rejected(world_components):

@@ -17,3 +17,7 @@ friction: [0.02, 0.10]       # door hinge friction (N m), drawn uniformly per en
 damping: [0.2, 1.0]          # door hinge damping (N m s/rad), drawn uniformly per environment
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
 initial_door_angle: 1.5707963267948966   # pi/2: wide open
+# Quaternions (w, x, y, z) that reach the features are taken in this one's hemisphere (q and -q are
+# one rotation), so they move continuously: the hand pointing down, its x axis turned 45 degrees,
+# the middle of the pushing hand's range (0 to 97 degrees on validation environments).
+reference_orientation: [0.0, 0.9238795325112867, 0.3826834323650898, 0.0]

@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from mpl.geometry import quat_from_matrix
+from mpl.geometry import hemisphere, quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetDoorTask, door_box_pose, door_surface_point
 from plugins.door_push.collision import CabinetCollisionModel
@@ -187,7 +187,7 @@ class DoorPushPlanner:
 
     def _ee_pose(self, q: np.ndarray) -> np.ndarray:
         pose = self.robot.frame_pose(q)
-        return np.concatenate([pose.translation, quat_from_matrix(pose.rotation)])
+        return np.concatenate([pose.translation, hemisphere(quat_from_matrix(pose.rotation), self.task.reference_orientation)])
 
     # -- Algorithm 1, line 6 ------------------------------------------------------------
     def make_policy(self, path: Path) -> TrackingPolicy:

@@ -17,7 +17,7 @@ import re
 import mujoco
 import numpy as np
 
-from mpl.geometry import canonical, quat_from_matrix
+from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
@@ -128,7 +128,7 @@ class MujocoWorld(CabinetDoorWorld):
     def observe(self) -> Observation:
         d = self.data
         return Observation(
-            ee_pose=np.concatenate([d.xpos[self._tcp], canonical(d.xquat[self._tcp])]),
+            ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),
             joints=d.qpos[self._arm_q].copy(),
             object_joints=d.qpos[[self._door_q]].copy(),
         )

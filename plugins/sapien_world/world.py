@@ -20,7 +20,7 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     import sapien
 
-from mpl.geometry import canonical, quat_from_matrix
+from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
@@ -162,7 +162,7 @@ class SapienWorld(CabinetDoorWorld):
     def observe(self) -> Observation:
         pose = self._ee.entity_pose
         return Observation(
-            ee_pose=np.concatenate([np.asarray(pose.p, dtype=float), canonical(pose.q)]),
+            ee_pose=self._ee_pose(pose.p, pose.q),
             joints=np.asarray(self._robot.qpos, dtype=float)[self._arm_index],
             object_joints=np.asarray(self._cabinet.qpos, dtype=float),
         )
