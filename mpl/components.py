@@ -22,6 +22,11 @@ class Components:
     plan_cache: PlanCache | None = None
 
 
+def plugin_packages(cfg: DictConfig) -> set[str]:
+    """The top-level packages of the configured plugins, whose classes cached plans may hold."""
+    return {str(cfg[group]._target_).split(".")[0] for group in ("task", "simulator", "planner")}
+
+
 def build_components(cfg: DictConfig) -> Components:
     """The task is built first and handed to the simulator and planner, which share it."""
     task = instantiate(cfg.task, _convert_="all")
@@ -33,5 +38,5 @@ def build_components(cfg: DictConfig) -> Components:
         planner=planner,
         selector=instantiate(cfg.selector, _convert_="all"),
         switching=instantiate(cfg.switching, _convert_="all"),
-        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg)) if cfg.cache.plans else None,
+        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg), plugin_packages(cfg)) if cfg.cache.plans else None,
     )

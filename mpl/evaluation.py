@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
+import sys
 import time
 import traceback
 from collections.abc import Iterator, Sequence
@@ -15,7 +17,7 @@ from tqdm import tqdm
 
 from mpl.components import Components, build_components
 from mpl.ensemble import create_ensemble
-from mpl.execution import Episode, run_episode
+from mpl.execution import Episode, FailedEpisode, run_episode
 from mpl.executors import InlineExecutor, ProcessExecutor, RayExecutor
 from mpl.faults import inject
 from mpl.recording import EpisodeRecorder
@@ -64,6 +66,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
     sim = components.simulator
     sim.reset(env_seed)
     plan_start = time.perf_counter()
+    unreadable = _unreadable_plans(components)
     ensemble = create_ensemble(
         components.planner,
         sim.estimate(),
@@ -84,7 +87,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         max_steps=int(cfg.eval.max_steps),
         rng=stream(int(cfg.seed), env_seed, "select"),
         planner=components.planner,
-        history_length=getattr(components.selector, "history", 1),
+        history_length=components.selector.history,
         observer=recorder,
     )
     recording = ""
@@ -92,7 +95,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         recording = str(recorder.write(
             Path(cfg.record.dir) / f"episode_{index:04d}.rrd", episode, ensemble, components.task.goal,
             sim.control_dt, title=f"{cfg.name} {cfg.eval.split} episode {index}",
-            predicts_progress=getattr(components.selector, "predicts_progress", False),
+            predicts_progress=components.selector.predicts_progress,
         ))
     record = EpisodeRecord(
         index=index,
@@ -107,7 +110,22 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         wall_time=time.perf_counter() - start,
         recording=recording,
     )
+    episode.info["unreadable_plans"] = _unreadable_plans(components) - unreadable
     return record, episode
+
+
+def _unreadable_plans(components: Components) -> int:
+    return components.plan_cache.unreadable if components.plan_cache else 0
+
+
+def _holds_episode(cfg: DictConfig, index: int, value: object) -> bool:
+    """A cached result is episode ``index``'s of this split: a record for that index and seed,
+    and an Episode or a FailedEpisode."""
+    if not (isinstance(value, tuple) and len(value) == 2 and isinstance(value[0], EpisodeRecord)):
+        return False
+    record, episode = value
+    seed = environment_seed(split_root(cfg, cfg.eval.split), index)
+    return record.index == index and record.env_seed == seed and isinstance(episode, (Episode, FailedEpisode))
 
 
 def failed_record(cfg: DictConfig, index: int, error: str) -> EpisodeRecord:
@@ -123,8 +141,7 @@ def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int
         return run_one(inject(cfg, components, index, attempt, in_worker), cfg, index)
     except Exception as err:  # noqa: BLE001 - one bad episode must not stop a sweep
         message = f"{type(err).__name__}: {err}"
-        detail = traceback.format_exc(limit=3)
-        return failed_record(cfg, index, message), {"error": message, "traceback": detail}
+        return failed_record(cfg, index, message), FailedEpisode(message, traceback.format_exc(limit=3))
 
 
 def resolve_workers(workers: int | None, n_tasks: int) -> int:
@@ -136,7 +153,8 @@ def resolve_workers(workers: int | None, n_tasks: int) -> int:
 
 
 def _executor(cfg: DictConfig, n: int, components: Components):
-    on_death = lambda index: (failed_record(cfg, index, "WorkerDied: the worker process died"), None)  # noqa: E731
+    died = "WorkerDied: the worker process died"
+    on_death = lambda index: (failed_record(cfg, index, died), FailedEpisode(died, ""))  # noqa: E731
     kind = cfg.eval.executor
     if kind not in EXECUTORS:
         raise ValueError(f"eval.executor must be one of {list(EXECUTORS)}, got {kind!r}")
@@ -156,17 +174,21 @@ def iter_episodes(
     workers: int | None = None,
     desc: str = "episodes",
     components: Components | None = None,
-) -> Iterator[tuple[EpisodeRecord, Episode | dict]]:
-    """Episodes in index order; a failed one comes with ``{"error", "traceback"}`` instead of an Episode.
+) -> Iterator[tuple[EpisodeRecord, Episode | FailedEpisode]]:
+    """Episodes in index order; a failed one comes with a :class:`FailedEpisode`.
 
     Episodes finished by an earlier run of the same configuration (``cache.episodes``) are
     reused, and every new one is stored as soon as it finishes, so an interrupted run resumes.
+    A stored episode is this run's result, never its files: its recording is made only when this
+    run's ``record.episodes`` names it (and then the episode is run, not read from the cache).
+    Unreadable cache entries are recomputed and counted in one line at the end.
     ``components`` (built from ``cfg`` if not given) run the episodes when there is one worker;
     building them first also checks every plugin's settings before any work starts.
     """
     n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
     components = components or build_components(cfg)
-    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg)) if cfg.cache.episodes else None
+    valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
+    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg), valid) if cfg.cache.episodes else None
     recorded = set(recorded_episodes(cfg))
     results: dict[int, tuple] = {}
     if store:
@@ -177,16 +199,26 @@ def iter_episodes(
     bar = tqdm(total=len(indices), initial=len(results), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
     executor = _executor(cfg, n, components) if todo else None
     pending = iter(executor.map(todo)) if executor else iter(())
+    unreadable_plans = 0
     try:
         for index in indices:
             while index not in results:
                 done, result = next(pending)
                 results[done] = result
                 bar.update()
+                if isinstance(result[1], Episode):
+                    unreadable_plans += result[1].info.get("unreadable_plans", 0)
                 if store and not result[0].error.startswith("WorkerDied"):
-                    store.put_episode(done, result)
+                    store.put_episode(done, (dataclasses.replace(result[0], recording=""), result[1]))
             yield results.pop(index)
     finally:
         bar.close()
         if executor:
             executor.close()
+        _report_unreadable(cfg, store.unreadable if store else 0, unreadable_plans)
+
+
+def _report_unreadable(cfg: DictConfig, episodes: int, plans: int) -> None:
+    if episodes or plans:
+        print(f"warning: {episodes + plans} unreadable cache entries under {cfg.cache.dir} were recomputed and "
+              f"rewritten ({episodes} episodes, {plans} plans)", file=sys.stderr)

@@ -50,6 +50,14 @@ class Episode:
         return [s.start for s in self.segments]
 
 
+@dataclass(frozen=True)
+class FailedEpisode:
+    """An episode that raised instead of finishing: the error and where it came from."""
+
+    error: str
+    traceback: str
+
+
 def run_episode(
     sim: Simulator,
     ensemble: Sequence[PlanPolicy],

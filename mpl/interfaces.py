@@ -212,7 +212,15 @@ class FeatureSet(Protocol):
 
 
 class Selector(Protocol):
-    """Scores the plans of an ensemble: ``best(o, plan)`` in Algorithm 1, line 8."""
+    """Scores the plans of an ensemble: ``best(o, plan)`` in Algorithm 1, line 8.
+
+    ``history`` is how many observations ``best`` reads (the loop keeps that many);
+    ``predicts_progress`` says whether its scores are predicted progress (the door angle a plan
+    will close), which recordings then plot against the progress realised.
+    """
+
+    history: int
+    predicts_progress: bool
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator

@@ -10,6 +10,11 @@
   each hypothesis once.
 
 Entries are pickles written to a temporary name and renamed, so a crash never leaves a torn one.
+They are read back by :class:`_TrustedUnpickler`, which builds only numpy arrays and classes of
+the project's own packages (and of the configured plugins' packages), so an entry from elsewhere
+cannot run code (no functions, no builtins). An entry that cannot be read, or does not hold what
+its key promises, is a miss: it is deleted, recomputed and rewritten, and counted
+(``unreadable``) so that the job can say so in one line. A cache never changes a result.
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ import dataclasses
 import hashlib
 import json
 import pickle
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +31,7 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from mpl.atomic import atomic_path
+from mpl.interfaces import PlanPolicy
 from mpl.version import code_version
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
@@ -81,23 +88,59 @@ def plan_key_base(cfg: DictConfig) -> str:
                    "faults": _section(cfg, "faults"), "code": code_version()})
 
 
+#: Packages whose classes a cache entry may hold; the configured plugins' packages are added.
+TRUSTED_PACKAGES = ("mpl", "plugins", "numpy", "toppra")
+#: The only functions an entry may call: numpy's array reconstruction.
+_NUMPY_RECONSTRUCTORS = {("numpy._core.multiarray", "_reconstruct"), ("numpy.core.multiarray", "_reconstruct"),
+                         ("numpy._core.numeric", "_frombuffer"), ("numpy.core.numeric", "_frombuffer")}
+
+
+class UntrustedEntry(pickle.UnpicklingError):
+    """A cache entry names something outside what an entry may hold."""
+
+
+class _TrustedUnpickler(pickle.Unpickler):
+    """Unpickles classes of trusted packages and numpy arrays, and nothing else."""
+
+    def __init__(self, file: Any, packages: Iterable[str]) -> None:
+        super().__init__(file)
+        self.packages = tuple(packages)
+
+    def find_class(self, module: str, name: str) -> Any:
+        if (module, name) in _NUMPY_RECONSTRUCTORS:
+            return super().find_class(module, name)
+        if module.split(".")[0] in self.packages:
+            found = super().find_class(module, name)
+            if isinstance(found, type):
+                return found
+        raise UntrustedEntry(f"{module}.{name} is not allowed in a cache entry")
+
+
 class _PickleDir:
-    def __init__(self, root: Path) -> None:
+    def __init__(self, root: Path, valid: Callable[[str, Any], bool], packages: Iterable[str] = ()) -> None:
         self.root = Path(root)
+        self.valid = valid
+        self.packages = (*TRUSTED_PACKAGES, *packages)
+        self.unreadable = 0
 
     def _path(self, key: str) -> Path:
         return self.root / key[:2] / f"{key}.pkl"
 
     def get(self, key: str) -> Any | None:
+        """The entry for ``key``, or None: absent, unreadable, or not what ``key`` promises."""
         path = self._path(key)
         try:
             with path.open("rb") as f:
-                return pickle.load(f)
+                value = _TrustedUnpickler(f, self.packages).load()
+            if self.valid(key, value):
+                return value
         except FileNotFoundError:
             return None
-        except (pickle.UnpicklingError, EOFError, AttributeError, ImportError):
-            path.unlink(missing_ok=True)  # unreadable (e.g. from other code): recompute it
-            return None
+        except Exception:  # noqa: BLE001 - any unreadable entry (bad bytes, other code, untrusted) is a miss
+            pass
+        path.unlink(missing_ok=True)
+        self.unreadable += 1
+        return None
 
     def put(self, key: str, value: Any) -> None:
         path = self._path(key)
@@ -107,10 +150,13 @@ class _PickleDir:
 
 
 class EpisodeStore(_PickleDir):
-    """Finished episodes of one job configuration (see the module docstring)."""
+    """Finished episodes of one job configuration (see the module docstring).
 
-    def __init__(self, root: Path, key: str) -> None:
-        super().__init__(Path(root) / "episodes")
+    ``valid(index, value)`` tells whether an entry holds episode ``index``'s result.
+    """
+
+    def __init__(self, root: Path, key: str, valid: Callable[[int, Any], bool]) -> None:
+        super().__init__(Path(root) / "episodes", lambda k, v: valid(int(k.rsplit("-", 1)[1]), v))
         self.key = key
 
     def get_episode(self, index: int) -> Any | None:
@@ -123,8 +169,8 @@ class EpisodeStore(_PickleDir):
 class PlanCache(_PickleDir):
     """Plan policies by the key of everything that determines them (see the module docstring)."""
 
-    def __init__(self, root: Path, base: str) -> None:
-        super().__init__(Path(root) / "plans")
+    def __init__(self, root: Path, base: str, packages: Iterable[str] = ()) -> None:
+        super().__init__(Path(root) / "plans", lambda _, v: isinstance(v, PlanPolicy), packages)
         self.base = base
 
     def key(self, estimate: Any, stream_keys: tuple) -> str:

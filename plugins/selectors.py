@@ -15,6 +15,7 @@ class RandomSelector:
     """``selector=random``: every plan equally likely, the paper's non-learning baseline."""
 
     history = 1
+    predicts_progress = False
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator

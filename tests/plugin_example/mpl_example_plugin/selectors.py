@@ -7,6 +7,7 @@ class FirstPlan:
     """Always prefers plan 0 (a deliberately simple selector)."""
 
     history = 1
+    predicts_progress = False
 
     def best(self, history: Sequence, ensemble: Sequence, rng: np.random.Generator) -> np.ndarray:
         scores = np.zeros(len(ensemble))

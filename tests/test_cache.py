@@ -1,0 +1,100 @@
+"""Caches never change a result: a cached episode is this run's result without another run's files,
+and an entry that cannot be read, or holds something else, is a miss (recomputed and rewritten)."""
+
+import csv
+import os
+import pickle
+import shutil
+from pathlib import Path
+
+import pytest
+
+from mpl.store import EpisodeStore, PlanCache
+from tests.conftest import run_py
+
+FAST = ("eval.n_envs=2", "eval.max_steps=40", "ensemble.size=3", "tracking.enabled=false", "eval.workers=1")
+QUIET = (*FAST, "record.episodes=[]")  # a recorded episode is always run, never read from the cache
+
+
+def episodes(out: Path) -> list[dict]:
+    with (out / "episodes.csv").open() as f:
+        return list(csv.DictReader(f))
+
+
+def results(out: Path) -> list[tuple]:
+    return [(r["success"], r["steps"], r["distance_to_goal"], r["choices"]) for r in episodes(out)]
+
+
+def test_a_cached_episode_never_points_into_another_runs_folder(tmp_path):
+    first, out, _ = run_py(tmp_path, *FAST, "tracking.enabled=true")  # records episodes 0 and 1 (auto)
+    assert first.returncode == 0, first.stderr
+    assert all(Path(r["recording"]).is_file() for r in episodes(out))
+    shutil.rmtree(out)
+    # Same episodes from the cache; this run records none, then only episode 1 (which it re-runs).
+    again, out, _ = run_py(tmp_path, *FAST, "tracking.enabled=true", "record.episodes=[]")
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert [r["recording"] for r in episodes(out)] == ["", ""]
+    shutil.rmtree(out)
+    third, out, _ = run_py(tmp_path, *FAST, "record.episodes=[1]")
+    assert third.returncode == 0, third.stderr[-2000:]
+    rows = episodes(out)
+    assert rows[0]["recording"] == "" and Path(rows[1]["recording"]).parent == out / "recordings"
+
+
+#: Ways an entry goes bad beyond truncation (already a miss): each entry gets one of them in turn.
+GARBAGE = [
+    lambda data: os.urandom(len(data)),  # random bytes
+    lambda data: b"\x80\x09" + data[2:],  # an unsupported pickle protocol
+    lambda data: data[:2] + b"\xff\xfe" + data[4:],  # undecodable bytes inside
+    lambda data: pickle.dumps({"not": "what the key promises"}),  # a readable entry of the wrong kind
+]
+
+
+def scramble(folder: Path) -> int:
+    entries = sorted(folder.rglob("*.pkl"))
+    for i, path in enumerate(entries):
+        path.write_bytes(GARBAGE[i % len(GARBAGE)](path.read_bytes()))
+    return len(entries)
+
+
+@pytest.mark.parametrize("kind", ["episodes", "plans"])
+def test_an_unreadable_cache_entry_is_a_miss_not_a_failed_episode(tmp_path, kind):
+    first, out, _ = run_py(tmp_path, *QUIET)
+    assert first.returncode == 0, first.stderr
+    expected = results(out)
+    cache = tmp_path / "cache"
+    if kind == "plans":  # plan entries only: the episodes must be re-run, and they then read the plans
+        shutil.rmtree(cache / "episodes")
+    n = scramble(cache / kind)
+    assert n >= 2
+    again, out, _ = run_py(tmp_path, *QUIET)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert results(out) == expected and all(r["error"] == "" for r in episodes(out))
+    warnings = [line for line in again.stderr.splitlines() if "unreadable cache entries" in line]
+    assert len(warnings) == 1 and f"{n} unreadable cache entries" in warnings[0], again.stderr[-2000:]
+    # Rewritten: a third run reads them all and says nothing.
+    third, out, _ = run_py(tmp_path, *QUIET)
+    assert results(out) == expected and "unreadable" not in third.stderr
+
+
+class Exploit:
+    """A pickle that would write a file when loaded, were its callable allowed."""
+
+    def __init__(self, marker: Path) -> None:
+        self.marker = marker
+
+    def __reduce__(self):
+        return (Path.write_text, (self.marker, "pwned"))
+
+
+def test_a_cache_entry_cannot_run_code(tmp_path):
+    marker = tmp_path / "marker"
+    store = EpisodeStore(tmp_path, "key", lambda index, value: True)
+    plans = PlanCache(tmp_path, "base")
+    store.put_episode(0, Exploit(marker))
+    plans.put("k" * 20, Exploit(marker))
+    assert store.get_episode(0) is None and plans.get("k" * 20) is None
+    assert not marker.exists() and store.unreadable == 1 and plans.unreadable == 1
+    # Numbers and the project's own classes still load.
+    store.put_episode(1, {"a": [1.5, 2]})
+    assert store.get_episode(1) == {"a": [1.5, 2]}
