@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up the project on a fresh machine: a virtual environment in .venv with the pinned
-# dependencies (requirements.lock) and mpl itself (editable). Safe to run again: it only
-# reinstalls when requirements.lock or pyproject.toml changed.
+# dependencies (requirements.lock) and this folder on its import path (a .pth file, so `mpl` and
+# `plugins` are imported from here, as an editable install would, without building one). Safe to
+# run again: it only reinstalls when requirements.lock or pyproject.toml changed.
 set -euo pipefail
 cd "$(dirname "$0")"
 python=${PYTHON:-python3}
@@ -13,7 +14,9 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   echo "setup: installing pinned dependencies into .venv (a few minutes on a fresh machine)"
   quiet .venv/bin/python -m pip install -q --upgrade pip
   quiet .venv/bin/python -m pip install -q -r requirements.lock
-  quiet .venv/bin/python -m pip install -q --no-deps -e .
+  .venv/bin/python -m pip uninstall -q -y mpl 2>/dev/null || true  # an editable install by older versions
+  site=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+  pwd > "$site/mpl-project.pth"
   .venv/bin/python -m pip check
   echo "$want" > "$stamp"
 fi

@@ -10,6 +10,7 @@ defaults:
   - selector: random
   - features: f1
   - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
+  - override hydra/job_logging: stdout   # log to the console only (mpl prints its results; run.log stayed empty)
 
 # What this run does: evaluate (run episodes and summarise them), collect (training data for
 # the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
@@ -98,6 +99,25 @@ model:
 sweep_plot: methods
 
 hydra:
+  help:
+    app_name: mpl
+    template: |-
+      mpl: meta-policy learning over plan ensembles (Chamzas et al.), one command per experiment.
+
+      Usage: python run.py [+experiment=NAME] [group=option ...] [key=value ...]
+             python run.py -m +experiment=NAME ...     (a sweep: the experiment's grid, or key=a,b,c)
+
+      Start here:
+        python run.py                                  a few episodes of the default method (seconds)
+        python run.py +experiment=single_plan          one plan for the estimate (the paper's single/fixed)
+        python run.py -m +experiment=ablation          single vs multi x fixed vs progress (the paper's Fig. 3)
+        python run.py +experiment=paper                the whole reproduction -> outputs/paper/report.md
+        python -m mpl.ui                               browse the results in the MLflow UI
+
+      Experiments (+experiment=NAME) and the other config groups (group=option):
+      $APP_CONFIG_GROUPS
+      Every key and its default: python run.py --cfg job   (one experiment's: add +experiment=NAME)
+      Documentation of each option: the YAML files under conf/, and README.md.
   callbacks:
     check_config:
       _target_: mpl.schema.CheckConfig

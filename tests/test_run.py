@@ -3,6 +3,8 @@
 import csv
 import json
 import os
+import subprocess
+import sys
 
 import pytest
 
@@ -28,6 +30,17 @@ def test_short_episode_through_run_py(tmp_path):
     assert 0 <= summary["mean_distance_to_goal"] <= 1.6
     assert "success" in proc.stdout and "multi/progress/random" in proc.stdout
     assert len(episodes(out)) == 2
+    assert not list(out.glob("*.log")), "no empty log files in the output folder"
+
+
+def test_help_says_how_to_start_and_lists_the_experiments():
+
+    proc = subprocess.run([sys.executable, str(ROOT / "run.py"), "--help"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "+experiment=paper" in proc.stdout and "python -m mpl.ui" in proc.stdout
+    experiments = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
+    assert f"experiment: {', '.join(experiments)}" in proc.stdout
+    assert "powered by Hydra" not in proc.stdout
 
 
 def test_same_command_twice_gives_identical_episodes(tmp_path):
