@@ -1,8 +1,12 @@
 # Root config. Swappable parts are config groups (one option each per file); every key can be
 # overridden on the command line, e.g. `python run.py task.uncertainty=0.05 ensemble.size=1`.
+# The values below are the defaults (the schema in mpl/schema.py holds types and ranges, no values).
 defaults:
-  - mpl_schema        # types of every key (mpl/schema.py); ranges are checked before a run starts
+  - mpl_schema        # types and ranges of every key (mpl/schema.py), checked before a run starts
   - _self_            # then these values; the groups below (and +experiment) override them
+  # What this run does (conf/job/): evaluate (run episodes and summarise them), collect (training
+  # data for the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
+  - job: evaluate
   - task: cabinet_door
   - simulator: sapien
   - planner: door_push
@@ -11,9 +15,6 @@ defaults:
   - features: f1
   - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
 
-# What this run does: evaluate (run episodes and summarise them), collect (training data for
-# the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
-job: evaluate
 # Method name in tables and figures; null derives it (e.g. multi/progress/random).
 label: null
 # Experiment name: names the output folders (and, with tracking, the MLflow experiment).
@@ -28,13 +29,13 @@ seeds:
   test: 3000
 
 ensemble:
-  size: 10            # plans per ensemble (N in Algorithm 1); 1 is the paper's "single"
+  size: 10            # plans per ensemble (N in Algorithm 1), 1 to 1000; 1 is the paper's "single"
   max_hypotheses: 20  # world hypotheses tried per plan before giving up
 
 eval:
   split: test         # train | val | test
   n_envs: 4           # environments (episodes) to run
-  max_steps: 200      # timesteps per episode (T in Algorithm 1)
+  max_steps: 200      # timesteps per episode (T in Algorithm 1), >= 1
   workers: null       # parallel episode workers; null means one per CPU core
   executor: local     # local (worker processes) | ray (Ray actors)
   ray:                # for executor=ray
@@ -87,6 +88,9 @@ train:
   patience: 30          # epochs without a better validation loss before stopping
   register: true        # register the model in MLflow's registry as mpl-best-<features>
 
+# The paper and transfer pipelines' settings (set by +experiment=paper).
+paper: null
+
 # The best network (mpl.learning.ProgressRegressor); input_dim comes from the feature set.
 model:
   _target_: mpl.learning.ProgressRegressor
@@ -94,7 +98,8 @@ model:
   hidden: 64
   layers: 3
 
-# Sweep figure: `methods` (bars per configuration) or `uncertainty` (lines against task.uncertainty).
+# Sweep figure: `methods` (bars per configuration), or lines against one of the task's errors:
+# `uncertainty`, `yaw_uncertainty` or `width_uncertainty`.
 sweep_plot: methods
 
 hydra:

@@ -1,15 +1,15 @@
-"""What ``run.py`` runs: the job named by ``cfg.job``, with results in Hydra's output folder."""
+"""What ``run.py`` runs: the job chosen in the ``job`` group (``cfg.job._target_``), with results in
+Hydra's output folder."""
 
 from __future__ import annotations
 
 import shutil
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from hydra.utils import instantiate
+from hydra.utils import get_method, instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from mpl import schema
@@ -26,7 +26,7 @@ from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
-PARAM_KEYS = ("job", "name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
+PARAM_KEYS = ("name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
               "eval.n_envs", "eval.max_steps")
 GROUPS = ("task", "simulator", "planner", "switching", "selector", "features")
 
@@ -49,7 +49,7 @@ def method_label(cfg: DictConfig) -> str:
 
 def job_params(cfg: DictConfig, label: str) -> dict[str, object]:
     flat = flatten(OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False))
-    params: dict[str, object] = {"method": label, **{k: flat[k] for k in PARAM_KEYS}}
+    params: dict[str, object] = {"method": label, "job": cfg.job.name, **{k: flat[k] for k in PARAM_KEYS}}
     params.update(choices(cfg))
     params.update({k: v for k, v in flat.items() if k.startswith(("switching.", "selector.", "train."))
                    and not k.endswith("_target_")})
@@ -166,32 +166,15 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     return summary
 
 
-def pipeline_job(cfg: DictConfig, out: Path) -> dict:
-    from mpl.paper import run_pipeline
-
-    return run_pipeline(cfg, out)
-
-
-JOBS: dict[str, Callable[[DictConfig, Path], dict]] = {
-    "evaluate": evaluate_job,
-    "collect": collect_job,
-    "train": train_job,
-    "paper": pipeline_job,
-    "transfer": pipeline_job,
-}
-
-
-assert set(JOBS) == set(schema.JOBS), "mpl.schema.JOBS must name the jobs defined here"
-
-
 def main(cfg: DictConfig) -> dict:
-    """Run ``cfg.job``. If it fails before writing any result, its output folder (which then
-    holds only Hydra's own files) is removed, so bad input leaves nothing behind."""
+    """Run the chosen job, ``cfg.job._target_(cfg, out)``. If it fails before writing any result,
+    its output folder (which then holds only Hydra's own files) is removed, so bad input leaves
+    nothing behind."""
     out = Path(HydraConfig.get().runtime.output_dir)
     try:
         validate(cfg)
         out.mkdir(parents=True, exist_ok=True)
-        return JOBS[cfg.job](cfg, out)
+        return get_method(cfg.job._target_)(cfg, out)
     except Exception:
         remove_if_only_hydra_files(out)
         raise

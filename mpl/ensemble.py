@@ -6,6 +6,7 @@ import numpy as np
 
 from mpl.interfaces import Goal, Planner, PlanningError, PlanPolicy, WorldState
 from mpl.rng import stream
+from mpl.schema import Ensemble
 from mpl.store import PlanCache
 
 
@@ -23,10 +24,10 @@ def create_ensemble(
     Plan ``i`` uses its own random stream, so an ensemble of one is the first plan of an
     ensemble of ten. A hypothesis for which the planner finds no path is replaced by a fresh
     draw, up to ``max_hypotheses`` per plan. With a ``cache``, a plan made before from the same
-    estimate, stream and settings is loaded instead of planned again.
+    estimate, stream and settings is loaded instead of planned again. ``size`` and
+    ``max_hypotheses`` must be what the config's ``ensemble`` allows (ConfigError otherwise).
     """
-    if size < 1:
-        raise ValueError(f"ensemble.size must be >= 1, got {size}")
+    Ensemble(size=size, max_hypotheses=max_hypotheses)  # the schema's checks of ensemble.*
     ensemble = []
     for i in range(size):
         key = cache.key(estimate, (*seed, i)) if cache else None

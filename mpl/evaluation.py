@@ -20,7 +20,7 @@ from mpl.executors import InlineExecutor, ProcessExecutor, RayExecutor
 from mpl.faults import inject
 from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
-from mpl.schema import EXECUTORS, SPLITS
+from mpl.schema import EXECUTORS, Split
 from mpl.store import EpisodeStore, episode_key
 
 
@@ -42,13 +42,9 @@ class EpisodeRecord:
     error: str = ""
 
 
-def split_root(cfg: DictConfig, split: str) -> int:
-    if split not in SPLITS:
-        raise ValueError(f"eval.split must be one of {list(SPLITS)}, got {split!r}")
-    roots = [int(cfg.seeds[s]) for s in SPLITS]
-    if len(set(roots)) != len(roots):
-        raise ValueError(f"seeds.train, seeds.val and seeds.test must differ, got {roots}")
-    return int(cfg.seeds[split])
+def split_root(cfg: DictConfig, split: Split | str) -> int:
+    """The root seed of ``split`` (the schema's :class:`Split` and ``Seeds`` check both)."""
+    return int(cfg.seeds[Split(split)])
 
 
 def recorded_episodes(cfg: DictConfig) -> list[int]:
@@ -128,11 +124,8 @@ def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int
 
 
 def resolve_workers(workers: int | None, n_tasks: int) -> int:
-    if workers is None:
-        workers = os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"eval.workers must be null (all cores) or an integer >= 1, got {workers!r}")
-    return max(1, min(workers, n_tasks))
+    """``eval.workers`` (null: one per core; the schema checks it), at most one per task."""
+    return max(1, min(workers if workers is not None else os.cpu_count() or 1, n_tasks))
 
 
 def _executor(cfg: DictConfig, n: int, components: Components):

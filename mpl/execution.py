@@ -68,8 +68,6 @@ def run_episode(
     executes a copy of the plan shifted by random end-effector noise (needs ``planner``).
     ``observer(t, obs)`` sees every observation (for recordings); it must not act.
     """
-    if max_steps < 1:
-        raise ValueError(f"eval.max_steps must be >= 1, got {max_steps}")
     ensemble = list(ensemble)
     base_path = ensemble[0].path
     obs = sim.observe()

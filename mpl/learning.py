@@ -17,6 +17,7 @@ import torch
 from torch import nn
 
 from mpl.atomic import atomic_path
+from mpl.checks import integer
 from mpl.dataset import WINDOW, Dataset
 from mpl.interfaces import FeatureSet
 
@@ -32,11 +33,9 @@ class ProgressRegressor(nn.Module):
 
     def __init__(self, input_dim: int, hidden: int = 64, layers: int = 3, feature_set: str = "", history: int = 1):
         super().__init__()
-        if isinstance(input_dim, bool) or not isinstance(input_dim, int) or input_dim < 1:
-            raise ValueError(f"model.input_dim must be a positive integer, got {input_dim!r}")
-        if hidden < 1 or layers < 2:
-            raise ValueError("model.hidden must be >= 1 and model.layers >= 2")
-        self.input_dim, self.hidden, self.layers = input_dim, hidden, layers
+        self.input_dim = integer("model.input_dim", input_dim, 1)
+        self.hidden = integer("model.hidden", hidden, 1)
+        self.layers = integer("model.layers", layers, 2)
         self.feature_set, self.history = feature_set, history
         blocks: list[nn.Module] = []
         width = input_dim
@@ -136,8 +135,6 @@ def featurize(dataset: Dataset, features: FeatureSet) -> tuple[np.ndarray, np.nd
 
 def split_by_episode(episodes: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
     """Boolean masks (train, val): whole episodes go to one side, so no episode leaks."""
-    if not 0 < val_fraction < 1:
-        raise ValueError(f"train.val_fraction must be in (0, 1), got {val_fraction}")
     ids = np.unique(episodes)
     if len(ids) < 2:
         raise ValueError("need at least 2 episodes to split into train and validation")

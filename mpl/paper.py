@@ -110,8 +110,8 @@ def transfer_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
 
 
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
-    """Run ``cfg.job``'s pipeline (``paper`` or ``transfer``) and write its report."""
-    steps, write, figures = PIPELINES[cfg.job]
+    """Run ``cfg.job``'s pipeline (``job=paper`` or ``job=transfer``) and write its report."""
+    steps, write, figures = PIPELINES[cfg.job.name]
     root = Path(str(cfg.paper.root))
     root.mkdir(parents=True, exist_ok=True)
     version = code_version()
@@ -127,7 +127,7 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     report = write(folders, reused, wall, out)
     for path in (report, *(out / f"{step}.png" for step in figures)):
         shutil.copy(path, root / path.name)
-    print(f"\n[{cfg.job}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
+    print(f"\n[{cfg.job.name}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
     return {"report": str(report), "wall_time": wall}
 
 

@@ -12,8 +12,8 @@ import argparse
 from pathlib import Path
 
 from mpl import PROJECT_ROOT
-from mpl.schema import AXIS_PLOTS
-from mpl.sweep import PLOTS, draw, table
+from mpl.schema import AXIS_PLOTS, PLOTS
+from mpl.sweep import draw, table
 from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for
 
 METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",

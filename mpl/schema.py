@@ -1,49 +1,82 @@
-"""The config schema: types (structured configs) and ranges, checked before anything runs.
+"""The config schema: every key's type and range, stated once, checked before anything runs.
 
-Types: ``conf/config.yaml`` composes onto :class:`MplConfig` (registered as ``mpl_schema``), so a
-value of the wrong type fails at composition, naming its key. Ranges, files and folders:
-:func:`validate`, called by the :class:`CheckConfig` callback before Hydra creates the output
+``conf/config.yaml`` composes onto :class:`MplConfig` (registered as ``mpl_schema``). The
+dataclasses give each key its type, so a value of the wrong type (or a choice outside an Enum)
+fails at composition, naming its key; their ``__post_init__`` checks the ranges, which
+:func:`validate` runs by building the dataclasses from the composed config. The values and
+their documentation live in ``conf/config.yaml`` only: the dataclasses hold no defaults.
+:func:`validate` is called by the :class:`CheckConfig` callback before Hydra creates the output
 folder, and again at the start of every job (a sweep's points differ from its base config).
 Each problem is one ``ConfigError`` that names the key and what is allowed. Plugin parameters
-are checked by the plugins themselves, which every check instantiates.
+are checked by the plugins themselves, which :func:`check_everything` instantiates.
 """
 
 from __future__ import annotations
 
 import sys
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, is_dataclass
+from enum import StrEnum
 from pathlib import Path
 from typing import Any, Optional
 
 from hydra.core.config_store import ConfigStore
 from hydra.experimental.callback import Callback
-from omegaconf import MISSING, DictConfig, ListConfig
+from omegaconf import MISSING, DictConfig, OmegaConf
 
-SPLITS = ("train", "val", "test")
+from mpl.checks import ConfigError, indices, integer, number
+
 EXECUTORS = ("local", "ray")
 #: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
 #: figures can draw lines against (``sweep_plot``).
 AXIS_PLOTS = ("uncertainty", "yaw_uncertainty", "width_uncertainty")
-PLOTS = ("methods", *AXIS_PLOTS)
-JOBS = ("evaluate", "collect", "train", "paper", "transfer")
+#: The largest ensemble (``ensemble.size``): planning is linear in it, and beyond this a job
+#: would plan for many minutes per episode before it showed any progress.
+MAX_ENSEMBLE = 1000
 
 
-class ConfigError(ValueError):
-    """A config value outside what is allowed."""
+class Split(StrEnum):
+    """``eval.split``: the environment splits, each with its own root seed (``seeds.<split>``)."""
+
+    train = "train"
+    val = "val"
+    test = "test"
+
+
+#: ``sweep_plot``: bars per configuration, or lines against one of the task's error axes.
+SweepPlot = StrEnum("SweepPlot", ["methods", *AXIS_PLOTS])
+SPLITS = tuple(Split)
+PLOTS = tuple(SweepPlot)
+
+
+@dataclass
+class Job:
+    """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs."""
+
+    _target_: str = MISSING
+    name: str = MISSING
 
 
 @dataclass
 class Seeds:
-    train: int = 1000
-    val: int = 2000
-    test: int = 3000
+    train: int = MISSING
+    val: int = MISSING
+    test: int = MISSING
+
+    def __post_init__(self) -> None:
+        roots = [integer(f"seeds.{split}", getattr(self, split), 0) for split in SPLITS]
+        if len(set(roots)) != len(roots):
+            raise ConfigError(f"seeds.train, seeds.val and seeds.test must differ, got {roots}")
 
 
 @dataclass
 class Ensemble:
-    size: int = 10
-    max_hypotheses: int = 20
+    size: int = MISSING
+    max_hypotheses: int = MISSING
+
+    def __post_init__(self) -> None:
+        integer("ensemble.size", self.size, 1, MAX_ENSEMBLE)
+        integer("ensemble.max_hypotheses", self.max_hypotheses, 1)
 
 
 @dataclass
@@ -55,23 +88,31 @@ class RaySettings:
 
 @dataclass
 class Eval:
-    split: str = "test"
-    n_envs: int = 4
-    max_steps: int = 200
-    workers: Optional[int] = None
+    split: Split = MISSING
+    n_envs: int = MISSING
+    max_steps: int = MISSING
+    workers: Optional[int] = MISSING
     executor: str = "local"
     ray: RaySettings = field(default_factory=RaySettings)
+
+    def __post_init__(self) -> None:
+        integer("eval.n_envs", self.n_envs, 1)
+        integer("eval.max_steps", self.max_steps, 1)
+        integer("eval.workers", self.workers, 1, optional=True)
 
 
 @dataclass
 class Record:
-    episodes: Any = "auto"
-    dir: Optional[str] = None
+    episodes: Any = MISSING
+    dir: Optional[str] = MISSING
+
+    def __post_init__(self) -> None:
+        indices("record.episodes", self.episodes, allow_auto=True)
 
 
 @dataclass
 class Tracking:
-    enabled: bool = True
+    enabled: bool = MISSING
     uri: str = MISSING
     experiment: str = MISSING
 
@@ -79,29 +120,40 @@ class Tracking:
 @dataclass
 class Cache:
     dir: str = MISSING
-    episodes: bool = True
-    plans: bool = True
+    episodes: bool = MISSING
+    plans: bool = MISSING
 
 
 @dataclass
 class Faults:
-    exception: list[int] = field(default_factory=list)
-    nan: list[int] = field(default_factory=list)
-    ik: list[int] = field(default_factory=list)
-    crash: list[int] = field(default_factory=list)
-    job: bool = False
+    exception: list[int] = MISSING
+    nan: list[int] = MISSING
+    ik: list[int] = MISSING
+    crash: list[int] = MISSING
+    job: bool = MISSING
+
+    def __post_init__(self) -> None:
+        for kind in ("exception", "nan", "ik", "crash"):
+            indices(f"faults.{kind}", getattr(self, kind))
 
 
 @dataclass
 class Train:
     dataset: str = MISSING
-    val_fraction: float = 0.2
-    epochs: int = 300
-    batch_size: int = 256
-    lr: float = 1e-3
-    weight_decay: float = 1e-4
-    patience: int = 30
-    register: bool = True
+    val_fraction: float = MISSING
+    epochs: int = MISSING
+    batch_size: int = MISSING
+    lr: float = MISSING
+    weight_decay: float = MISSING
+    patience: int = MISSING
+    register: bool = MISSING
+
+    def __post_init__(self) -> None:
+        number("train.val_fraction", self.val_fraction, 0, 1, "()")
+        for key in ("epochs", "batch_size", "patience"):
+            integer(f"train.{key}", getattr(self, key), 1)
+        number("train.lr", self.lr, 0, ends="(]")
+        number("train.weight_decay", self.weight_decay, 0)
 
 
 @dataclass
@@ -113,27 +165,30 @@ class Models:
 @dataclass
 class Paper:
     root: str = MISSING
-    collect_envs: int = 1000
-    overrides: list[str] = field(default_factory=list)
+    collect_envs: int = MISSING
+    overrides: list[str] = MISSING
+
+    def __post_init__(self) -> None:
+        integer("paper.collect_envs", self.collect_envs, 1)
 
 
 @dataclass
 class MplConfig:
-    job: str = "evaluate"
-    label: Optional[str] = None
-    name: str = "default"
-    seed: int = 0
-    seeds: Seeds = field(default_factory=Seeds)
-    ensemble: Ensemble = field(default_factory=Ensemble)
-    eval: Eval = field(default_factory=Eval)
-    record: Record = field(default_factory=Record)
-    tracking: Tracking = field(default_factory=Tracking)
-    cache: Cache = field(default_factory=Cache)
-    faults: Faults = field(default_factory=Faults)
-    models: Models = field(default_factory=Models)
-    train: Train = field(default_factory=Train)
-    paper: Optional[Paper] = None
-    sweep_plot: str = "methods"
+    job: Job = MISSING
+    label: Optional[str] = MISSING
+    name: str = MISSING
+    seed: int = MISSING
+    seeds: Seeds = MISSING
+    ensemble: Ensemble = MISSING
+    eval: Eval = MISSING
+    record: Record = MISSING
+    tracking: Tracking = MISSING
+    cache: Cache = MISSING
+    faults: Faults = MISSING
+    models: Models = MISSING
+    train: Train = MISSING
+    paper: Optional[Paper] = MISSING
+    sweep_plot: SweepPlot = MISSING
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.
     task: Any = MISSING
@@ -143,29 +198,26 @@ class MplConfig:
     selector: Any = MISSING
     features: Any = MISSING
 
+    def __post_init__(self) -> None:
+        integer("seed", self.seed, 0)
+
 
 ConfigStore.instance().store(name="mpl_schema", node=MplConfig)
 
 
-def _int(cfg: DictConfig, key: str, low: int, allow_none: bool = False) -> None:
-    value = _get(cfg, key)
-    if value is None and allow_none:
-        return
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        extra = " or null" if allow_none else ""
-        raise ConfigError(f"{key} must be an integer >= {low}{extra}, got {value!r}")
-
-
-def _choice(cfg: DictConfig, key: str, allowed: tuple[str, ...]) -> None:
-    if _get(cfg, key) not in allowed:
-        raise ConfigError(f"{key} must be one of {list(allowed)}, got {_get(cfg, key)!r}")
-
-
-def _get(cfg: DictConfig, key: str) -> Any:
-    node: Any = cfg
-    for part in key.split("."):
-        node = node[part]
-    return node
+def build(node: DictConfig, schema: type = MplConfig) -> Any:
+    """The ``schema`` dataclass built from ``node``'s resolved values, so that its ``__post_init__``
+    (and its children's, built first) checks them. Unlike ``OmegaConf.to_object`` this passes
+    values a job does not need and has not filled (``???``, e.g. ``train.dataset`` outside
+    ``job=train``) and the plugins' free-form nodes through unchecked, and ignores keys outside
+    the schema (``hydra``)."""
+    values = {}
+    for f in fields(schema):
+        value = MISSING if OmegaConf.is_missing(node, f.name) else node[f.name]
+        if isinstance(value, DictConfig) and is_dataclass(child := OmegaConf.get_type(value)):
+            value = build(value, child)
+        values[f.name] = value
+    return schema(**values)
 
 
 def _writable(key: str, folder: str | Path) -> None:
@@ -181,65 +233,34 @@ def _writable(key: str, folder: str | Path) -> None:
         raise ConfigError(f"{key}: cannot write to {path} ({probe}: {err.strerror}); choose another with {key}=...") from None
 
 
-def _indices(cfg: DictConfig, key: str, allow_auto: bool) -> None:
-    value = _get(cfg, key)
-    if allow_auto and value == "auto":
-        return
-    if not isinstance(value, (list, ListConfig)) or any(isinstance(i, bool) or not isinstance(i, int) or i < 0 for i in value):
-        allowed = "'auto' or " if allow_auto else ""
-        raise ConfigError(f"{key} must be {allowed}a list of episode indices >= 0, got {value!r}")
+def _choice(cfg: DictConfig, key: str, allowed: tuple[str, ...]) -> None:
+    value = OmegaConf.select(cfg, key)
+    if value not in allowed:
+        raise ConfigError(f"{key} must be one of {list(allowed)}, got {value!r}")
 
 
 def validate(cfg: DictConfig) -> None:
-    """Check ranges, choices, files and folders (see the module docstring)."""
-    _choice(cfg, "job", JOBS)
-    _int(cfg, "seed", 0)
-    for split in SPLITS:
-        _int(cfg, f"seeds.{split}", 0)
-    if len({cfg.seeds[s] for s in SPLITS}) != len(SPLITS):
-        raise ConfigError(f"seeds.train, seeds.val and seeds.test must differ, got {[cfg.seeds[s] for s in SPLITS]}")
-    _int(cfg, "ensemble.size", 1)
-    _int(cfg, "ensemble.max_hypotheses", 1)
-    _choice(cfg, "eval.split", SPLITS)
-    _int(cfg, "eval.n_envs", 1)
-    _int(cfg, "eval.max_steps", 1)
-    _int(cfg, "eval.workers", 1, allow_none=True)
+    """Check ranges (the schema's ``__post_init__``), files and folders (see the module docstring)."""
+    build(cfg)
     _choice(cfg, "eval.executor", EXECUTORS)
     if not cfg.eval.ray.num_cpus >= 0:
         raise ConfigError(f"eval.ray.num_cpus must be >= 0, got {cfg.eval.ray.num_cpus!r}")
-    _indices(cfg, "record.episodes", allow_auto=True)
-    for kind in ("exception", "nan", "ik", "crash"):
-        _indices(cfg, f"faults.{kind}", allow_auto=False)
-    _choice(cfg, "sweep_plot", PLOTS)
-    uncertainty = cfg.task.get("uncertainty")
-    if uncertainty is not None and (isinstance(uncertainty, bool) or not isinstance(uncertainty, (int, float)) or uncertainty < 0):
-        raise ConfigError(f"task.uncertainty must be a number >= 0 (metres), got {uncertainty!r}")
     if cfg.cache.episodes or cfg.cache.plans:
         _writable("cache.dir", cfg.cache.dir)
     if cfg.tracking.enabled and str(cfg.tracking.uri).startswith("sqlite:///"):
         _writable("tracking.uri", Path(str(cfg.tracking.uri).removeprefix("sqlite:///")).parent)
     if cfg.record.dir:
         _writable("record.dir", cfg.record.dir)
-    if cfg.job == "train":
-        _check_train(cfg)
+    if cfg.job.name == "train":
+        from mpl.dataset import Dataset
 
-
-def _check_train(cfg: DictConfig) -> None:
-    from mpl.dataset import Dataset
-
-    if not 0 < cfg.train.val_fraction < 1:
-        raise ConfigError(f"train.val_fraction must be in (0, 1), got {cfg.train.val_fraction!r}")
-    for key in ("epochs", "batch_size", "patience"):
-        _int(cfg, f"train.{key}", 1)
-    if not cfg.train.lr > 0 or cfg.train.weight_decay < 0:
-        raise ConfigError(f"train.lr must be > 0 and train.weight_decay >= 0, got {cfg.train.lr}, {cfg.train.weight_decay}")
-    Dataset.load(cfg.train.dataset)
+        Dataset.load(cfg.train.dataset)
 
 
 def check_everything(cfg: DictConfig) -> None:
     """:func:`validate`, then instantiate every plugin (so their own checks run too)."""
     validate(cfg)
-    if cfg.job in ("evaluate", "collect"):
+    if cfg.job.name in ("evaluate", "collect"):
         from mpl.components import build_components
 
         build_components(cfg)
@@ -252,6 +273,8 @@ def _report(check, config: DictConfig) -> None:
     try:
         check(config)
     except (ValueError, InstantiationException) as err:  # ConfigError, DatasetError, ModelError, plugin errors
+        if isinstance(err, InstantiationException) and isinstance(err.__cause__, ValueError):
+            err = err.__cause__  # a plugin's own message, which names its key
         message = str(err).strip().replace("\n", " ")
         print(f"mpl: bad configuration: {message}", file=sys.stderr)
         raise SystemExit(2) from None

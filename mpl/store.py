@@ -70,7 +70,7 @@ def episode_key(cfg: DictConfig) -> str:
 
 def job_key(cfg: DictConfig, extra: Any = None) -> str:
     """Hash of what a job computes: its episodes' key, the job and its scale, and ``extra``."""
-    return digest({"episodes": episode_key(cfg), "job": cfg.job, "name": cfg.name, "n_envs": cfg.eval.n_envs,
+    return digest({"episodes": episode_key(cfg), "job": cfg.job.name, "name": cfg.name, "n_envs": cfg.eval.n_envs,
                    "label": cfg.get("label"), "extra": extra})
 
 

@@ -18,7 +18,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from mpl.plots import plot_against, plot_methods
-from mpl.schema import AXIS_PLOTS, PLOTS
+from mpl.schema import AXIS_PLOTS, SweepPlot
 from mpl.store import digest
 from mpl.summary import format_table
 from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, tracking_uri
@@ -51,9 +51,9 @@ def collect_rows(sweep_dir: Path) -> list[dict]:
     return rows
 
 
-def draw(rows: Sequence[Mapping], plot: str, path: Path, title: str) -> Path:
-    if plot not in PLOTS:
-        raise ValueError(f"sweep_plot must be one of {list(PLOTS)}, got {plot!r}")
+def draw(rows: Sequence[Mapping], plot: SweepPlot | str, path: Path, title: str) -> Path:
+    """The sweep figure ``plot`` (a :class:`SweepPlot`; a name that is none raises ValueError)."""
+    plot = SweepPlot(plot)
     if plot in AXES:
         return plot_against(rows, plot, path, AXES[plot], title)
     return plot_methods([dict(r, method=row_label(r, rows)) for r in rows], path, title)

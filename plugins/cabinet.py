@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from mpl.checks import ConfigError, interval, number, vector
 from mpl.interfaces import Goal
 
 
@@ -27,10 +28,11 @@ class CabinetGeometry:
 
     def __post_init__(self) -> None:
         for name in ("depth", "width", "height", "door_height", "door_thickness"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"cabinet.{name} must be > 0, got {getattr(self, name)}")
-        if not 0 <= self.door_bottom < self.door_bottom + self.door_height <= self.height + 1e-9:
-            raise ValueError("cabinet door must lie within the body's height")
+            number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
+        number("task.geometry.door_bottom", self.door_bottom, 0)
+        if self.door_bottom + self.door_height > self.height + 1e-9:
+            raise ConfigError(f"task.geometry: the door (door_bottom + door_height = {self.door_bottom + self.door_height}) "
+                              f"must lie within the body's height ({self.height})")
 
     @property
     def door_width(self) -> float:
@@ -131,13 +133,6 @@ class Environment:
     door_damping: float
 
 
-def _range(name: str, bounds: tuple[float, float]) -> tuple[float, float]:
-    lo, hi = (float(b) for b in bounds)
-    if not 0 <= lo <= hi:
-        raise ValueError(f"task.{name} must be [low, high] with 0 <= low <= high, got {list(bounds)}")
-    return lo, hi
-
-
 class CabinetDoorTask:
     """Close a cabinet's left door by pushing it.
 
@@ -170,28 +165,17 @@ class CabinetDoorTask:
         yaw_uncertainty: float = 0.0,
         width_uncertainty: float = 0.0,
     ) -> None:
-        for name, value in (("uncertainty", uncertainty), ("yaw_uncertainty", yaw_uncertainty),
-                            ("width_uncertainty", width_uncertainty)):
-            if not isinstance(value, (int, float)) or isinstance(value, bool) or value < 0:
-                raise ValueError(f"task.{name} must be a number >= 0, got {value!r}")
-        if not 0 < success_threshold < initial_door_angle:
-            raise ValueError(
-                f"task.success_threshold must be in (0, initial_door_angle={initial_door_angle}), "
-                f"got {success_threshold}"
-            )
         self.geometry = geometry if isinstance(geometry, CabinetGeometry) else CabinetGeometry(**geometry)
-        if width_uncertainty >= self.geometry.width / 2:
-            raise ValueError(f"task.width_uncertainty must be below half the width ({self.geometry.width / 2}), "
-                             f"got {width_uncertainty}")
-        self.estimate = Cabinet(CabinetPose(np.asarray(nominal_position, dtype=float), float(nominal_yaw)),
-                                self.geometry)
-        self.uncertainty = float(uncertainty)
-        self.yaw_uncertainty = float(yaw_uncertainty)
-        self.width_uncertainty = float(width_uncertainty)
-        self.friction = _range("friction", friction)
-        self.damping = _range("damping", damping)
-        self.success_threshold = float(success_threshold)
-        self.initial_door_angle = float(initial_door_angle)
+        self.estimate = Cabinet(CabinetPose(np.asarray(vector("task.nominal_position", nominal_position, 3)),
+                                            number("task.nominal_yaw", nominal_yaw)), self.geometry)
+        self.uncertainty = number("task.uncertainty", uncertainty, 0)
+        self.yaw_uncertainty = number("task.yaw_uncertainty", yaw_uncertainty, 0)
+        # Below half the width, so that every drawn cabinet keeps a positive width.
+        self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
+        self.friction = interval("task.friction", friction)
+        self.damping = interval("task.damping", damping)
+        self.initial_door_angle = number("task.initial_door_angle", initial_door_angle, 0, ends="(]")
+        self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_door_angle, "()")
 
     def position_error(self, rng: np.random.Generator) -> np.ndarray:
         """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections import deque
 
+from mpl.checks import integer, number
 from mpl.interfaces import Goal, Observation, PlanPolicy
 
 
@@ -13,9 +14,7 @@ class FixedInterval:
     unstick_noise = 0.0
 
     def __init__(self, interval: int = 10) -> None:
-        if isinstance(interval, bool) or not isinstance(interval, int) or interval < 1:
-            raise ValueError(f"switching.interval must be an integer >= 1, got {interval!r}")
-        self.interval = interval
+        self.interval = integer("switching.interval", interval, 1)
         self._steps = 0
 
     def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:
@@ -45,14 +44,10 @@ class ProgressRule:
         min_phase_progress: float = 0.02,
         unstick_noise: float = 0.10,
     ) -> None:
-        if isinstance(window, bool) or not isinstance(window, int) or window < 1:
-            raise ValueError(f"switching.window must be an integer >= 1, got {window!r}")
-        if min(min_object_progress, min_phase_progress, unstick_noise) < 0:
-            raise ValueError("switching.min_object_progress, min_phase_progress and unstick_noise must be >= 0")
-        self.window = window
-        self.min_object_progress = float(min_object_progress)
-        self.min_phase_progress = float(min_phase_progress)
-        self.unstick_noise = float(unstick_noise)
+        self.window = integer("switching.window", window, 1)
+        self.min_object_progress = number("switching.min_object_progress", min_object_progress, 0)
+        self.min_phase_progress = number("switching.min_phase_progress", min_phase_progress, 0)
+        self.unstick_noise = number("switching.unstick_noise", unstick_noise, 0)
         self._history: deque[tuple[float, float]] = deque(maxlen=window + 1)
 
     def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:

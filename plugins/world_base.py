@@ -13,6 +13,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
+from mpl.checks import number, vector
 from mpl.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.cabinet import CabinetDoorTask, Environment
@@ -32,20 +33,15 @@ class CabinetDoorWorld(ABC):
         force_limit: float = 100.0,
         door_mass: float = 2.0,
     ) -> None:
-        if timestep <= 0 or control_dt < timestep:
-            raise ValueError(f"simulator: need 0 < timestep <= control_dt, got {timestep}, {control_dt}")
-        if min(stiffness, damping, force_limit, door_mass) <= 0:
-            raise ValueError("simulator.stiffness, damping, force_limit and door_mass must be > 0")
         self.task = task
-        self.home = np.asarray(home, dtype=float)
-        if self.home.shape != (len(panda.ARM_JOINTS),):
-            raise ValueError(f"simulator.home must list {len(panda.ARM_JOINTS)} joint angles, got {home}")
-        self.timestep = float(timestep)
-        self.substeps = max(1, round(control_dt / timestep))
+        self.home = np.array(vector("simulator.home", home, len(panda.ARM_JOINTS)))
+        self.timestep = number("simulator.timestep", timestep, 0, ends="(]")
+        self.substeps = max(1, round(number("simulator.control_dt", control_dt, self.timestep) / self.timestep))
         self.control_dt = self.substeps * self.timestep
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
-        self.drive = (float(stiffness), float(damping), float(force_limit))
-        self.door_mass = float(door_mass)
+        self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
+                           (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
+        self.door_mass = number("simulator.door_mass", door_mass, 0, ends="(]")
         self.env: Environment | None = None
         self._target = self.home.copy()
         self._recorded: dict | None = None

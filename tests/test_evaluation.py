@@ -28,7 +28,5 @@ def test_splits_are_disjoint_and_named():
     cfg = compose_config()
     seeds = {split: {environment_seed(split_root(cfg, split), i) for i in range(1000)} for split in ("train", "val", "test")}
     assert not (seeds["train"] & seeds["val"]) and not (seeds["train"] & seeds["test"]) and not (seeds["val"] & seeds["test"])
-    with pytest.raises(ValueError, match="eval.split must be one of"):
+    with pytest.raises(ValueError, match="not a valid Split"):
         split_root(cfg, "holdout")
-    with pytest.raises(ValueError, match="must differ"):
-        split_root(compose_config("seeds.val=1000"), "val")

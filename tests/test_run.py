@@ -52,7 +52,7 @@ def test_outside_plugin_is_picked_up_from_the_search_path(tmp_path):
 
 @pytest.mark.parametrize("override,needle", [
     ("selector=nope", "Available options in 'selector'"),
-    ("job=nope", "job must be one of"),
+    ("job=nope", "Available options in 'job'"),
     ("eval.workers=0", "eval.workers must be"),
 ])
 def test_bad_input_fails_with_a_clear_error(tmp_path, override, needle):

@@ -1,28 +1,43 @@
 """Bad input: one clear error naming the key and what is allowed, a non-zero exit, nothing written."""
 
+import dataclasses
+import math
+import typing
+
 import pytest
+from hydra.errors import InstantiationException
+from omegaconf import MISSING, OmegaConf
 
-from tests.conftest import run_py
+from mpl import schema
+from mpl.ensemble import create_ensemble
+from mpl.schema import ConfigError, check_everything
+from tests.conftest import CONF, compose_config, run_py
 
-# (override(s), text the error must contain)
+# (override(s), texts the error must contain)
 BAD_INPUTS = [
     (["selector=nope"], "Available options in 'selector'"),
     (["simulator=nope"], "Available options in 'simulator'"),
-    (["task.uncertainty=-0.1"], "task.uncertainty must be a number >= 0"),
-    (["ensemble.size=0"], "ensemble.size must be an integer >= 1"),
+    (["job=nope"], "Available options in 'job'"),
+    (["task.uncertainty=-0.1"], "task.uncertainty must be a finite number >= 0, got -0.1"),
+    (["task.uncertainty=nan"], "task.uncertainty must be a finite number >= 0, got nan"),
+    (["task.uncertainty=inf"], "task.uncertainty must be a finite number >= 0, got inf"),
+    (["task.friction=[0.02,nan]"], "task.friction must be [low, high] of finite numbers with 0.0 <= low <= high"),
+    (["ensemble.size=0"], "ensemble.size must be an integer in [1, 1000], got 0"),
+    (["ensemble.size=100000"], "ensemble.size must be an integer in [1, 1000], got 100000"),
     (["ensemble.size=abc"], "full_key: ensemble.size"),
     (["eval.n_envs=1.5"], "full_key: eval.n_envs"),
     (["eval.max_steps=0"], "eval.max_steps must be an integer >= 1"),
-    (["eval.split=holdout"], "eval.split must be one of ['train', 'val', 'test']"),
+    (["eval.split=holdout"], ("full_key: eval.split", "expected one of [train, val, test]")),
     (["eval.workers=0"], "eval.workers must be an integer >= 1 or null"),
     (["eval.executor=slurm"], "eval.executor must be one of ['local', 'ray']"),
-    (["job=nope"], "job must be one of"),
     (["seeds.val=1000"], "seeds.train, seeds.val and seeds.test must differ"),
     (["switching.window=0"], "switching.window must be an integer >= 1"),
     (["record.episodes=[-1]"], "record.episodes must be 'auto' or a list of episode indices >= 0"),
-    (["sweep_plot=pie"], "sweep_plot must be one of ['methods', 'uncertainty', 'yaw_uncertainty', 'width_uncertainty']"),
-    (["planner.velocity_scale=2"], "planner.velocity_scale and acceleration_scale must be in (0, 1]"),
-    (["task.success_threshold=-1"], "task.success_threshold must be in (0, initial_door_angle"),
+    (["sweep_plot=pie"], ("full_key: sweep_plot", "expected one of [methods, uncertainty, yaw_uncertainty, width_uncertainty]")),
+    (["planner.velocity_scale=2"], "planner.velocity_scale must be a finite number in (0, 1], got 2"),
+    (["planner.controller.kp=inf"], "planner.controller.kp must be a finite number >= 0, got inf"),
+    (["task.success_threshold=-1"], "task.success_threshold must be a finite number in (0, 1.5707963267948966)"),
+    (["train.lr=nan"], "train.lr must be a finite number > 0, got nan"),
     (["method=learned_f1", "models.f1=/no/such/model.pt"], "selector.model: no model file at /no/such/model.pt"),
     (["+experiment=train", "train.dataset=/no/such/dataset.npz"], "dataset file not found: /no/such/dataset.npz"),
     (["hydra.run.dir=/proc/mpl-out"], "hydra.run.dir: cannot write to /proc/mpl-out"),
@@ -35,16 +50,94 @@ BAD_INPUTS = [
 def test_bad_input_is_rejected_before_anything_is_written(tmp_path, overrides, message):
     proc, out, db = run_py(tmp_path, "eval.n_envs=1", *overrides)
     assert proc.returncode != 0
-    assert message in proc.stderr, proc.stderr
+    for text in (message,) if isinstance(message, str) else message:
+        assert text in proc.stderr, proc.stderr
     assert not out.exists() and not db.exists() and not (tmp_path / "cache").exists()
-    assert "Traceback" not in proc.stderr
-
-
-def test_there_are_at_least_fifteen_bad_inputs():
-    assert len(BAD_INPUTS) >= 15
+    assert "Traceback" not in proc.stderr and "Error in call to target" not in proc.stderr  # one line, the plugin's own
 
 
 def test_bad_sweep_point_fails_without_leaving_its_folder(tmp_path):
     proc, sweep, _ = run_py(tmp_path, "eval.n_envs=1", "tracking.enabled=false", "ensemble.size=0", multirun=True)
-    assert proc.returncode != 0 and "ensemble.size must be an integer >= 1" in proc.stderr
+    assert proc.returncode != 0 and "ensemble.size must be an integer in [1, 1000]" in proc.stderr
     assert not (sweep / "0").exists()
+
+
+def _float_leaves(value, key=""):
+    """The config keys (``a.b``, ``a.b[i]`` for list elements) whose values are floats."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _float_leaves(v, f"{key}.{k}" if key else k)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from _float_leaves(v, f"{key}[{i}]")
+    elif isinstance(value, float):
+        yield key
+
+
+def _schema_fields(cls=schema.MplConfig, prefix=""):
+    """(key, field, type) of every field of the schema dataclasses, nested ones included, from the
+    dataclasses themselves (``Optional[X]`` read as ``X``)."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        hint = next((a for a in typing.get_args(hints[f.name]) if a is not type(None)), hints[f.name])
+        yield f"{prefix}{f.name}", f, hint
+        if dataclasses.is_dataclass(hint):
+            yield from _schema_fields(hint, f"{prefix}{f.name}.")
+
+
+#: Keys that the executor config group (being split out of the schema) will own.
+EXECUTOR_KEYS = ("eval.executor", "eval.ray")
+PLUGIN_OPTIONS = [f"{g.name}={f.stem}" for g in sorted(CONF.iterdir()) if g.name in ("task", "simulator", "planner", "switching")
+                  for f in sorted(g.glob("*.yaml"))]
+
+
+def _float_cases() -> list[tuple[str, str]]:
+    """(option, key) for every float key of the schema and of every option of the plugin groups."""
+    cases = {("", key) for key, _, hint in _schema_fields() if hint is float}
+    for option in PLUGIN_OPTIONS:
+        group = option.split("=")[0]
+        leaves = _float_leaves(OmegaConf.to_container(compose_config(option), resolve=True, throw_on_missing=False))
+        cases |= {(option, key) for key in leaves if key.startswith(f"{group}.")}
+    return sorted(c for c in cases if not c[1].startswith(EXECUTOR_KEYS))
+
+
+FLOAT_CASES = _float_cases()
+
+
+def test_the_float_keys_were_found():
+    keys = {key for _, key in FLOAT_CASES}
+    assert {"train.lr", "train.val_fraction", "task.uncertainty", "task.friction[1]", "simulator.stiffness",
+            "planner.controller.kp", "planner.paddle.offset", "switching.unstick_noise"} <= keys
+    assert any(option == "simulator=mujoco" for option, _ in FLOAT_CASES)
+
+
+def _override(option: str, key: str, value: float) -> str:
+    """``key=value``; a list element is set by overriding its list."""
+    if "[" not in key:
+        return f"{key}={value}"
+    name, index = key[:-1].split("[")
+    items = list(OmegaConf.select(compose_config(*filter(None, [option])), name))
+    items[int(index)] = value
+    return f"{name}=[{','.join(map(str, items))}]"
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf], ids=["nan", "inf"])
+@pytest.mark.parametrize("option,key", FLOAT_CASES, ids=[f"{o} {k}".strip() for o, k in FLOAT_CASES])
+def test_every_float_key_refuses_non_finite_values(option, key, value):
+    """The check the CLI runs before anything is written (CheckConfig: check_everything) names the key."""
+    cfg = compose_config(*filter(None, [option]), _override(option, key, value))
+    with pytest.raises((ConfigError, InstantiationException)) as err:
+        check_everything(cfg)
+    assert f"{key.split('[')[0]} must be" in str(err.value)
+
+
+def test_the_schema_holds_no_defaults():
+    """conf/config.yaml holds every value (and documents it); the dataclasses only types and ranges."""
+    with_defaults = [key for key, f, _ in _schema_fields() if not key.startswith(EXECUTOR_KEYS)
+                     and (f.default is not MISSING or f.default_factory is not dataclasses.MISSING)]
+    assert with_defaults == []
+
+
+def test_create_ensemble_checks_its_size_before_planning():
+    with pytest.raises(ConfigError, match=r"ensemble.size must be an integer in \[1, 1000\], got 100000"):
+        create_ensemble(planner=None, estimate=None, goal=None, size=100000, seed=(0,))

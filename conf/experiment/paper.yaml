@@ -4,8 +4,9 @@
 # claims. Steps whose command, configs and code are unchanged are reused, not rerun.
 #   python run.py +experiment=paper
 #   python run.py +experiment=paper 'paper.overrides=["eval.n_envs=10"]' paper.collect_envs=50   # a quick pass
+defaults:
+  - override /job: paper
 name: paper
-job: paper
 paper:
   root: ${mpl_root:}/outputs/paper   # step folders (cached by command, configs and code version)
   collect_envs: 1000                 # training episodes to collect

@@ -6,5 +6,5 @@
 # Writes outputs/paper/transfer_report.md.
 defaults:
   - paper
+  - override /job: transfer
 name: transfer
-job: transfer

@@ -26,6 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
+from mpl.checks import ConfigError, integer, interval, number
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetDoorTask, door_box_pose, door_surface_point
@@ -61,12 +62,9 @@ class Paddle:
     offset: float = 0.100
     center: float = 0.02
 
-
-def _interval(name: str, bounds: Sequence[float]) -> tuple[float, float]:
-    lo, hi = (float(b) for b in bounds)
-    if not 0 <= lo <= hi:
-        raise ValueError(f"planner.{name} must be [low, high] with 0 <= low <= high, got {list(bounds)}")
-    return lo, hi
+    def __post_init__(self) -> None:
+        number("planner.paddle.offset", self.offset, 0)
+        number("planner.paddle.center", self.center)
 
 
 class DoorPushPlanner:
@@ -93,21 +91,19 @@ class DoorPushPlanner:
     ) -> None:
         self.task = task
         self.geometry = task.geometry
-        self.contact_distance = _interval("contact_distance", contact_distance)
-        self.contact_height = _interval("contact_height", contact_height)
+        self.contact_distance = interval("planner.contact_distance", contact_distance)
+        self.contact_height = interval("planner.contact_height", contact_height)
         if self.contact_distance[1] > self.geometry.door_width or self.contact_height[1] > self.geometry.door_height:
-            raise ValueError("planner.contact_distance/contact_height must lie on the door")
-        for name, value in (("approach_waypoints", approach_waypoints), ("insert_waypoints", insert_waypoints),
-                            ("push_waypoints", push_waypoints), ("max_attempts", max_attempts)):
-            if int(value) < 1:
-                raise ValueError(f"planner.{name} must be >= 1, got {value}")
-        if not 0 < velocity_scale <= 1 or not 0 < acceleration_scale <= 1:
-            raise ValueError("planner.velocity_scale and acceleration_scale must be in (0, 1]")
-        self.approach_offset = float(approach_offset)
-        self.push_past = float(push_past)
-        self.n_approach, self.n_insert, self.n_push = int(approach_waypoints), int(insert_waypoints), int(push_waypoints)
-        self.max_joint_jump = float(max_joint_jump)
-        self.max_attempts = int(max_attempts)
+            raise ConfigError("planner.contact_distance/contact_height must lie on the door")
+        self.n_approach = integer("planner.approach_waypoints", approach_waypoints, 1)
+        self.n_insert = integer("planner.insert_waypoints", insert_waypoints, 1)
+        self.n_push = integer("planner.push_waypoints", push_waypoints, 1)
+        self.max_attempts = integer("planner.max_attempts", max_attempts, 1)
+        velocity_scale = number("planner.velocity_scale", velocity_scale, 0, 1, "(]")
+        acceleration_scale = number("planner.acceleration_scale", acceleration_scale, 0, 1, "(]")
+        self.approach_offset = number("planner.approach_offset", approach_offset, 0)
+        self.push_past = number("planner.push_past", push_past, 0)
+        self.max_joint_jump = number("planner.max_joint_jump", max_joint_jump, 0, ends="(]")
         self.paddle = Paddle(**(paddle or {}))
         self.gains = TrackingGains(**(controller or {}))
         self.control_dt = float(control_dt)

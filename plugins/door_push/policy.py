@@ -10,6 +10,7 @@ import toppra
 import toppra.algorithm
 import toppra.constraint
 
+from mpl.checks import integer, number
 from mpl.interfaces import Observation, Path, PlanningError
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
@@ -31,10 +32,11 @@ class TrackingGains:
     object_weight: float = 2.0
 
     def __post_init__(self) -> None:
-        if min(self.kp, self.ki, self.integral_limit, self.object_weight) < 0:
-            raise ValueError("planner.controller gains must be >= 0")
-        if self.max_step <= 0 or self.lead < 1 or self.window < 1:
-            raise ValueError("planner.controller: max_step > 0, lead >= 1 and window >= 1 are required")
+        for name in ("kp", "ki", "integral_limit", "object_weight"):
+            number(f"planner.controller.{name}", getattr(self, name), 0)
+        number("planner.controller.max_step", self.max_step, 0, ends="(]")
+        integer("planner.controller.lead", self.lead, 1)
+        integer("planner.controller.window", self.window, 1)
 
 
 class TimeParameterisation:
