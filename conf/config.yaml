@@ -10,6 +10,7 @@ defaults:
   - selector: random
   - features: f1
   - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
+  - executor: local   # where episodes run: local (worker processes) | ray (Ray actors)
 
 # What this run does: evaluate (run episodes and summarise them), collect (training data for
 # the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
@@ -35,12 +36,7 @@ eval:
   split: test         # train | val | test
   n_envs: 4           # environments (episodes) to run
   max_steps: 200      # timesteps per episode (T in Algorithm 1)
-  workers: null       # parallel episode workers; null means one per CPU core
-  executor: local     # local (worker processes) | ray (Ray actors)
-  ray:                # for executor=ray
-    address: null     # null: start a local Ray instance; "auto" or ray://HOST:10001: an existing cluster
-    num_cpus: 1       # CPUs each episode actor reserves (fractions allowed)
-    temp_dir: null    # Ray's session folder (default /tmp/ray)
+  workers: null       # parallel episode workers (executor=local|ray); null means one per CPU core
 
 # Caches under `dir`: finished episodes (an interrupted run resumes where it stopped; the
 # same command run again reuses them) and plans (sweep points that share environments plan

@@ -10,17 +10,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from mpl.components import Components, build_components
 from mpl.ensemble import create_ensemble
 from mpl.execution import Episode, run_episode
-from mpl.executors import InlineExecutor, ProcessExecutor, RayExecutor
+from mpl.executors import Job
 from mpl.faults import inject
 from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
-from mpl.schema import EXECUTORS, SPLITS
+from mpl.schema import SPLITS
 from mpl.store import EpisodeStore, episode_key
 
 
@@ -135,19 +136,9 @@ def resolve_workers(workers: int | None, n_tasks: int) -> int:
     return max(1, min(workers, n_tasks))
 
 
-def _executor(cfg: DictConfig, n: int, components: Components):
+def _job(cfg: DictConfig, n: int, components: Components) -> Job:
     on_death = lambda index: (failed_record(cfg, index, "WorkerDied: the worker process died"), None)  # noqa: E731
-    kind = cfg.eval.executor
-    if kind not in EXECUTORS:
-        raise ValueError(f"eval.executor must be one of {list(EXECUTORS)}, got {kind!r}")
-    if kind == "local" and n == 1 and not cfg.faults.crash:
-        return InlineExecutor(components, cfg, run_safely)
-    cfg_dict = OmegaConf.to_container(cfg, resolve=True)
-    if kind == "local":
-        return ProcessExecutor(cfg_dict, n, run_safely, build_components, on_death)
-    ray_cfg = cfg.eval.ray
-    return RayExecutor(cfg_dict, n, run_safely, build_components, on_death, address=ray_cfg.address,
-                       num_cpus=float(ray_cfg.num_cpus), temp_dir=ray_cfg.temp_dir)
+    return Job(cfg, components, n, run_safely, build_components, on_death, inline=not cfg.faults.crash)
 
 
 def iter_episodes(
@@ -175,8 +166,8 @@ def iter_episodes(
                 results[index] = hit
     todo = [i for i in indices if i not in results]
     bar = tqdm(total=len(indices), initial=len(results), desc=desc, unit="ep", dynamic_ncols=True, leave=False)
-    executor = _executor(cfg, n, components) if todo else None
-    pending = iter(executor.map(todo)) if executor else iter(())
+    executor = instantiate(cfg.executor) if todo else None
+    pending = executor.map(_job(cfg, n, components), todo) if executor else iter(())
     try:
         for index in indices:
             while index not in results:

@@ -1,43 +1,115 @@
-"""Where episodes run: in this process, in local worker processes, or as Ray actors.
+"""Where episodes run: local worker processes (or this process) or Ray actors (``executor=local|ray``).
 
-Worker processes outlive a job: Hydra runs a sweep's jobs one after another in one process,
+An executor is the config group ``executor`` instantiated (``_target_``): its constructor takes
+only its settings and checks them, so :func:`mpl.schema.check_everything` can build one before any
+work starts; :meth:`map` runs a :class:`Job`'s episodes and yields ``(index, result)`` in any
+order; :func:`mpl.evaluation.iter_episodes` puts them back in index order. Each episode depends
+only on its index, so results do not depend on the executor or the number of workers.
+
+A worker that dies takes the episodes it was running with it: they run again in a fresh worker,
+up to ``max_restarts`` times each, then they are recorded as failed (:func:`_with_restarts`, the
+one loop both executors use). Workers end with the process that started them, however it ended:
+local workers watch their parent; a local Ray instance that a job started is reaped with it
+(:mod:`mpl.reaper`).
+
+Local worker processes outlive a job: Hydra runs a sweep's jobs one after another in one process,
 and they all use the same workers, which rebuild their plugins when the configuration changes.
-
-Every executor yields ``(index, result)`` in any order; :func:`mpl.evaluation.iter_episodes`
-puts them back in index order. Each episode depends only on its index, so results do not
-depend on the executor or the number of workers. A worker that dies is replaced and its
-episodes run again (up to ``max_restarts`` times each), then recorded as failed.
 """
 
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
+import os
+import subprocess
+import threading
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 from omegaconf import DictConfig, OmegaConf
 
+from mpl.schema import ConfigError
 from mpl.store import digest
+
+log = logging.getLogger(__name__)
 
 Result = Any  # (EpisodeRecord, Episode | None), built by mpl.evaluation.run_safely
 Work = Callable[[Any, DictConfig, int, int, bool], Result]
+#: Exit status of a local worker whose parent died.
+PARENT_DIED = 87
 
 
-class InlineExecutor:
-    """Episodes one after another in this process (``eval.workers=1``): easiest to debug."""
+@dataclass(frozen=True)
+class Job:
+    """A job's episodes, as any executor runs them."""
 
-    def __init__(self, components: Any, cfg: DictConfig, work: Work) -> None:
-        self.components, self.cfg, self.work = components, cfg, work
+    cfg: DictConfig
+    components: Any  # the plugins, built in this process
+    workers: int
+    work: Work  # runs episode ``index``: (components, cfg, index, attempt, in_worker) -> Result
+    build: Callable[[DictConfig], Any]  # builds the plugins in a worker
+    on_death: Callable[[int], Result]  # the result of an episode that lost its worker too often
+    inline: bool = True  # one worker may be this process (not where a fault kills workers)
 
-    def map(self, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
-        for index in indices:
-            yield index, self.work(self.components, self.cfg, index, 0, False)
+    def plain_cfg(self) -> dict:
+        return OmegaConf.to_container(self.cfg, resolve=True)
 
-    def close(self) -> None:
-        pass
+
+def _check_restarts(max_restarts: int) -> None:
+    if isinstance(max_restarts, bool) or not isinstance(max_restarts, int) or max_restarts < 0:
+        raise ConfigError(f"executor.max_restarts must be an integer >= 0, got {max_restarts!r}")
+
+
+class _Backend(Protocol):
+    """Workers that run one task each at a time, and report which tasks they lost by dying."""
+
+    slots: int  # tasks to keep in flight
+
+    def submit(self, index: int, attempt: int) -> Any: ...
+
+    def wait(self, running: list[Any]) -> tuple[dict[Any, Result], list[Any]]:
+        """Block until a task ends: the finished tasks' results, and the tasks whose worker died."""
+
+    def drop(self) -> None:
+        """Abandon the tasks in flight."""
+
+
+def _with_restarts(backend: _Backend, indices: Sequence[int], max_restarts: int,
+                   on_death: Callable[[int], Result]) -> Iterator[tuple[int, Result]]:
+    """Episodes ``indices`` on ``backend``; one whose worker died runs again (``attempt`` + 1) up to
+    ``max_restarts`` times, then ``on_death`` gives its result."""
+    queue = deque((i, 0) for i in indices)
+    running: dict[Any, tuple[int, int]] = {}
+    try:
+        while queue or running:
+            while queue and len(running) < backend.slots:
+                index, attempt = queue.popleft()
+                running[backend.submit(index, attempt)] = (index, attempt)
+            finished, lost = backend.wait(list(running))
+            for handle, result in finished.items():
+                yield running.pop(handle)[0], result
+            for handle in lost:
+                index, attempt = running.pop(handle)
+                if attempt < max_restarts:
+                    log.warning("episode %d lost its worker (attempt %d); running it again", index, attempt + 1)
+                    queue.appendleft((index, attempt + 1))
+                else:
+                    log.error("episode %d lost its worker %d times; recorded as failed", index, attempt + 1)
+                    yield index, on_death(index)
+    except BaseException:
+        if running:  # Ctrl-C, an error downstream
+            backend.drop()
+        raise
+
+
+def _inline(job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
+    """Episodes one after another in this process: easiest to debug."""
+    for index in indices:
+        yield index, job.work(job.components, job.cfg, index, 0, False)
 
 
 #: In a worker process: the digest of the configuration last seen, its plugins and config.
@@ -55,6 +127,20 @@ def _run_in_worker(key: str, cfg_dict: dict, build: Callable, work: Work, index:
     return work(components, cfg, index, attempt, True)
 
 
+def _exit_with_parent() -> None:
+    """Worker initializer: end this worker as soon as the process that started it has died, however
+    it died (a worker blocked on the task queue would otherwise wait for good). ``parent_process()``
+    watches the parent's end of the pipe the worker was spawned through, which closes with it."""
+    parent = mp.parent_process()
+    if parent is not None:
+        threading.Thread(target=_exit_when_gone, args=(parent,), name="mpl-exit-with-parent", daemon=True).start()
+
+
+def _exit_when_gone(parent: Any) -> None:
+    parent.join()
+    os._exit(PARENT_DIED)
+
+
 #: The worker processes, kept between the jobs of a sweep that Hydra runs in one process,
 #: so each job does not pay again for starting workers and importing the simulators.
 _POOL: tuple[int, ProcessPoolExecutor] | None = None
@@ -66,50 +152,51 @@ def _pool(workers: int, fresh: bool = False) -> ProcessPoolExecutor:
         _POOL[1].shutdown(wait=True, cancel_futures=True)
         _POOL = None
     if _POOL is None:
-        _POOL = (workers, ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")))
+        pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=_exit_with_parent)
+        _POOL = (workers, pool)
     return _POOL[1]
 
 
-class ProcessExecutor:
-    """Local worker processes (spawned fresh, kept for the next job; each builds its own plugins)."""
+class _PoolBackend:
+    """Tasks on the local worker pool; a worker that dies breaks the pool and every task in flight."""
 
-    def __init__(self, cfg_dict: dict, workers: int, work: Work, build: Callable, on_death: Callable,
-                 max_restarts: int = 2) -> None:
-        self.cfg_dict, self.workers, self.work, self.build = cfg_dict, workers, work, build
-        self.on_death, self.max_restarts = on_death, max_restarts
-        self.key = digest(cfg_dict)
+    def __init__(self, job: Job) -> None:
+        self.job, self.cfg_dict = job, job.plain_cfg()
+        self.key, self.slots = digest(self.cfg_dict), 2 * job.workers
+        self.pool = _pool(job.workers)
 
-    def map(self, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
-        queue = deque((i, 0) for i in indices)
-        pool = _pool(self.workers)
-        running: dict[Future, tuple[int, int]] = {}
-        try:
-            while queue or running:
-                while queue and len(running) < 2 * self.workers:
-                    index, attempt = queue.popleft()
-                    future = pool.submit(_run_in_worker, self.key, self.cfg_dict, self.build, self.work, index, attempt)
-                    running[future] = (index, attempt)
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                broken = False
-                for future in done:
-                    index, attempt = running.pop(future)
-                    try:
-                        yield index, future.result()
-                    except BrokenProcessPool:
-                        broken = True
-                        if attempt < self.max_restarts:
-                            queue.appendleft((index, attempt + 1))
-                        else:
-                            yield index, self.on_death(index)
-                if broken:  # a worker died: every task in flight is lost with the pool
-                    for index, attempt in running.values():
-                        queue.appendleft((index, attempt + 1) if attempt < self.max_restarts else (index, attempt))
-                    running.clear()
-                    pool = _pool(self.workers, fresh=True)
-        except BaseException:
-            if running:  # drop work still in flight (Ctrl-C, an error downstream)
-                _pool(self.workers, fresh=True)
-            raise
+    def submit(self, index: int, attempt: int) -> Future:
+        return self.pool.submit(_run_in_worker, self.key, self.cfg_dict, self.job.build, self.job.work, index, attempt)
+
+    def wait(self, running: list[Future]) -> tuple[dict[Future, Result], list[Future]]:
+        done, _ = wait(running, return_when=FIRST_COMPLETED)
+        finished, broken = {}, False
+        for future in done:
+            try:
+                finished[future] = future.result()
+            except BrokenProcessPool:
+                broken = True
+        if not broken:
+            return finished, []
+        self.pool = _pool(self.job.workers, fresh=True)
+        return finished, [f for f in running if f not in finished]
+
+    def drop(self) -> None:
+        _pool(self.job.workers, fresh=True)
+
+
+class LocalExecutor:
+    """Local worker processes (spawned, kept for the next job; each builds its own plugins); with one
+    worker, this process, where the job allows it (:attr:`Job.inline`)."""
+
+    def __init__(self, max_restarts: int = 2) -> None:
+        _check_restarts(max_restarts)
+        self.max_restarts = max_restarts
+
+    def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
+        if job.workers == 1 and job.inline:
+            return _inline(job, indices)
+        return _with_restarts(_PoolBackend(job), indices, self.max_restarts, job.on_death)
 
     def close(self) -> None:
         pass
@@ -127,59 +214,85 @@ class EpisodeActor:
         return self.work(self.components, self.cfg, index, attempt, True)
 
 
-class RayExecutor:
-    """Episodes as tasks on Ray actors, on a local Ray instance or an existing cluster.
+class _ActorBackend:
+    """Tasks on Ray actors, one task at a time each; an actor that dies loses only its own task."""
 
-    Inside a Ray job (the Hydra Ray launcher) it uses that job's cluster; otherwise it connects
-    to ``address`` (``null`` starts a local instance, which it shuts down at the end).
+    def __init__(self, ray: Any, actor_cls: Any, job: Job) -> None:
+        self.ray, self.actor_cls, self.job, self.cfg_dict = ray, actor_cls, job, job.plain_cfg()
+        self.slots = job.workers
+        self.idle: list[Any] = []
+        self.busy: dict[Any, Any] = {}
+
+    def submit(self, index: int, attempt: int) -> Any:
+        actor = self.idle.pop() if self.idle else self.actor_cls.remote(self.cfg_dict, self.job.build, self.job.work)
+        ref = actor.run.remote(index, attempt)
+        self.busy[ref] = actor
+        return ref
+
+    def wait(self, running: list[Any]) -> tuple[dict[Any, Result], list[Any]]:
+        [ref], _ = self.ray.wait(running, num_returns=1)
+        actor = self.busy.pop(ref)
+        try:
+            result = self.ray.get(ref)
+        except self.ray.exceptions.RayActorError:
+            self.ray.kill(actor)
+            return {}, [ref]
+        except self.ray.exceptions.RayTaskError as err:
+            raise err.as_instanceof_cause() from None
+        self.idle.append(actor)
+        return {ref: result}, []
+
+    def drop(self) -> None:
+        for actor in self.busy.values():
+            self.ray.kill(actor)
+
+
+class RayExecutor:
+    """Episodes as tasks on Ray actors (``num_cpus`` each), on a local Ray instance or a cluster.
+
+    Inside a Ray job (the Hydra Ray launcher) it uses that job's cluster; otherwise it connects to
+    ``address`` (``null`` starts a local instance in ``temp_dir``, shut down at the end, and reaped
+    by :mod:`mpl.reaper` if this process dies first).
     """
 
-    def __init__(self, cfg_dict: dict, workers: int, work: Work, build: Callable, on_death: Callable,
-                 address: str | None, num_cpus: float, temp_dir: str | None, max_restarts: int = 2) -> None:
+    def __init__(self, address: str | None = None, num_cpus: float = 1.0, temp_dir: str | None = None,
+                 max_restarts: int = 2) -> None:
+        if isinstance(num_cpus, bool) or not isinstance(num_cpus, (int, float)) or not num_cpus >= 0:
+            raise ConfigError(f"executor.num_cpus must be a number >= 0 (CPUs per episode actor), got {num_cpus!r}")
+        _check_restarts(max_restarts)
+        self.address, self.num_cpus, self.temp_dir, self.max_restarts = address, float(num_cpus), temp_dir, max_restarts
+        self._started = False
+        self._reaper: subprocess.Popen | None = None
+
+    def _connect(self) -> Any:
         import ray
 
-        self.ray = ray
-        self._started = False
-        if not ray.is_initialized():
-            options: dict[str, Any] = {"address": address, "include_dashboard": False, "log_to_driver": False}
-            if temp_dir:
-                options["_temp_dir"] = temp_dir
-            ray.init(**options)
-            self._started = True
-        self.actor_cls = ray.remote(num_cpus=num_cpus)(EpisodeActor)
-        self.cfg_dict, self.workers, self.work, self.build = cfg_dict, workers, work, build
-        self.on_death, self.max_restarts = on_death, max_restarts
+        if ray.is_initialized():
+            return ray
+        options: dict[str, Any] = {"address": self.address or "local", "include_dashboard": False, "log_to_driver": False}
+        if self.temp_dir:
+            options["_temp_dir"] = self.temp_dir
+        context = ray.init(**options)
+        if not self.address:
+            from mpl import reaper
 
-    def _actor(self):
-        return self.actor_cls.remote(self.cfg_dict, self.build, self.work)
+            self._reaper = reaper.start(context.address_info["session_dir"])
+        self._started = True
+        return ray
 
-    def map(self, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
-        ray = self.ray
-        queue = deque((i, 0) for i in indices)
-        idle = [self._actor() for _ in range(min(self.workers, len(indices)))]
-        running: dict[Any, tuple[int, int, Any]] = {}
-        while queue or running:
-            while queue and idle:
-                index, attempt = queue.popleft()
-                actor = idle.pop()
-                running[actor.run.remote(index, attempt)] = (index, attempt, actor)
-            [ref], _ = ray.wait(list(running), num_returns=1)
-            index, attempt, actor = running.pop(ref)
-            try:
-                result = ray.get(ref)
-            except ray.exceptions.RayActorError:
-                ray.kill(actor)
-                idle.append(self._actor())
-                if attempt < self.max_restarts:
-                    queue.appendleft((index, attempt + 1))
-                else:
-                    yield index, self.on_death(index)
-                continue
-            except ray.exceptions.RayTaskError as err:
-                raise err.as_instanceof_cause() from None
-            idle.append(actor)
-            yield index, result
+    def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
+        ray = self._connect()
+        actor_cls = ray.remote(num_cpus=self.num_cpus)(EpisodeActor)
+        return _with_restarts(_ActorBackend(ray, actor_cls, job), indices, self.max_restarts, job.on_death)
 
     def close(self) -> None:
-        if self._started and self.ray.is_initialized():
-            self.ray.shutdown()
+        if not self._started:
+            return
+        import ray
+
+        ray.shutdown()
+        self._started = False
+        if self._reaper:
+            self._reaper.stdin.close()  # the reaper ends whatever the shutdown left
+            self._reaper.wait()
+            self._reaper = None

@@ -21,7 +21,6 @@ from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, ListConfig
 
 SPLITS = ("train", "val", "test")
-EXECUTORS = ("local", "ray")
 #: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
 #: figures can draw lines against (``sweep_plot``).
 AXIS_PLOTS = ("uncertainty", "yaw_uncertainty", "width_uncertainty")
@@ -47,20 +46,11 @@ class Ensemble:
 
 
 @dataclass
-class RaySettings:
-    address: Optional[str] = None
-    num_cpus: float = 1.0
-    temp_dir: Optional[str] = None
-
-
-@dataclass
 class Eval:
     split: str = "test"
     n_envs: int = 4
     max_steps: int = 200
     workers: Optional[int] = None
-    executor: str = "local"
-    ray: RaySettings = field(default_factory=RaySettings)
 
 
 @dataclass
@@ -142,6 +132,7 @@ class MplConfig:
     switching: Any = MISSING
     selector: Any = MISSING
     features: Any = MISSING
+    executor: Any = MISSING  # checked by the executor class, which check_everything instantiates
 
 
 ConfigStore.instance().store(name="mpl_schema", node=MplConfig)
@@ -204,9 +195,6 @@ def validate(cfg: DictConfig) -> None:
     _int(cfg, "eval.n_envs", 1)
     _int(cfg, "eval.max_steps", 1)
     _int(cfg, "eval.workers", 1, allow_none=True)
-    _choice(cfg, "eval.executor", EXECUTORS)
-    if not cfg.eval.ray.num_cpus >= 0:
-        raise ConfigError(f"eval.ray.num_cpus must be >= 0, got {cfg.eval.ray.num_cpus!r}")
     _indices(cfg, "record.episodes", allow_auto=True)
     for kind in ("exception", "nan", "ik", "crash"):
         _indices(cfg, f"faults.{kind}", allow_auto=False)
@@ -237,12 +225,15 @@ def _check_train(cfg: DictConfig) -> None:
 
 
 def check_everything(cfg: DictConfig) -> None:
-    """:func:`validate`, then instantiate every plugin (so their own checks run too)."""
+    """:func:`validate`, then instantiate every plugin and the executor (so their own checks run too)."""
     validate(cfg)
     if cfg.job in ("evaluate", "collect"):
+        from hydra.utils import instantiate
+
         from mpl.components import build_components
 
         build_components(cfg)
+        instantiate(cfg.executor)
 
 
 def _report(check, config: DictConfig) -> None:

@@ -51,7 +51,7 @@ def test_ray_launcher_and_ray_episodes_match_the_local_run(tmp_path, netns):
     cmd, ray_out, _ = run_command(
         tmp_path / "on_ray", *sweep, "hydra/launcher=ray", "hydra.launcher.ray.init.address=local",
         f"+hydra.launcher.ray.init._temp_dir={ray_tmp}", "+hydra.launcher.ray.remote.num_cpus=0.5",
-        "eval.executor=ray", "eval.ray.num_cpus=0.5", multirun=True,
+        "executor=ray", "executor.num_cpus=0.5", multirun=True,
     )
     on_ray = subprocess.run(["ip", "netns", "exec", netns, *cmd], capture_output=True, text=True, timeout=600)
     assert on_ray.returncode == 0, on_ray.stderr[-3000:]

@@ -15,7 +15,7 @@ BAD_INPUTS = [
     (["eval.max_steps=0"], "eval.max_steps must be an integer >= 1"),
     (["eval.split=holdout"], "eval.split must be one of ['train', 'val', 'test']"),
     (["eval.workers=0"], "eval.workers must be an integer >= 1 or null"),
-    (["eval.executor=slurm"], "eval.executor must be one of ['local', 'ray']"),
+    (["executor=slurm"], "Could not find 'executor/slurm'"),
     (["job=nope"], "job must be one of"),
     (["seeds.val=1000"], "seeds.train, seeds.val and seeds.test must differ"),
     (["switching.window=0"], "switching.window must be an integer >= 1"),
@@ -27,7 +27,8 @@ BAD_INPUTS = [
     (["+experiment=train", "train.dataset=/no/such/dataset.npz"], "dataset file not found: /no/such/dataset.npz"),
     (["hydra.run.dir=/proc/mpl-out"], "hydra.run.dir: cannot write to /proc/mpl-out"),
     (["cache.dir=/proc/mpl-cache"], "cache.dir: cannot write to /proc/mpl-cache"),
-    (["eval.ray.num_cpus=-1"], "eval.ray.num_cpus must be >= 0"),
+    (["executor=ray", "executor.num_cpus=-1"], "executor.num_cpus must be a number >= 0"),
+    (["executor.max_restarts=-1"], "executor.max_restarts must be an integer >= 0"),
 ]
 
 
