@@ -77,6 +77,10 @@ class _Backend(Protocol):
     def drop(self) -> None:
         """Abandon the tasks in flight."""
 
+    def release_idle(self) -> None:
+        """No task waits to be handed out: let idle workers go if they hold resources that a
+        replacement worker may be waiting for."""
+
 
 def _with_restarts(backend: _Backend, indices: Sequence[int], max_restarts: int,
                    on_death: Callable[[int], Result]) -> Iterator[tuple[int, Result]]:
@@ -100,6 +104,8 @@ def _with_restarts(backend: _Backend, indices: Sequence[int], max_restarts: int,
                 else:
                     log.error("episode %d lost its worker %d times; recorded as failed", index, attempt + 1)
                     yield index, on_death(index)
+            if not queue:
+                backend.release_idle()
     except BaseException:
         if running:  # Ctrl-C, an error downstream
             backend.drop()
@@ -184,6 +190,9 @@ class _PoolBackend:
     def drop(self) -> None:
         _pool(self.job.workers, fresh=True)
 
+    def release_idle(self) -> None:
+        pass  # the pool's workers are kept for the next job
+
 
 class LocalExecutor:
     """Local worker processes (spawned, kept for the next job; each builds its own plugins); with one
@@ -245,6 +254,12 @@ class _ActorBackend:
     def drop(self) -> None:
         for actor in self.busy.values():
             self.ray.kill(actor)
+
+    def release_idle(self) -> None:
+        """Idle actors keep their CPUs; a replacement for a dead one (its node gone) may wait for them."""
+        for actor in self.idle:
+            self.ray.kill(actor)
+        self.idle.clear()
 
 
 class RayExecutor:
