@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 import tempfile
-from dataclasses import dataclass, field, fields, is_dataclass
+from dataclasses import dataclass, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, Optional
@@ -26,7 +26,6 @@ from omegaconf import MISSING, DictConfig, OmegaConf
 
 from mpl.checks import ConfigError, indices, integer, number
 
-EXECUTORS = ("local", "ray")
 #: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
 #: figures can draw lines against (``sweep_plot``).
 AXIS_PLOTS = ("uncertainty", "yaw_uncertainty", "width_uncertainty")
@@ -80,20 +79,11 @@ class Ensemble:
 
 
 @dataclass
-class RaySettings:
-    address: Optional[str] = None
-    num_cpus: float = 1.0
-    temp_dir: Optional[str] = None
-
-
-@dataclass
 class Eval:
     split: Split = MISSING
     n_envs: int = MISSING
     max_steps: int = MISSING
     workers: Optional[int] = MISSING
-    executor: str = "local"
-    ray: RaySettings = field(default_factory=RaySettings)
 
     def __post_init__(self) -> None:
         integer("eval.n_envs", self.n_envs, 1)
@@ -197,6 +187,7 @@ class MplConfig:
     switching: Any = MISSING
     selector: Any = MISSING
     features: Any = MISSING
+    executor: Any = MISSING  # checked by the executor class, which check_everything instantiates
 
     def __post_init__(self) -> None:
         integer("seed", self.seed, 0)
@@ -233,18 +224,9 @@ def _writable(key: str, folder: str | Path) -> None:
         raise ConfigError(f"{key}: cannot write to {path} ({probe}: {err.strerror}); choose another with {key}=...") from None
 
 
-def _choice(cfg: DictConfig, key: str, allowed: tuple[str, ...]) -> None:
-    value = OmegaConf.select(cfg, key)
-    if value not in allowed:
-        raise ConfigError(f"{key} must be one of {list(allowed)}, got {value!r}")
-
-
 def validate(cfg: DictConfig) -> None:
     """Check ranges (the schema's ``__post_init__``), files and folders (see the module docstring)."""
     build(cfg)
-    _choice(cfg, "eval.executor", EXECUTORS)
-    if not cfg.eval.ray.num_cpus >= 0:
-        raise ConfigError(f"eval.ray.num_cpus must be >= 0, got {cfg.eval.ray.num_cpus!r}")
     if cfg.cache.episodes or cfg.cache.plans:
         _writable("cache.dir", cfg.cache.dir)
     if cfg.tracking.enabled and str(cfg.tracking.uri).startswith("sqlite:///"):
@@ -258,12 +240,15 @@ def validate(cfg: DictConfig) -> None:
 
 
 def check_everything(cfg: DictConfig) -> None:
-    """:func:`validate`, then instantiate every plugin (so their own checks run too)."""
+    """:func:`validate`, then instantiate every plugin and the executor (so their own checks run too)."""
     validate(cfg)
     if cfg.job.name in ("evaluate", "collect"):
+        from hydra.utils import instantiate
+
         from mpl.components import build_components
 
         build_components(cfg)
+        instantiate(cfg.executor)
 
 
 def _report(check, config: DictConfig) -> None:

@@ -29,7 +29,7 @@ BAD_INPUTS = [
     (["eval.max_steps=0"], "eval.max_steps must be an integer >= 1"),
     (["eval.split=holdout"], ("full_key: eval.split", "expected one of [train, val, test]")),
     (["eval.workers=0"], "eval.workers must be an integer >= 1 or null"),
-    (["eval.executor=slurm"], "eval.executor must be one of ['local', 'ray']"),
+    (["executor=slurm"], "Could not find 'executor/slurm'"),
     (["seeds.val=1000"], "seeds.train, seeds.val and seeds.test must differ"),
     (["switching.window=0"], "switching.window must be an integer >= 1"),
     (["record.episodes=[-1]"], "record.episodes must be 'auto' or a list of episode indices >= 0"),
@@ -42,7 +42,8 @@ BAD_INPUTS = [
     (["+experiment=train", "train.dataset=/no/such/dataset.npz"], "dataset file not found: /no/such/dataset.npz"),
     (["hydra.run.dir=/proc/mpl-out"], "hydra.run.dir: cannot write to /proc/mpl-out"),
     (["cache.dir=/proc/mpl-cache"], "cache.dir: cannot write to /proc/mpl-cache"),
-    (["eval.ray.num_cpus=-1"], "eval.ray.num_cpus must be >= 0"),
+    (["executor=ray", "executor.num_cpus=-1"], "executor.num_cpus must be a finite number >= 0"),
+    (["executor.max_restarts=-1"], "executor.max_restarts must be an integer >= 0"),
 ]
 
 
@@ -85,10 +86,9 @@ def _schema_fields(cls=schema.MplConfig, prefix=""):
             yield from _schema_fields(hint, f"{prefix}{f.name}.")
 
 
-#: Keys that the executor config group (being split out of the schema) will own.
-EXECUTOR_KEYS = ("eval.executor", "eval.ray")
-PLUGIN_OPTIONS = [f"{g.name}={f.stem}" for g in sorted(CONF.iterdir()) if g.name in ("task", "simulator", "planner", "switching")
-                  for f in sorted(g.glob("*.yaml"))]
+#: Every option of the groups whose plugins check their own float parameters.
+PLUGIN_GROUPS = ("task", "simulator", "planner", "switching", "executor")
+PLUGIN_OPTIONS = [f"{g.name}={f.stem}" for g in sorted(CONF.iterdir()) if g.name in PLUGIN_GROUPS for f in sorted(g.glob("*.yaml"))]
 
 
 def _float_cases() -> list[tuple[str, str]]:
@@ -98,7 +98,7 @@ def _float_cases() -> list[tuple[str, str]]:
         group = option.split("=")[0]
         leaves = _float_leaves(OmegaConf.to_container(compose_config(option), resolve=True, throw_on_missing=False))
         cases |= {(option, key) for key in leaves if key.startswith(f"{group}.")}
-    return sorted(c for c in cases if not c[1].startswith(EXECUTOR_KEYS))
+    return sorted(cases)
 
 
 FLOAT_CASES = _float_cases()
@@ -133,8 +133,7 @@ def test_every_float_key_refuses_non_finite_values(option, key, value):
 
 def test_the_schema_holds_no_defaults():
     """conf/config.yaml holds every value (and documents it); the dataclasses only types and ranges."""
-    with_defaults = [key for key, f, _ in _schema_fields() if not key.startswith(EXECUTOR_KEYS)
-                     and (f.default is not MISSING or f.default_factory is not dataclasses.MISSING)]
+    with_defaults = [key for key, f, _ in _schema_fields() if (f.default is not MISSING or f.default_factory is not dataclasses.MISSING)]
     assert with_defaults == []
 
 
