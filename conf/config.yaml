@@ -66,12 +66,16 @@ record:
   episodes: auto
   dir: null
 
+# MLflow. A server that stops answering ends the job with one line after bounded retries
+# (MLFLOW_HTTP_REQUEST_MAX_RETRIES etc., see README); the same command resumes once it is back.
 tracking:
   enabled: true
   uri: ${mpl_store:}  # the project's SQLite store (outputs/mlflow.db); or e.g. http://127.0.0.1:5000
   experiment: ${name} # MLflow experiment
 
-# Trained best networks used by the learned selectors: file paths or MLflow model URIs.
+# Trained best networks used by the learned selectors: model.pt files or MLflow model URIs in
+# tracking.uri (models:/NAME/VERSION, models:/NAME/latest, runs:/RUN_ID/model). Either way only
+# weights are read (torch.load with weights_only): loading a model never runs code.
 models:
   f1: models:/mpl-best-f1/latest
   f2: models:/mpl-best-f2/latest

@@ -23,7 +23,7 @@ from mpl.plots import plot_door_angles
 from mpl.schema import validate
 from mpl.store import job_key
 from mpl.summary import format_table, summarize, write_episodes, write_summary
-from mpl.tracking import JobRun, flatten, job_run, log_config
+from mpl.tracking import JobRun, flatten, job_run, log_config, size_suffix
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
 PARAM_KEYS = ("job", "name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
@@ -86,7 +86,8 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     resolve_recording(cfg, out)
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
     label = method_label(cfg)
-    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}", out, job_key(cfg)) as run:
+    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}{size_suffix(cfg)}", out,
+                 job_key(cfg)) as run:
         _start(cfg, out, label, run)
         start = time.perf_counter()
         records, traces = [], []

@@ -8,6 +8,7 @@ standard deviation, stored inside the model so a saved model is self-contained.
 from __future__ import annotations
 
 import copy
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,8 +20,12 @@ from torch import nn
 from mpl.atomic import atomic_path
 from mpl.dataset import WINDOW, Dataset
 from mpl.interfaces import FeatureSet
+from mpl.tracking import client_for
 
 MODEL_FORMAT = 1
+#: The model file (:meth:`ProgressRegressor.save`), and the run's artifact folder that holds it.
+MODEL_FILE = "model.pt"
+MODEL_ARTIFACT = "model"
 
 
 class ModelError(ValueError):
@@ -67,44 +72,66 @@ class ProgressRegressor(nn.Module):
 
 
 def load_regressor(source: str, tracking_uri: str | None = None) -> ProgressRegressor:
-    """A model from a file path or an MLflow model URI (``models:/NAME/VERSION``, ``runs:/ID/model``)."""
+    """A model from a file path or an MLflow model URI (``models:/NAME/VERSION``, ``models:/NAME/latest``,
+    ``runs:/ID/model``). Either way only a ``model.pt`` is read, with ``weights_only``: loading runs no code."""
     if source is None or str(source) in ("", "???"):
         raise ModelError("selector.model is not set: give a model file or an MLflow model URI")
     source = str(source)
-    if source.startswith(("models:/", "runs:/")):
-        return _load_mlflow(source, tracking_uri)
-    path = Path(source)
-    if not path.is_file():
-        raise ModelError(f"selector.model: no model file at {path}")
+    if not source.startswith(("models:/", "runs:/")):
+        path = Path(source)
+        if not path.is_file():
+            raise ModelError(f"selector.model: no model file at {path}")
+        return _read(path, source)
+    with tempfile.TemporaryDirectory(prefix="mpl-model-") as folder:
+        path = download_model(source, tracking_uri, Path(folder))
+        if not path.is_file():
+            raise ModelError(f"selector.model: {source} holds no {MODEL_FILE} (a model that an older mpl logged "
+                             "as an MLflow pytorch pickle is never loaded: train it again)")
+        return _read(path, source)
+
+
+def _read(path: Path, source: str) -> ProgressRegressor:
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
         spec = payload["spec"]
         if spec.get("format") != MODEL_FORMAT:
-            raise ModelError(f"selector.model: {path} has model format {spec.get('format')!r}, expected {MODEL_FORMAT}")
+            raise ModelError(f"selector.model: {source} has model format {spec.get('format')!r}, expected {MODEL_FORMAT}")
         model = ProgressRegressor(spec["input_dim"], spec["hidden"], spec["layers"], spec["feature_set"], spec["history"])
         model.load_state_dict(payload["state_dict"])
     except ModelError:
         raise
-    except Exception as err:  # torch raises many kinds for a bad file
-        raise ModelError(f"selector.model: {path} is not an mpl model file ({type(err).__name__}: {err})") from err
+    except Exception as err:  # torch raises many kinds for a bad file, an UnpicklingError for one that holds code
+        raise ModelError(f"selector.model: {source} is not an mpl model file ({type(err).__name__}: {err})") from err
     return model.eval()
 
 
-def _load_mlflow(uri: str, tracking_uri: str | None) -> ProgressRegressor:
-    import mlflow
-    import mlflow.pytorch
+def download_model(uri: str, tracking_uri: str | None, folder: Path) -> Path:
+    """The ``model.pt`` of a registered model version or of a run's artifacts, downloaded into ``folder``."""
+    import mlflow.artifacts
     from mlflow.exceptions import MlflowException
 
-    if tracking_uri:
-        mlflow.set_tracking_uri(tracking_uri)
-        mlflow.set_registry_uri(tracking_uri)
+    if not tracking_uri:
+        raise ModelError(f"selector.model: {uri} needs tracking.uri, the store that holds it")
     try:
-        model = mlflow.pytorch.load_model(uri, map_location="cpu")
+        artifacts = _version_source(client_for(tracking_uri), uri) if uri.startswith("models:/") else uri
+        local = Path(mlflow.artifacts.download_artifacts(artifact_uri=artifacts, dst_path=str(folder),
+                                                         tracking_uri=tracking_uri, registry_uri=tracking_uri))
     except (MlflowException, OSError) as err:
         raise ModelError(f"selector.model: cannot load {uri} from {tracking_uri} ({err})") from err
-    if not isinstance(model, ProgressRegressor):
-        raise ModelError(f"selector.model: {uri} is a {type(model).__name__}, not an mpl ProgressRegressor")
-    return model.eval()
+    return local if local.is_file() else local / MODEL_FILE
+
+
+def _version_source(client, uri: str) -> str:
+    """Where the artifacts of ``models:/NAME/VERSION`` (or ``/latest``, the highest version) are."""
+    name, _, version = uri.removeprefix("models:/").partition("/")
+    if version == "latest":
+        versions = [int(v.version) for v in client.search_model_versions(f"name = '{name}'")]
+        if not versions:
+            raise ModelError(f"selector.model: no model named {name!r} is registered in {client.tracking_uri}")
+        version = str(max(versions))
+    elif not version.isdigit():
+        raise ModelError(f"selector.model: {uri} must be models:/NAME/VERSION or models:/NAME/latest")
+    return client.get_model_version_download_uri(name, version)
 
 
 def check_compatible(model: ProgressRegressor, features: FeatureSet) -> None:

@@ -11,10 +11,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mpl import PROJECT_ROOT
 from mpl.schema import AXIS_PLOTS
 from mpl.sweep import PLOTS, draw, table
-from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for
+from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for, default_store_uri
 
 METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
            "std_distance_to_goal", "mean_switches")
@@ -48,7 +47,7 @@ def main(argv: list[str] | None = None) -> Path:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--experiment", required=True, help="MLflow experiment name (the run's `name`)")
     parser.add_argument("--sweep", help="parent run id of the sweep (default: the latest)")
-    parser.add_argument("--uri", default=f"sqlite:///{PROJECT_ROOT / 'outputs' / 'mlflow.db'}", help="tracking URI")
+    parser.add_argument("--uri", default=default_store_uri(), help="tracking URI")
     parser.add_argument("--plot", choices=PLOTS, default="methods")
     parser.add_argument("--out", type=Path, help="PNG to write (default: <experiment>_<sweep>.png)")
     args = parser.parse_args(argv)

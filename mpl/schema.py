@@ -20,6 +20,8 @@ from hydra.core.config_store import ConfigStore
 from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, ListConfig
 
+from mpl.tracking import sqlite_path
+
 SPLITS = ("train", "val", "test")
 EXECUTORS = ("local", "ray")
 #: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
@@ -216,8 +218,9 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"task.uncertainty must be a number >= 0 (metres), got {uncertainty!r}")
     if cfg.cache.episodes or cfg.cache.plans:
         _writable("cache.dir", cfg.cache.dir)
-    if cfg.tracking.enabled and str(cfg.tracking.uri).startswith("sqlite:///"):
-        _writable("tracking.uri", Path(str(cfg.tracking.uri).removeprefix("sqlite:///")).parent)
+    database = sqlite_path(str(cfg.tracking.uri))
+    if cfg.tracking.enabled and database:
+        _writable("tracking.uri", database.parent)
     if cfg.record.dir:
         _writable("record.dir", cfg.record.dir)
     if cfg.job == "train":

@@ -21,13 +21,16 @@ from mpl.plots import plot_against, plot_methods
 from mpl.schema import AXIS_PLOTS, PLOTS
 from mpl.store import digest
 from mpl.summary import format_table
-from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, tracking_uri
+from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, override_key, reachable, server_errors, tracking_uri
 from mpl.version import code_version, git_commit
 
 #: Axis labels of the figures drawn against a summary key (``sweep_plot``).
 AXES = {"uncertainty": "cabinet position error (+- m)", "yaw_uncertainty": "cabinet yaw error (+- rad)",
         "width_uncertainty": "cabinet and door width error (+- m)"}
 assert set(AXES) == set(AXIS_PLOTS)
+#: Override keys left out of a sweep's run name: where and how it runs, not what it computes (and its name).
+UNNAMED = ("name", "experiment", "tracking", "cache", "record", "hydra", "eval.workers", "eval.executor", "eval.ray",
+           "sweep_plot")
 #: Row fields that tell sweep points apart in labels, with their short names.
 VARYING = {"uncertainty": "u", "yaw_uncertainty": "yaw", "width_uncertainty": "width", "simulator": "sim"}
 
@@ -70,6 +73,13 @@ def sweep_key(config: DictConfig) -> str:
                    "code": code_version()})
 
 
+def sweep_name(config: DictConfig) -> str:
+    """``<name> sweep`` and the command line's overrides that change results, e.g. ``ablation sweep eval.n_envs=20``."""
+    named = [o for o in config.hydra.overrides.task
+             if not any(override_key(o) == k or override_key(o).startswith(f"{k}.") for k in UNNAMED)]
+    return " ".join([f"{config.name} sweep", *named])
+
+
 class SweepReport(Callback):
     """``hydra.callbacks.sweep_report``: see the module docstring."""
 
@@ -82,14 +92,15 @@ class SweepReport(Callback):
         sweep_dir.mkdir(parents=True, exist_ok=True)
         if not config.tracking.enabled:
             return
-        client = client_for(tracking_uri(config))
+        uri = tracking_uri(config)
+        client = client_for(uri)
         tags = {TAG_ROLE: "sweep", "mpl.sweep_status": "incomplete", TAG_COMMIT: git_commit(),
-                "mpl.sweep_dir": str(sweep_dir.resolve())}
-        run_id = open_run(client, str(config.tracking.experiment), sweep_key(config),
-                          f"{config.name} sweep", tags)
-        # The parent only groups its jobs: it is closed at once, so an interrupted sweep never
-        # leaves it RUNNING, and updated with its artifacts at the end.
-        client.set_terminated(run_id, "FINISHED")
+                "mpl.sweep_dir": str(sweep_dir.resolve()), "mpl.sweep_overrides": " ".join(config.hydra.overrides.task)}
+        with server_errors(uri):
+            run_id = open_run(client, str(config.tracking.experiment), sweep_key(config), sweep_name(config), tags)
+            # The parent only groups its jobs: it is closed at once, so an interrupted sweep never
+            # leaves it RUNNING, and updated with its artifacts at the end.
+            client.set_terminated(run_id, "FINISHED")
         (sweep_dir / PARENT_FILE).write_text(run_id)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
@@ -104,9 +115,12 @@ class SweepReport(Callback):
         figure = draw(rows, config.sweep_plot, sweep_dir / f"{config.name}.png", f"{config.name} ({len(rows)} jobs)")
         print(f"\n{config.name}: {len(rows)} jobs in {wall:.0f} s -> {sweep_dir}\n{text}\nfigure: {figure}")
         marker = sweep_dir / PARENT_FILE
-        if config.tracking.enabled and marker.is_file():
-            client = client_for(tracking_uri(config))
-            run_id = marker.read_text().strip()
+        if not (config.tracking.enabled and marker.is_file() and reachable(tracking_uri(config))):
+            return
+        uri = tracking_uri(config)
+        client = client_for(uri)
+        run_id = marker.read_text().strip()
+        with server_errors(uri):
             for path in (figure, sweep_dir / "sweep_summary.json", sweep_dir / "sweep_table.txt"):
                 client.log_artifact(run_id, str(path))
             client.set_tag(run_id, "mpl.sweep_status", "complete")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import warnings
 from pathlib import Path
 
 import matplotlib
@@ -15,7 +14,14 @@ from hydra.utils import instantiate  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 from mpl.dataset import Dataset  # noqa: E402
-from mpl.learning import TrainResult, featurize, split_by_episode, train_regressor  # noqa: E402
+from mpl.learning import (  # noqa: E402
+    MODEL_ARTIFACT,
+    MODEL_FILE,
+    TrainResult,
+    featurize,
+    split_by_episode,
+    train_regressor,
+)
 from mpl.tracking import JobRun  # noqa: E402
 
 
@@ -54,7 +60,7 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
     result = train_regressor(x, y, train_mask, build_model(cfg, features), seed=int(cfg.seed), epochs=int(t.epochs),
                              batch_size=int(t.batch_size), lr=float(t.lr), weight_decay=float(t.weight_decay),
                              patience=int(t.patience))
-    model_path = result.model.save(out / "model.pt")
+    model_path = result.model.save(out / MODEL_FILE)
     figure = plot_losses(result, out / "loss.png", f"best on {type(features).__name__}")
     if run:
         from mlflow.entities import Metric
@@ -65,10 +71,10 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
             run.client.log_batch(run.run_id, metrics=metrics[i : i + 900])
         run.log_metrics({"best_val_loss": min(result.val_loss), "best_epoch": result.best_epoch,
                          "baseline_val_loss": result.baseline_val_loss, "n_train": result.n_train, "n_val": result.n_val})
-        for path in (model_path, figure):
-            run.log_artifact(path)
+        run.log_artifact(figure)
+        run.log_artifact(model_path, MODEL_ARTIFACT)
         if cfg.train.register:
-            _register(run, result, registered_name(features), cfg.tracking.uri)
+            register(run, registered_name(features))
     return result, model_path
 
 
@@ -89,15 +95,16 @@ def log_dataset(run: JobRun, dataset: Dataset, path: Path) -> None:
     run.client.log_inputs(run.run_id, [DatasetInput(dataset_input(dataset, path), [InputTag("mlflow.data.context", "training")])])
 
 
-def _register(run: JobRun, result: TrainResult, name: str, uri: str) -> None:
-    import mlflow
-    import mlflow.pytorch
+def register(run: JobRun, name: str) -> None:
+    """A new version of the registered model ``name`` whose files are the run's ``model/`` artifact folder
+    (a ``model.pt`` of weights and spec, loaded without running code)."""
+    from mlflow.exceptions import MlflowException
+    from mlflow.protos.databricks_pb2 import RESOURCE_ALREADY_EXISTS, ErrorCode
 
-    mlflow.set_tracking_uri(uri)
-    mlflow.set_registry_uri(uri)
-    with mlflow.start_run(run_id=run.run_id), warnings.catch_warnings():
-        # The model is this project's own class, pickled by design (loaded only from our store).
-        warnings.filterwarnings("ignore", message=".*serialization_format.*")
-        mlflow.pytorch.log_model(result.model, name="model", registered_model_name=name,
-                                 pip_requirements=["torch==2.13.0"], await_registration_for=0,
-                                 serialization_format="pickle")
+    try:
+        run.client.create_registered_model(name)
+    except MlflowException as err:
+        if err.error_code != ErrorCode.Name(RESOURCE_ALREADY_EXISTS):
+            raise
+    source = f"{run.client.get_run(run.run_id).info.artifact_uri}/{MODEL_ARTIFACT}"
+    run.client.create_model_version(name, source, run_id=run.run_id, await_creation_for=0)

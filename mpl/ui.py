@@ -14,23 +14,26 @@ import subprocess
 import sys
 import time
 
-from mpl import PROJECT_ROOT
-
-DEFAULT_URI = f"sqlite:///{PROJECT_ROOT / 'outputs' / 'mlflow.db'}"
+from mpl.tracking import default_store_uri, sqlite_path
 
 
 def command(uri: str, host: str, port: int) -> list[str]:
-    return [sys.executable, "-m", "mlflow", "server", "--backend-store-uri", uri,
+    """The server for ``uri``. It serves the artifacts of runs logged through it; with a SQLite store they go
+    beside the database (``<db folder>/mlartifacts``, where the project's runs keep theirs), not the cwd."""
+    database = sqlite_path(uri)
+    artifacts = ["--artifacts-destination", str(database.parent / "mlartifacts")] if database else []
+    return [sys.executable, "-m", "mlflow", "server", "--backend-store-uri", uri, *artifacts,
             "--host", host, "--port", str(port), "--workers", "1"]
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--uri", default=DEFAULT_URI, help="tracking store (default: the project's outputs/mlflow.db)")
+    parser.add_argument("--uri", default=default_store_uri(), help="tracking store (default: the project's outputs/mlflow.db)")
     parser.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
     parser.add_argument("--port", type=int, default=5000)
     args = parser.parse_args(argv)
-    if args.uri.startswith("sqlite:///") and not os.path.exists(args.uri.removeprefix("sqlite:///")):
+    database = sqlite_path(args.uri)
+    if database and not database.exists():
         print(f"note: {args.uri} does not exist yet; run an experiment first to fill it", file=sys.stderr)
     print(f"MLflow UI for {args.uri}\n  open http://{args.host}:{args.port}  (Ctrl-C stops it)", flush=True)
     env = {**os.environ, "MLFLOW_DISABLE_TELEMETRY": "true"}

@@ -1,4 +1,5 @@
 import os
+import socket
 import subprocess
 import sys
 import tempfile
@@ -24,6 +25,18 @@ def compose_config(*overrides: str) -> DictConfig:
     with initialize_config_dir(str(CONF), version_base="1.3"):
         return compose("config", overrides=[f"cache.dir={TEST_CACHE}", f"tracking.uri=sqlite:///{TEST_CACHE}/mlflow.db",
                                             *overrides])
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def stored_episodes(cache: Path) -> int:
+    """How many finished episodes the episode cache under ``cache`` (a ``cache.dir``) holds."""
+    return len(list((cache / "episodes").rglob("*.pkl"))) if cache.exists() else 0
 
 
 def run_command(tmp_path: Path, *overrides: str, multirun: bool = False) -> tuple[list[str], Path, Path]:

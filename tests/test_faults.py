@@ -10,7 +10,7 @@ import numpy as np
 from mlflow import MlflowClient
 
 from mpl.dataset import Dataset
-from tests.conftest import run_command, run_py
+from tests.conftest import run_command, run_py, stored_episodes
 
 
 def rows(out):
@@ -41,10 +41,6 @@ def test_episode_failures_are_recorded_and_a_dead_worker_is_replaced(tmp_path):
 
 def collect_args(n=10):
     return ("+experiment=collect", f"eval.n_envs={n}", "ensemble.size=3", "eval.workers=1", "name=resume")
-
-
-def stored_episodes(cache):
-    return len(list((cache / "episodes").rglob("*.pkl"))) if cache.exists() else 0
 
 
 def test_killed_collection_resumes_to_the_same_dataset(tmp_path):

@@ -136,6 +136,41 @@ def test_model_that_does_not_fit_the_features_is_rejected(tmp_path):
         LearnedSelector(str(tmp_path / "junk.pt"), F1())
 
 
+class CodeOnLoad:
+    """Unpickling it runs code: it writes ``marker``."""
+
+    def __init__(self, marker) -> None:
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return exec, (f"open({self.marker!r}, 'w').write('code ran')",)
+
+
+def test_a_model_that_runs_code_when_unpickled_is_refused_from_a_file_and_from_the_registry(tmp_path):
+    import mlflow.pytorch
+
+    from mpl.tracking import client_for, experiment_id
+
+    marker, folder = tmp_path / "code_ran", tmp_path / "evil"
+    # What a registry may hold: an MLflow pytorch model (a pickle) beside a model.pt, each running code when unpickled.
+    mlflow.pytorch.save_model(ProgressRegressor(29, feature_set="F1"), folder, serialization_format="pickle",
+                              pip_requirements=["torch"])
+    torch.save(CodeOnLoad(marker), folder / "data" / "model.pth")
+    torch.save(CodeOnLoad(marker), folder / "model.pt")
+    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
+    client = client_for(uri)
+    run_id = client.create_run(experiment_id(client, "evil")).info.run_id
+    client.log_artifacts(run_id, str(folder), "model")
+    client.create_registered_model("mpl-best-f1")
+    client.create_model_version("mpl-best-f1", f"{client.get_run(run_id).info.artifact_uri}/model", run_id=run_id)
+    for source in (str(folder / "model.pt"), "models:/mpl-best-f1/latest", "models:/mpl-best-f1/1", f"runs:/{run_id}/model"):
+        with pytest.raises(ModelError, match=f"selector.model: {source} is not an mpl model file .*UnpicklingError"):
+            LearnedSelector(source, F1(), tracking_uri=uri)
+        assert not marker.exists()
+    with pytest.raises(ModelError, match="no model named 'mpl-best-f2' is registered"):
+        LearnedSelector("models:/mpl-best-f2/latest", F2(), tracking_uri=uri)
+
+
 def _has_runs(db):
     if not db.exists():
         return False
@@ -162,6 +197,7 @@ def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(sm
     _, _, path = small_dataset
     proc, out, db = run_py(tmp_path, "+experiment=train", "features=f2", f"train.dataset={path}", "train.epochs=20")
     assert proc.returncode == 0, proc.stderr
+    assert "pickle" not in (proc.stdout + proc.stderr).lower()  # not an MLflow pickle, and no warning says so
     summary = json.loads((out / "summary.json").read_text())
     assert summary["features"] == "F2" and summary["input_dim"] == 175 and summary["registered_model"] == "mpl-best-f2"
     from mlflow import MlflowClient
@@ -170,8 +206,12 @@ def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(sm
     assert run.info.status == "FINISHED"
     assert len(client.get_metric_history(run.info.run_id, "val_loss")) == summary["epochs"]
     assert run.inputs.dataset_inputs and run.inputs.dataset_inputs[0].dataset.source.endswith("dataset.npz")
-    selector = LearnedSelector("models:/mpl-best-f2/latest", F2(), tracking_uri=f"sqlite:///{db}")
-    assert selector.model.input_dim == 175
+    assert [a.path for a in client.list_artifacts(run.info.run_id, "model")] == ["model/model.pt"]
+    trained = load_regressor(str(out / "model.pt"))
+    for uri in ("models:/mpl-best-f2/latest", f"runs:/{run.info.run_id}/model"):
+        selector = LearnedSelector(uri, F2(), tracking_uri=f"sqlite:///{db}")
+        assert selector.model.input_dim == 175
+        assert all(torch.equal(a, b) for a, b in zip(selector.model.state_dict().values(), trained.state_dict().values()))
 
 
 def test_training_is_deterministic(small_dataset, tmp_path):

@@ -3,7 +3,6 @@
 import csv
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -14,7 +13,7 @@ import pytest
 from mlflow import MlflowClient
 from rerun.chunk import RrdReader
 
-from tests.conftest import ROOT, run_py
+from tests.conftest import ROOT, free_port, run_py
 
 RERUN = Path(sys.executable).with_name("rerun")
 #: The rerun CLI keeps its usage analytics off on CI; tests never let it phone home.
@@ -79,12 +78,6 @@ def test_sweeps_record_nothing_by_default(tmp_path):
                         multirun=True)
     assert proc.returncode == 0, proc.stderr
     assert list(tmp_path.rglob("*.rrd")) == []
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def test_ui_command_serves_the_store_on_loopback(short_run):

@@ -33,7 +33,7 @@ def test_job_run_holds_params_metrics_artifacts_and_commit(tmp_path):
     client, found = runs(db)
     (run,) = found
     assert run.info.status == "FINISHED"
-    assert run.info.run_name == "trk multi/fixed/random u=0.10"
+    assert run.info.run_name == "trk multi/fixed/random u=0.10 n=2"  # n: eval.n_envs was set on the command line
     params = run.data.params
     assert params["method"] == "multi/fixed/random" and params["switching"] == "fixed"
     assert params["simulator"] == "sapien" and params["planner"] == "door_push"
@@ -89,3 +89,20 @@ def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path):
     assert (out / "trk.png").stat().st_size > 1000
     figure = report_main(["--experiment", "trk", "--uri", f"sqlite:///{db}", "--out", str(tmp_path / "redrawn.png")])
     assert figure.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_sweeps_of_different_sizes_have_runs_named_apart(tmp_path):
+    for n_envs in (1, 2):
+        proc, _, db = run_py(tmp_path, "name=trk", "ensemble.size=1,2", f"eval.n_envs={n_envs}", "eval.workers=1",
+                             multirun=True)
+        assert proc.returncode == 0, proc.stderr
+    _, found = runs(db)
+    parents = {r.info.run_id: r.info.run_name for r in found if r.data.tags["mpl.role"] == "sweep"}
+    assert sorted(parents.values()) == ["trk sweep ensemble.size=1,2 eval.n_envs=1", "trk sweep ensemble.size=1,2 eval.n_envs=2"]
+    children = [r for r in found if r.data.tags["mpl.role"] == "job"]
+    assert sorted(r.info.run_name for r in children) == [
+        "trk multi/progress/random u=0.10 n=1", "trk multi/progress/random u=0.10 n=2",
+        "trk single/progress/random u=0.10 n=1", "trk single/progress/random u=0.10 n=2"]
+    for child in children:
+        sweep = parents[child.data.tags["mlflow.parentRunId"]]
+        assert child.data.tags["mpl.sweep_name"] == sweep and sweep.endswith(f"n_envs={child.data.params['eval.n_envs']}")
