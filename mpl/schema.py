@@ -25,6 +25,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from mpl.checks import ConfigError, indices, integer, number
+from mpl.tracking import sqlite_path
 
 #: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
 #: figures can draw lines against (``sweep_plot``).
@@ -229,8 +230,9 @@ def validate(cfg: DictConfig) -> None:
     build(cfg)
     if cfg.cache.episodes or cfg.cache.plans:
         _writable("cache.dir", cfg.cache.dir)
-    if cfg.tracking.enabled and str(cfg.tracking.uri).startswith("sqlite:///"):
-        _writable("tracking.uri", Path(str(cfg.tracking.uri).removeprefix("sqlite:///")).parent)
+    database = sqlite_path(str(cfg.tracking.uri))
+    if cfg.tracking.enabled and database:
+        _writable("tracking.uri", database.parent)
     if cfg.record.dir:
         _writable("record.dir", cfg.record.dir)
     if cfg.job.name == "train":
