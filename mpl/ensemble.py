@@ -27,7 +27,7 @@ def create_ensemble(
     estimate, stream and settings is loaded instead of planned again. ``size`` and
     ``max_hypotheses`` must be what the config's ``ensemble`` allows (ConfigError otherwise).
     """
-    Ensemble(size=size, max_hypotheses=max_hypotheses)  # the schema's checks of ensemble.*
+    Ensemble.check_planning(size, max_hypotheses)
     ensemble = []
     for i in range(size):
         key = cache.key(estimate, (*seed, i)) if cache else None

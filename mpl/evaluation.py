@@ -84,7 +84,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         max_steps=int(cfg.eval.max_steps),
         rng=stream(int(cfg.seed), env_seed, "select"),
         planner=components.planner,
-        history_length=components.selector.history,
+        unstick_noise=float(cfg.ensemble.unstick_noise),
         observer=recorder,
     )
     recording = ""

@@ -67,14 +67,16 @@ def run_episode(
     max_steps: int,
     rng: np.random.Generator,
     planner: Planner | None = None,
-    history_length: int = 1,
+    unstick_noise: float = 0.0,
     observer: Callable[[int, Observation], None] | None = None,
 ) -> Episode:
     """Run one episode of Algorithm 1 in the simulator's current environment.
 
-    With a single plan and a rule with ``unstick_noise``, each re-selection after the first
-    executes a copy of the plan shifted by random end-effector noise (needs ``planner``).
-    ``observer(t, obs)`` sees every observation (for recordings); it must not act.
+    With a single plan and ``unstick_noise`` > 0, each re-selection after the first executes a
+    copy of the plan re-planned with the end effector shifted by U(+-unstick_noise) per axis
+    (``planner.perturb``; the paper's noise that unsticks a single plan). The loop keeps the
+    last ``selector.history`` observations for ``best``. ``observer(t, obs)`` sees every
+    observation (for recordings); it must not act.
     """
     ensemble = list(ensemble)
     base_path = ensemble[0].path
@@ -82,13 +84,13 @@ def run_episode(
     if observer:
         observer(0, obs)
     trace = [obs.vector()]
-    history: deque[Observation] = deque([obs], maxlen=max(1, history_length))
+    history: deque[Observation] = deque([obs], maxlen=max(1, selector.history))
     segments: list[Segment] = []
     policy: PlanPolicy | None = None
     t = 0
     while t < max_steps and not goal.reached(obs):
-        if segments and len(ensemble) == 1 and rule.unstick_noise > 0 and planner is not None:
-            ensemble[0] = planner.make_policy(planner.perturb(base_path, rule.unstick_noise, rng))
+        if segments and len(ensemble) == 1 and unstick_noise > 0 and planner is not None:
+            ensemble[0] = planner.make_policy(planner.perturb(base_path, unstick_noise, rng))
         scores = np.asarray(selector.best(list(history), ensemble, rng), dtype=float)
         choice = int(np.argmax(scores))
         if ensemble[choice] is not policy:  # re-choosing the running plan keeps tracking it

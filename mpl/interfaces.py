@@ -189,10 +189,6 @@ class SwitchingRule(Protocol):
     def progress(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> bool:
         """Keep executing the chosen plan? Called once per timestep before acting."""
 
-    #: With a single plan, a stall is answered by re-planning with this much random
-    #: end-effector offset (metres, each axis) instead of re-selecting the same plan; 0 disables.
-    unstick_noise: float
-
 
 class FeatureSet(Protocol):
     """Turns the observation history and one plan into the input of a learned ``best``.

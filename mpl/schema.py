@@ -73,10 +73,17 @@ class Seeds:
 class Ensemble:
     size: int = MISSING
     max_hypotheses: int = MISSING
+    unstick_noise: float = MISSING  # set by the switching option
 
     def __post_init__(self) -> None:
-        integer("ensemble.size", self.size, 1, MAX_ENSEMBLE)
-        integer("ensemble.max_hypotheses", self.max_hypotheses, 1)
+        self.check_planning(self.size, self.max_hypotheses)
+        number("ensemble.unstick_noise", self.unstick_noise, 0)
+
+    @staticmethod
+    def check_planning(size: int, max_hypotheses: int) -> None:
+        """The rules of what builds an ensemble (also :func:`mpl.ensemble.create_ensemble`'s)."""
+        integer("ensemble.size", size, 1, MAX_ENSEMBLE)
+        integer("ensemble.max_hypotheses", max_hypotheses, 1)
 
 
 @dataclass

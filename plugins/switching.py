@@ -11,8 +11,6 @@ from mpl.interfaces import Goal, Observation, PlanPolicy
 class FixedInterval:
     """``switching=fixed``: re-select every ``interval`` timesteps, whatever happens."""
 
-    unstick_noise = 0.0
-
     def __init__(self, interval: int = 10) -> None:
         self.interval = integer("switching.interval", interval, 1)
         self._steps = 0
@@ -42,12 +40,10 @@ class ProgressRule:
         window: int = 10,
         min_object_progress: float = 0.01,
         min_phase_progress: float = 0.02,
-        unstick_noise: float = 0.10,
     ) -> None:
         self.window = integer("switching.window", window, 1)
         self.min_object_progress = number("switching.min_object_progress", min_object_progress, 0)
         self.min_phase_progress = number("switching.min_phase_progress", min_phase_progress, 0)
-        self.unstick_noise = number("switching.unstick_noise", unstick_noise, 0)
         self._history: deque[tuple[float, float]] = deque(maxlen=window + 1)
 
     def reset(self, obs: Observation, policy: PlanPolicy, goal: Goal) -> None:

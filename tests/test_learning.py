@@ -119,8 +119,7 @@ def test_learned_selector_picks_the_argmax(small_dataset, components, tmp_path):
     assert np.allclose(scores, expected, atol=1e-5)
     from mpl.execution import run_episode
     from plugins.switching import ProgressRule
-    episode = run_episode(sim, ensemble, selector, ProgressRule(), components.task.goal, 5, stream(0),
-                          history_length=selector.history)
+    episode = run_episode(sim, ensemble, selector, ProgressRule(), components.task.goal, 5, stream(0))
     assert episode.segments[0].plan == int(np.argmax(scores))
     assert episode.segments[0].score == pytest.approx(float(np.max(scores)), abs=1e-5)
 

@@ -69,7 +69,7 @@ def test_slow_progress_below_threshold_switches():
     assert steps_until_switch(rule, np.linspace(1.5, 1.45, n), np.linspace(0, 0.1, n)) == 10
 
 
-@pytest.mark.parametrize("bad", [{"window": 0}, {"window": 2.5}, {"unstick_noise": -1}])
+@pytest.mark.parametrize("bad", [{"window": 0}, {"window": 2.5}, {"min_phase_progress": -1}])
 def test_progress_rule_rejects_bad_settings(bad):
     with pytest.raises(ValueError, match="switching"):
         ProgressRule(**bad)
@@ -80,12 +80,12 @@ def test_fixed_rule_rejects_bad_interval():
         FixedInterval(interval=0)
 
 
-def _episode(components, index, rule, size=3, max_steps=200):
+def _episode(components, index, rule, size=3, max_steps=200, unstick_noise=0.0):
     sim = components.simulator
     sim.reset(index)
     ensemble = create_ensemble(components.planner, sim.estimate(), components.task.goal, size, (0, index))
     return run_episode(sim, ensemble, RandomSelector(), rule, components.task.goal, max_steps,
-                       stream(0, index, "select"), planner=components.planner)
+                       stream(0, index, "select"), planner=components.planner, unstick_noise=unstick_noise)
 
 
 def test_fixed_rule_in_an_episode_reselects_every_n_steps(components):
@@ -113,16 +113,24 @@ def test_episode_stops_at_success(exact_components):
     assert covered == pytest.approx(doors[0] - doors[-1])
 
 
-def test_single_plan_with_progress_rule_is_perturbed_on_reselection(components):
+def test_single_plan_is_perturbed_on_reselection_with_unstick_noise(components):
     """A rule that always switches: with noise the single plan is replaced, without it kept."""
-    def rule(noise):
-        return ProgressRule(window=3, min_object_progress=10.0, min_phase_progress=10.0, unstick_noise=noise)
-
-    noisy = _episode(components, 4, rule(0.1), size=1, max_steps=30)
-    plain = _episode(components, 4, rule(0.0), size=1, max_steps=30)
+    rule = ProgressRule(window=3, min_object_progress=10.0, min_phase_progress=10.0)
+    noisy = _episode(components, 4, rule, size=1, max_steps=30, unstick_noise=0.1)
+    plain = _episode(components, 4, rule, size=1, max_steps=30)
     for episode in (noisy, plain):
         assert episode.switch_steps == list(range(0, episode.steps, 3))
     assert set(noisy.choices) == {0}
     assert np.allclose(noisy.observations[:4], plain.observations[:4])
     steps = min(noisy.steps, plain.steps) + 1
     assert not np.allclose(noisy.observations[:steps], plain.observations[:steps], atol=1e-3)
+
+
+def test_each_switching_option_sets_the_single_plan_noise():
+    """The paper: a single plan gets +-10 cm of unstick noise under the progress rule, none under fixed."""
+    from tests.conftest import compose_config
+
+    assert compose_config("switching=progress").ensemble.unstick_noise == 0.10
+    assert compose_config("switching=fixed").ensemble.unstick_noise == 0.0
+    assert compose_config("switching=fixed", "ensemble.unstick_noise=0.05").ensemble.unstick_noise == 0.05
+    assert "unstick_noise" not in compose_config("switching=progress").switching

@@ -107,7 +107,7 @@ FLOAT_CASES = _float_cases()
 def test_the_float_keys_were_found():
     keys = {key for _, key in FLOAT_CASES}
     assert {"train.lr", "train.val_fraction", "task.uncertainty", "task.friction[1]", "simulator.stiffness",
-            "planner.controller.kp", "planner.paddle.offset", "switching.unstick_noise"} <= keys
+            "planner.controller.kp", "planner.paddle.offset", "ensemble.unstick_noise"} <= keys
     assert any(option == "simulator=mujoco" for option, _ in FLOAT_CASES)
 
 
