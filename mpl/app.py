@@ -28,7 +28,7 @@ from mpl.tracking import JobRun, flatten, job_run, log_config, size_suffix
 #: Config keys logged as MLflow params of every job (the whole config is an artifact).
 PARAM_KEYS = ("name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
               "eval.n_envs", "eval.max_steps")
-GROUPS = ("task", "simulator", "planner", "switching", "selector", "features")
+GROUPS = ("task", "simulator", "planner", "switching", "selector", "features", "executor")
 
 
 def choices(cfg: DictConfig) -> dict[str, str]:
@@ -87,7 +87,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}{size_suffix(cfg)}", out,
-                 job_key(cfg)) as run:
+                 job_key(cfg, components.selector.fingerprint)) as run:
         _start(cfg, out, label, run)
         start = time.perf_counter()
         records, traces = [], []
@@ -124,7 +124,7 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
     components = build_components(cfg)
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out,
-                 job_key(cfg)) as run:
+                 job_key(cfg, components.selector.fingerprint)) as run:
         _start(cfg, out, label, run)
         dataset, records = collect(cfg, components=components)
         path = dataset.save(out / "dataset.npz")
@@ -149,7 +149,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     features = instantiate(cfg.features)
     build_model(cfg, features)
     label = f"best-{type(features).__name__}"
-    key = job_key(cfg, {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
+    key = job_key(cfg, "", {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
                         "model": OmegaConf.to_container(cfg.model, resolve=True)})
     with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out, key) as run:
         _start(cfg, out, label, run)

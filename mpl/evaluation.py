@@ -172,7 +172,7 @@ def iter_episodes(
     n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
     components = components or build_components(cfg)
     valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
-    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg), valid) if cfg.cache.episodes else None
+    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint), valid) if cfg.cache.episodes else None
     recorded = set(recorded_episodes(cfg))
     results: dict[int, tuple] = {}
     if store:

@@ -212,11 +212,14 @@ class Selector(Protocol):
 
     ``history`` is how many observations ``best`` reads (the loop keeps that many);
     ``predicts_progress`` says whether its scores are predicted progress (the door angle a plan
-    will close), which recordings then plot against the progress realised.
+    will close), which recordings then plot against the progress realised; ``fingerprint`` is a
+    digest of whatever decides its scores beyond its config (a learned model's weights, ``""``
+    when the config decides everything), which the episode cache keys on.
     """
 
     history: int
     predicts_progress: bool
+    fingerprint: str
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator

@@ -8,6 +8,8 @@ standard deviation, stored inside the model so a saved model is self-contained.
 from __future__ import annotations
 
 import copy
+import hashlib
+import json
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -59,6 +61,14 @@ class ProgressRegressor(nn.Module):
     def predict(self, x: np.ndarray) -> np.ndarray:
         self.eval()
         return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32)).numpy()
+
+    def digest(self) -> str:
+        """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
+        h = hashlib.sha256(json.dumps(self.spec(), sort_keys=True).encode())
+        for name, tensor in self.state_dict().items():
+            h.update(name.encode())
+            h.update(tensor.detach().cpu().numpy().tobytes())
+        return h.hexdigest()[:20]
 
     def spec(self) -> dict:
         return {"format": MODEL_FORMAT, "input_dim": self.input_dim, "hidden": self.hidden,

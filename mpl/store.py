@@ -64,20 +64,19 @@ def _section(cfg: DictConfig, key: str) -> Any:
     return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
-def episode_key(cfg: DictConfig) -> str:
-    """Hash of the episode-relevant config, the files it names (a model's bytes) and the code."""
+def episode_key(cfg: DictConfig, selector: str) -> str:
+    """Hash of the episode-relevant config, the selector's ``fingerprint`` (a model's weights, which
+    a ``models:/NAME/latest`` config does not pin) and the code."""
     payload = {k: _section(cfg, k) for k in EPISODE_KEYS}
     payload["eval"] = {k: cfg.eval[k] for k in EPISODE_EVAL_KEYS}
-    model = OmegaConf.select(cfg, "selector.model")
-    if model and Path(str(model)).is_file():
-        payload["model_sha256"] = hashlib.sha256(Path(str(model)).read_bytes()).hexdigest()
+    payload["selector_fingerprint"] = selector
     payload["code"] = code_version()
     return digest(payload)
 
 
-def job_key(cfg: DictConfig, extra: Any = None) -> str:
+def job_key(cfg: DictConfig, selector: str, extra: Any = None) -> str:
     """Hash of what a job computes: its episodes' key, the job and its scale, and ``extra``."""
-    return digest({"episodes": episode_key(cfg), "job": cfg.job.name, "name": cfg.name, "n_envs": cfg.eval.n_envs,
+    return digest({"episodes": episode_key(cfg, selector), "job": cfg.job.name, "name": cfg.name, "n_envs": cfg.eval.n_envs,
                    "label": cfg.get("label"), "extra": extra})
 
 

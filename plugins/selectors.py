@@ -16,6 +16,7 @@ class RandomSelector:
 
     history = 1
     predicts_progress = False
+    fingerprint = ""
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
@@ -40,6 +41,7 @@ class LearnedSelector:
         torch.set_num_threads(1)
         self.model = load_regressor(model, tracking_uri)
         check_compatible(self.model, features)
+        self.fingerprint = self.model.digest()  # models:/NAME/latest names other weights after a training
         self.features = features
         self.history = features.history
 

@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+import torch
 
 from mpl.store import EpisodeStore, PlanCache
 from tests.conftest import run_py
@@ -98,3 +99,38 @@ def test_a_cache_entry_cannot_run_code(tmp_path):
     # Numbers and the project's own classes still load.
     store.put_episode(1, {"a": [1.5, 2]})
     assert store.get_episode(1) == {"a": [1.5, 2]}
+
+
+def _register(uri: str, model_file: Path) -> None:
+    from mpl.tracking import JobRun, client_for, experiment_id
+    from mpl.training import register
+
+    client = client_for(uri)
+    run = JobRun(client, client.create_run(experiment_id(client, "models")).info.run_id)
+    run.log_artifact(model_file, "model")
+    register(run, "mpl-best-f1")
+
+
+def test_a_retrained_registry_model_is_not_served_from_the_cache(tmp_path):
+    """``models:/NAME/latest`` names other weights after a training: episodes run by the old model
+    must not be reused for the new one (their key holds the weights' digest, not only the URI)."""
+    from mpl.learning import ProgressRegressor
+
+    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
+    files = []
+    for seed in (0, 1):
+        torch.manual_seed(seed)
+        (tmp_path / f"m{seed}").mkdir()
+        files.append(ProgressRegressor(29, feature_set="F1").save(tmp_path / f"m{seed}" / "model.pt"))
+    args = (*QUIET, "method=learned_f1", "models.f1=models:/mpl-best-f1/latest", f"tracking.uri={uri}")
+
+    def timings():
+        proc, out, _ = run_py(tmp_path / "a", *args)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return [r["wall_time"] for r in episodes(out)]
+
+    _register(uri, files[0])
+    first = timings()
+    assert timings() == first  # the same model: served from the cache
+    _register(uri, files[1])
+    assert timings() != first  # the new latest: run again

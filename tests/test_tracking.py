@@ -36,7 +36,7 @@ def test_job_run_holds_params_metrics_artifacts_and_commit(tmp_path):
     assert run.info.run_name == "trk multi/fixed/random u=0.10 n=2"  # n: eval.n_envs was set on the command line
     params = run.data.params
     assert params["method"] == "multi/fixed/random" and params["switching"] == "fixed"
-    assert params["simulator"] == "sapien" and params["planner"] == "door_push"
+    assert params["simulator"] == "sapien" and params["planner"] == "door_push" and params["executor"] == "local"
     assert params["ensemble.size"] == "2" and params["task.uncertainty"] == "0.1" and params["switching.interval"] == "10"
     for metric in ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
                    "std_distance_to_goal", "wall_time"):
