@@ -37,7 +37,7 @@ from mpl.store import digest
 
 log = logging.getLogger(__name__)
 
-Result = Any  # (EpisodeRecord, Episode | None), built by mpl.evaluation.run_safely
+Result = Any  # (EpisodeRecord, Episode | FailedEpisode), built by mpl.evaluation.run_safely
 Work = Callable[[Any, DictConfig, int, int, bool], Result]
 #: Exit status of a local worker whose parent died.
 PARENT_DIED = 87
