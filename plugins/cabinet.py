@@ -11,11 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
 from mpl.checks import ConfigError, interval, number, vector
 from mpl.interfaces import Goal
+from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, with_dynamics, write_urdf
 
 
 @dataclass(frozen=True)
@@ -132,6 +134,13 @@ class Environment:
     cabinet: Cabinet
     door_friction: float
     door_damping: float
+    #: The articulated object to build, its root link at ``cabinet.pose``.
+    object: ArticulatedObject
+
+    @property
+    def object_pose(self) -> CabinetPose:
+        """Where the articulated object's root frame stands in the world."""
+        return self.cabinet.pose
 
 
 def _unit_quaternion(key: str, quat: Sequence[float]) -> np.ndarray:
@@ -139,6 +148,22 @@ def _unit_quaternion(key: str, quat: Sequence[float]) -> np.ndarray:
     if np.linalg.norm(q) < 1e-9:
         raise ConfigError(f"{key} must be a quaternion (w, x, y, z), not all 0, got {list(quat)}")
     return q / np.linalg.norm(q)
+
+
+def _user_urdf(spec: dict):
+    """``task.object``: None for the generated cabinet, else the checked URDF and its acted joint."""
+    unknown = set(spec) - {"urdf", "joint"}
+    if unknown:
+        raise ConfigError(f"task.object: unknown keys {sorted(unknown)}; allowed: ['joint', 'urdf']")
+    if spec.get("urdf") is None:
+        return None
+    path = Path(spec["urdf"]).expanduser()
+    if not path.is_file():
+        raise ConfigError(f"task.object.urdf: no such file {str(path)!r}")
+    joint = spec.get("joint")
+    if not isinstance(joint, str):
+        raise ConfigError(f"task.object.joint must name the URDF's acted joint, got {joint!r}")
+    return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}"), joint
 
 
 class CabinetDoorTask:
@@ -178,6 +203,8 @@ class CabinetDoorTask:
         yaw_uncertainty: float = 0.0,
         width_uncertainty: float = 0.0,
         reference_orientation: Sequence[float] = (0.0, 1.0, 0.0, 0.0),
+        door_mass: float = 2.0,
+        object: dict | None = None,
     ) -> None:
         self.geometry = geometry if isinstance(geometry, CabinetGeometry) else CabinetGeometry(**geometry)
         self.estimate = Cabinet(CabinetPose(np.asarray(vector("task.nominal_position", nominal_position, 3)),
@@ -191,6 +218,20 @@ class CabinetDoorTask:
         self.initial_door_angle = number("task.initial_door_angle", initial_door_angle, 0, ends="(]")
         self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_door_angle, "()")
         self.reference_orientation = _unit_quaternion("task.reference_orientation", reference_orientation)
+        self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
+        self._user_urdf = _user_urdf(object or {})
+        if self._user_urdf is not None and self.width_uncertainty > 0:
+            raise ConfigError("task.width_uncertainty must be 0 with task.object.urdf: a user's URDF has no width to vary")
+
+    def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
+        """The articulated object as URDF: the user's ``task.object.urdf``, or the cabinet of
+        ``geometry``; its acted joint with ``friction`` and ``damping``."""
+        if self._user_urdf is None:
+            text, joint = cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge"
+        else:
+            root, joint = self._user_urdf
+            text = with_dynamics(root, joint, friction, damping)
+        return ArticulatedObject(write_urdf(text), joint, robot_name(text))
 
     def position_error(self, rng: np.random.Generator) -> np.ndarray:
         """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""
@@ -215,8 +256,9 @@ class CabinetDoorTask:
         rng = np.random.default_rng(np.random.SeedSequence([seed, 0xCAB]))
         cabinet = self.estimate.translated(self.position_error(rng))
         friction, damping = float(rng.uniform(*self.friction)), float(rng.uniform(*self.damping))
-        return Environment(seed=seed, cabinet=self.shape_error(cabinet, rng), door_friction=friction,
-                           door_damping=damping)
+        cabinet = self.shape_error(cabinet, rng)
+        return Environment(seed=seed, cabinet=cabinet, door_friction=friction, door_damping=damping,
+                           object=self.articulated_object(cabinet.geometry, friction, damping))
 
     @property
     def goal(self) -> Goal:

@@ -32,7 +32,6 @@ class CabinetDoorWorld(ABC):
         stiffness: float = 1000.0,
         damping: float = 100.0,
         force_limit: float = 100.0,
-        door_mass: float = 2.0,
     ) -> None:
         self.task = task
         self.home = np.array(vector("simulator.home", home, len(panda.ARM_JOINTS)))
@@ -42,7 +41,6 @@ class CabinetDoorWorld(ABC):
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
         self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
                            (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
-        self.door_mass = number("simulator.door_mass", door_mass, 0, ends="(]")
         self.env: Environment | None = None
         self._target = self.home.copy()
         self._recorded: dict | None = None

@@ -172,7 +172,8 @@ def test_hypotheses_carry_yaw_and_width_errors_when_on(components):
     on = CabinetDoorTask(task.geometry, task.estimate.pose.position, task.estimate.pose.yaw, task.uncertainty,
                          task.friction, task.damping, task.success_threshold, yaw_uncertainty=0.1,
                          width_uncertainty=0.03)
-    planner.task, saved = on, planner.task
+    saved = planner.task
+    planner.task = planner.collision.task = on
     try:
         sim.reset(0)
         rng = stream(4)
@@ -181,12 +182,12 @@ def test_hypotheses_carry_yaw_and_width_errors_when_on(components):
         assert cabinet.pose.yaw != task.estimate.pose.yaw and cabinet.geometry.width != task.geometry.width
         path = planner.plan(hypothesis, task.goal, rng)
         planner.collision.set_cabinet(cabinet)
-        assert np.isclose(planner.collision.geometry.width, cabinet.geometry.width)
+        assert np.isclose(planner.collision.object.leaf.size[0], cabinet.geometry.width)
         assert all(planner.collision.colliding_pairs(q, a) == [] for q, a in zip(path.joints, path.object_joints[:, 0]))
         contact = path.info["contact"]
         final = planner._hand_target(cabinet, path.object_joints[-1, 0], contact, 0.0)
         reached = planner.robot.frame_pose(path.joints[-1], planner.robot.hand_frame)
         assert np.linalg.norm(reached.translation - final.translation) < 1e-3
     finally:
-        planner.task = saved
+        planner.task = planner.collision.task = saved
         planner.collision.set_cabinet(task.estimate)

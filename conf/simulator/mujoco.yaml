@@ -6,5 +6,4 @@ control_dt: 0.05                 # one timestep of Algorithm 1: 200 timesteps ar
 stiffness: 1000.0                # joint drive (position actuator) stiffness
 damping: 100.0                   # joint drive damping
 force_limit: 100.0               # joint drive force limit
-door_mass: 2.0                   # kg
 integrator: implicitfast         # euler | implicit | implicitfast

@@ -1,78 +1,189 @@
-"""The planner's collision model: the Panda's meshes against a hypothesised cabinet (coal)."""
+"""The planner's collision model: the Panda's meshes against a hypothesised articulated object.
+
+The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
+collision geometry; its acted joint is set from the planner's angle, every other joint at 0.
+"""
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from plugins.cabinet import Cabinet, CabinetGeometry, door_box_pose
+from mpl.checks import ConfigError
+from plugins.articulated import ArticulatedObject
+from plugins.cabinet import Cabinet, CabinetDoorTask
 from plugins.panda import PandaModel
 
 
-def _box(half_size: np.ndarray) -> coal.Box:
-    return coal.Box(*(2 * np.asarray(half_size, dtype=float)))
+@dataclass(frozen=True)
+class ObjectModel:
+    """One URDF as Pinocchio sees it: kinematics, collision geometry, the acted joint."""
+
+    model: pin.Model
+    geom: pin.GeometryModel
+    joint: int
+    moving: frozenset[int]
+
+    def placements(self, angle: float) -> list[pin.SE3]:
+        """Every collision object's placement in the object's root frame at ``angle``."""
+        q = pin.neutral(self.model)
+        q[self.model.joints[self.joint].idx_q] = angle
+        data, gdata = self.model.createData(), self.geom.createData()
+        pin.forwardKinematics(self.model, data, q)
+        pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
+        return [gdata.oMg[i].copy() for i in range(self.geom.ngeoms)]
+
+
+    @functools.cached_property
+    def leaf(self) -> Leaf:
+        """The first box that the acted joint moves, as a door leaf (see :class:`Leaf`)."""
+        boxes = [i for i in sorted(self.moving) if isinstance(self.geom.geometryObjects[i].geometry, coal.Box)]
+        if not boxes:
+            raise ConfigError("planner=door_push: the acted joint moves no box to push")
+        index = boxes[0]
+        closed = self.placements(0.0)[index]
+        data = self.model.createData()
+        pin.forwardKinematics(self.model, data, pin.neutral(self.model))
+        hinge = data.oMi[self.joint]
+        axis = hinge.rotation @ _joint_axis(self.model.joints[self.joint])
+        rot = closed.rotation
+        normal = int(np.argmax(np.abs(rot[0])))  # the box axis nearest the object's front (+x)
+        rest = [k for k in range(3) if k != normal]
+        height = max(rest, key=lambda k: abs(rot[:, k] @ axis))
+        width = next(k for k in rest if k != height)
+        up = rot[2, height] if abs(rot[2, height]) > 0.5 else rot[:, height] @ axis
+        away = rot[:, width] @ (closed.translation - hinge.translation)
+        signs = np.zeros(3)
+        signs[[normal, width, height]] = np.sign([rot[0, normal], away, up])
+        return Leaf(index, normal, width, height, signs, np.asarray(self.geom.geometryObjects[index].geometry.halfSide))
+
+
+def _joint_axis(joint: pin.JointModel) -> np.ndarray:
+    """A revolute joint's axis in its own frame."""
+    name = joint.shortname()
+    if name.startswith("JointModelR") and name[-1] in "XYZ":
+        return np.eye(3)[("XYZ").index(name[-1])]
+    if hasattr(joint, "extract"):
+        joint = joint.extract()
+    if hasattr(joint, "axis"):
+        return np.asarray(joint.axis, dtype=float)
+    raise ConfigError(f"planner=door_push: the acted joint must be revolute, got a {name}")
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """A door leaf: box ``index`` of the object; in its frame, axis ``normal`` (times its sign)
+    points out of the face a closing push touches, ``width`` away from the hinge, ``height`` up."""
+
+    index: int
+    normal: int
+    width: int
+    height: int
+    signs: np.ndarray
+    half: np.ndarray
+
+    @property
+    def size(self) -> tuple[float, float]:
+        """The face's extent: from the hinge, and along the hinge."""
+        return 2 * float(self.half[self.width]), 2 * float(self.half[self.height])
+
+    def point(self, distance: float, height: float) -> np.ndarray:
+        """A point on the face, ``distance`` from the hinge edge and ``height`` from the bottom."""
+        local = np.zeros(3)
+        local[self.normal] = self.half[self.normal]
+        local[self.width] = distance - self.half[self.width]
+        local[self.height] = height - self.half[self.height]
+        return self.signs * local
+
+    def outward(self) -> np.ndarray:
+        return self.signs[self.normal] * np.eye(3)[self.normal]
+
+
+@functools.lru_cache(maxsize=64)
+def load_object(obj: ArticulatedObject) -> ObjectModel:
+    model = pin.buildModelFromUrdf(str(obj.urdf))
+    geom = pin.buildGeomFromUrdf(model, str(obj.urdf), pin.GeometryType.COLLISION)
+    for g in geom.geometryObjects:
+        g.name = f"{obj.name}/{g.name}"
+    joint = model.getJointId(obj.joint)
+    subtree = set(model.subtrees[joint])
+    moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
+    return ObjectModel(model, geom, joint, moving)
 
 
 class CabinetCollisionModel:
-    """Self-collision (SRDF pairs) plus every robot link against the cabinet body and door.
+    """Self-collision (SRDF pairs) plus every robot link against the articulated object.
 
-    ``contact_links`` may touch the door: they are the pushing end of the arm, and the planned
-    contact puts them on the door's surface.
+    ``contact_links`` may touch the parts that the acted joint moves (the door): they are the
+    pushing end of the arm, and the planned contact puts them on the door's surface.
     """
 
-    def __init__(self, robot: PandaModel, geometry: CabinetGeometry, contact_links: Iterable[str]) -> None:
+    def __init__(self, robot: PandaModel, task: CabinetDoorTask, contact_links: Iterable[str]) -> None:
         if robot.geom is None:
             raise ValueError("the collision model needs a PandaModel built with collision=True")
         self.robot = robot
-        self.geometry = geometry
+        self.task = task
+        self.object = load_object(task.articulated_object(task.geometry))
         geom = robot.geom.clone()
         robot_ids = list(range(geom.ngeoms))
-        self._body = self._add_box(geom, "cabinet_body", geometry.body_half_size)
-        self._door = self._add_box(geom, "cabinet_door", geometry.door_half_size)
+        self._ids = [geom.addGeometryObject(pin.GeometryObject(g.name, 0, pin.SE3.Identity(), g.geometry))
+                     for g in self.object.geom.geometryObjects]
         allowed = set(contact_links)
         known = {robot.model.frames[g.parentFrame].name for g in geom.geometryObjects[: len(robot_ids)]}
         unknown = allowed - known
         if unknown:
-            raise ValueError(f"planner.contact_links: unknown links {sorted(unknown)}; known: {sorted(known)}")
+            raise ConfigError(f"planner.contact_links: unknown links {sorted(unknown)}; known: {sorted(known)}")
         for gid in robot_ids:
-            geom.addCollisionPair(pin.CollisionPair(gid, self._body))
             link = robot.model.frames[geom.geometryObjects[gid].parentFrame].name
-            if link not in allowed:
-                geom.addCollisionPair(pin.CollisionPair(gid, self._door))
+            for k, oid in enumerate(self._ids):
+                if link not in allowed or k not in self.object.moving:
+                    geom.addCollisionPair(pin.CollisionPair(gid, oid))
         self.geom = geom
         self.data = geom.createData()
         self._cabinet: Cabinet | None = None
 
-    @staticmethod
-    def _add_box(geom: pin.GeometryModel, name: str, half_size: np.ndarray) -> int:
-        return geom.addGeometryObject(pin.GeometryObject(name, 0, pin.SE3.Identity(), _box(half_size)))
-
     def set_cabinet(self, cabinet: Cabinet) -> None:
-        """Place the hypothesised cabinet; resize its boxes if its geometry differs."""
-        g = cabinet.geometry
-        if g != self.geometry:
-            for gid, half_size in ((self._body, g.body_half_size), (self._door, g.door_half_size)):
-                self.geom.geometryObjects[gid].geometry = _box(half_size)
-            self.geometry = g
+        """Place the hypothesised object; reload its shapes if its geometry gives another URDF."""
+        obj = self.model_of(cabinet)
+        if obj is not self.object:
+            for oid, g in zip(self._ids, obj.geom.geometryObjects):
+                self.geom.geometryObjects[oid].geometry = g.geometry
+            self.object = obj
             self.data = self.geom.createData()  # collision objects are made from the geometries
-        pose = cabinet.pose
-        self.geom.geometryObjects[self._body].placement = pin.SE3(pose.rotation(), pose.to_world(g.body_center))
         self._cabinet = cabinet
 
-    def _place_door(self, angle: float) -> None:
-        rot, center = door_box_pose(self.geometry, self._cabinet.pose, angle)
-        self.geom.geometryObjects[self._door].placement = pin.SE3(rot, center)
+    def model_of(self, cabinet: Cabinet) -> ObjectModel:
+        return load_object(self.task.articulated_object(cabinet.geometry))
+
+    def world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
+        """The collision objects of ``cabinet`` (a hypothesis) in the world at ``angle``."""
+        pose = cabinet.pose
+        root = pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
+        return [root * m for m in self.model_of(cabinet).placements(angle)]
+
+    def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float) -> tuple[np.ndarray, np.ndarray]:
+        """A point on the door leaf's pushed face and the face's outward normal, in the world
+        (``distance`` from the hinge edge, ``height`` from the bottom edge)."""
+        leaf = self.model_of(cabinet).leaf
+        placement = self.world_placements(cabinet, angle)[leaf.index]
+        return placement.act(leaf.point(distance, height)), placement.rotation @ leaf.outward()
+
+    def _place(self, angle: float) -> None:
+        for oid, placement in zip(self._ids, self.world_placements(self._cabinet, angle)):
+            self.geom.geometryObjects[oid].placement = placement
 
     def collides(self, q: np.ndarray, door_angle: float) -> bool:
-        self._place_door(door_angle)
+        self._place(door_angle)
         return bool(pin.computeCollisions(self.robot.model, self.robot.data, self.geom, self.data, q, True))
 
     def colliding_pairs(self, q: np.ndarray, door_angle: float) -> list[tuple[str, str]]:
         """Names of the colliding pairs, for diagnostics and tests."""
-        self._place_door(door_angle)
+        self._place(door_angle)
         pin.computeCollisions(self.robot.model, self.robot.data, self.geom, self.data, q, False)
         names = [g.name for g in self.geom.geometryObjects]
         return [

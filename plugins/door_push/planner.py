@@ -29,7 +29,7 @@ import pinocchio as pin
 from mpl.checks import ConfigError, integer, interval, number
 from mpl.geometry import hemisphere, quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
-from plugins.cabinet import Cabinet, CabinetDoorTask, door_box_pose, door_surface_point
+from plugins.cabinet import Cabinet, CabinetDoorTask
 from plugins.door_push.collision import CabinetCollisionModel
 from plugins.door_push.policy import (
     PANDA_ACCELERATION_LIMIT,
@@ -90,11 +90,8 @@ class DoorPushPlanner:
         controller: dict | None = None,
     ) -> None:
         self.task = task
-        self.geometry = task.geometry
         self.contact_distance = interval("planner.contact_distance", contact_distance)
         self.contact_height = interval("planner.contact_height", contact_height)
-        if self.contact_distance[1] > self.geometry.door_width or self.contact_height[1] > self.geometry.door_height:
-            raise ConfigError("planner.contact_distance/contact_height must lie on the door")
         self.n_approach = integer("planner.approach_waypoints", approach_waypoints, 1)
         self.n_insert = integer("planner.insert_waypoints", insert_waypoints, 1)
         self.n_push = integer("planner.push_waypoints", push_waypoints, 1)
@@ -108,7 +105,10 @@ class DoorPushPlanner:
         self.gains = TrackingGains(**(controller or {}))
         self.control_dt = float(control_dt)
         self.robot = PandaModel(collision=True)
-        self.collision = CabinetCollisionModel(self.robot, self.geometry, contact_links)
+        self.collision = CabinetCollisionModel(self.robot, task, contact_links)
+        width, height = self.collision.object.leaf.size
+        if self.contact_distance[1] > width or self.contact_height[1] > height:
+            raise ConfigError(f"planner.contact_distance/contact_height must lie on the door ({width:g} m wide, {height:g} m tall)")
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
         self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT
@@ -164,7 +164,7 @@ class DoorPushPlanner:
         )
 
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
-        point, normal = door_surface_point(cabinet.geometry, cabinet.pose, angle, contact.distance, contact.height)
+        point, normal = self.collision.surface_point(cabinet, angle, contact.distance, contact.height)
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
         nx, ny, nz = normal
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
@@ -172,14 +172,10 @@ class DoorPushPlanner:
         return pin.SE3(rot, position)
 
     def _ghost(self, cabinet: Cabinet, angle: float) -> list[dict]:
-        """The hypothesised cabinet as boxes (for recordings): the body and the door at ``angle``."""
-        g, pose = cabinet.geometry, cabinet.pose
-        door_rot, door_center = door_box_pose(g, pose, angle)
-        return [
-            {"center": pose.to_world(g.body_center), "half_size": g.body_half_size,
-             "quaternion": quat_from_matrix(pose.rotation())},
-            {"center": door_center, "half_size": g.door_half_size, "quaternion": quat_from_matrix(door_rot)},
-        ]
+        """The hypothesised object's boxes (for recordings), its acted joint at ``angle``."""
+        shapes = self.collision.model_of(cabinet).geom.geometryObjects
+        return [{"center": m.translation, "half_size": np.asarray(g.geometry.halfSide), "quaternion": quat_from_matrix(m.rotation)}
+                for g, m in zip(shapes, self.collision.world_placements(cabinet, angle))]
 
     def _ee_pose(self, q: np.ndarray) -> np.ndarray:
         pose = self.robot.frame_pose(q)

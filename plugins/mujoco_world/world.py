@@ -5,8 +5,9 @@ See :class:`plugins.cabinet.CabinetDoorTask` for the task and
 example-robot-data's URDF by MuJoCo's own URDF importer (collision meshes, which MuJoCo
 collides as convex hulls, as SAPIEN does); joint-position actuators with the same stiffness,
 damping and force limit; gravity compensated on the robot's bodies (``gravcomp``); the robot's
-links collide with the cabinet but not with each other, as in SAPIEN. The cabinet is built from
-the same geometry config, its door a hinge with the environment's damping and friction loss.
+links collide with the object but not with each other, as in SAPIEN. The articulated object is
+the environment's URDF (:mod:`plugins.articulated`) read by the same importer and attached at
+its pose; its joints keep the URDF's damping and friction (as friction loss).
 """
 
 from __future__ import annotations
@@ -20,20 +21,24 @@ import numpy as np
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
-from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
+from plugins.cabinet import CabinetDoorTask, Environment, rot_z
 from plugins.world_base import CabinetDoorWorld
 
-#: contype/conaffinity bits: robot geoms touch cabinet geoms, neither touches its own kind.
-_ROBOT_BITS, _CABINET_BITS = (2, 1), (1, 2)
+#: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
+_ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
+
+
+def mujoco_urdf(text: str) -> str:
+    """A URDF as MuJoCo should read it: no visuals, no fused links (every link stays a body)."""
+    text = re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
+    compiler = '<mujoco><compiler fusestatic="false" discardvisual="true" strippath="false"/></mujoco>'
+    return re.sub(r"(<robot\b[^>]*>)", r"\1" + compiler, text, count=1)
 
 
 @functools.cache
 def panda_urdf_text() -> str:
-    """The published URDF, readable by MuJoCo: absolute mesh paths, no visuals, no fused links."""
-    text = panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/")
-    text = re.sub(r"<visual>.*?</visual>", "", text, flags=re.S)
-    compiler = '<mujoco><compiler fusestatic="false" discardvisual="true" strippath="false"/></mujoco>'
-    return re.sub(r"(<robot [^>]*>)", r"\1" + compiler, text, count=1)
+    """The published URDF, readable by MuJoCo: absolute mesh paths (see :func:`mujoco_urdf`)."""
+    return mujoco_urdf(panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/"))
 
 
 class MujocoWorld(CabinetDoorWorld):
@@ -59,14 +64,15 @@ class MujocoWorld(CabinetDoorWorld):
             body.gravcomp = 1.0
         for geom in spec.geoms:
             geom.contype, geom.conaffinity = _ROBOT_BITS
+        self._robot_bodies = len(spec.bodies)
         self._add_actuators(spec)
-        self._add_cabinet(spec, env)
+        prefix = self._add_object(spec, env)
         model = spec.compile()
         data = mujoco.MjData(model)
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
-        self._door_q = model.jnt_qposadr[model.joint("door_hinge").id]
+        self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
         data.qpos[self._arm_q] = self.home
-        data.qpos[self._door_q] = self.task.initial_door_angle
+        data.qpos[self._acted_q] = self.task.initial_door_angle
         data.ctrl[: len(panda.ARM_JOINTS)] = self.home
         mujoco.mj_forward(model, data)
         self.model, self.data = model, data
@@ -80,17 +86,16 @@ class MujocoWorld(CabinetDoorWorld):
             actuator.forcelimited = True
             actuator.forcerange = [-force_limit, force_limit]
 
-    def _add_cabinet(self, spec: mujoco.MjSpec, env: Environment) -> None:
-        g: CabinetGeometry = env.cabinet.geometry
-        pose = env.cabinet.pose
-        body = spec.worldbody.add_body(name="cabinet_body", pos=pose.position, quat=quat_from_matrix(rot_z(pose.yaw)))
-        body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=g.body_center, size=g.body_half_size,
-                      contype=_CABINET_BITS[0], conaffinity=_CABINET_BITS[1])
-        door = body.add_body(name="cabinet_door", pos=g.hinge_origin)
-        door.add_joint(name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, -1.0],
-                       range=[0.0, np.pi / 2], damping=env.door_damping, frictionloss=env.door_friction)
-        door.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, pos=g.door_center_in_door, size=g.door_half_size,
-                      mass=self.door_mass, contype=_CABINET_BITS[0], conaffinity=_CABINET_BITS[1])
+    def _add_object(self, spec: mujoco.MjSpec, env: Environment) -> str:
+        """Attach the articulated object's URDF at the environment's pose; returns its name prefix."""
+        child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
+        for geom in child.geoms:
+            geom.contype, geom.conaffinity = _OBJECT_BITS
+        pose = env.object_pose
+        frame = spec.worldbody.add_frame(pos=pose.position, quat=quat_from_matrix(rot_z(pose.yaw)))
+        prefix = f"{env.object.name}/"
+        frame.attach_body(child.worldbody.first_body(), prefix, "")
+        return prefix
 
     def close(self) -> None:
         self.model = self.data = None
@@ -99,8 +104,8 @@ class MujocoWorld(CabinetDoorWorld):
     def _find_bodies(self) -> dict[str, int]:
         m = self.model
         with_geoms = set(m.geom_bodyid.tolist())
-        names = {"cabinet_body": "cabinet/body", "cabinet_door": "cabinet/door"}
-        return {names.get(m.body(b).name, f"robot/{m.body(b).name}"): b for b in sorted(with_geoms) if b > 0}
+        robot = range(1, self._robot_bodies)
+        return {(f"robot/{m.body(b).name}" if b in robot else m.body(b).name): b for b in sorted(with_geoms) if b > 0}
 
     def shapes(self) -> list[Shape]:
         m, out = self.model, []
@@ -130,7 +135,7 @@ class MujocoWorld(CabinetDoorWorld):
         return Observation(
             ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),
             joints=d.qpos[self._arm_q].copy(),
-            object_joints=d.qpos[[self._door_q]].copy(),
+            object_joints=d.qpos[[self._acted_q]].copy(),
         )
 
     def _substep(self, targets: list[float]) -> None:

@@ -4,8 +4,9 @@ See :class:`plugins.cabinet.CabinetDoorTask` for the task's description, randomi
 success condition. This module only adds the physics: a fresh scene per episode (SAPIEN's
 state restore is not bitwise exact, a fresh build is), the Panda from example-robot-data's
 URDF with joint-position drives and its links exempt from gravity (ideal gravity compensation,
-which a per-step passive-force call would only approximate at a cost), and the cabinet as a
-fixed-base articulation whose door hinge has the environment's friction and damping.
+which a per-step passive-force call would only approximate at a cost), and the articulated
+object from the environment's URDF (:mod:`plugins.articulated`) as a fixed-base articulation,
+its joints with the URDF's damping and friction.
 
 Control: see :class:`plugins.world_base.CabinetDoorWorld`.
 """
@@ -23,7 +24,7 @@ with warnings.catch_warnings():
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
-from plugins.cabinet import CabinetDoorTask, CabinetGeometry, Environment, rot_z
+from plugins.cabinet import CabinetDoorTask, Environment, rot_z
 from plugins.world_base import CabinetDoorWorld
 
 sapien.set_log_level("off")
@@ -35,9 +36,6 @@ def _pose(position: np.ndarray, rot: np.ndarray) -> sapien.Pose:
 
 #: Collision-group bit shared by all robot links (shapes sharing a bit in group 2 never collide).
 _ROBOT_GROUP = 1 << 30
-
-#: Rotation taking the joint frame's x-axis (SAPIEN's revolute axis) to the cabinet's -z.
-_HINGE_AXIS = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 
 
 class SapienWorld(CabinetDoorWorld):
@@ -55,7 +53,7 @@ class SapienWorld(CabinetDoorWorld):
         scene.add_ground(0.0, render=False)
         self._scene = scene
         self._build_robot(scene)
-        self._build_cabinet(scene, env)
+        self._build_object(scene, env)
 
     def _robot_builder(self, scene: sapien.Scene):
         """The Panda's articulation builder, parsed from the URDF once and reused for every scene."""
@@ -94,36 +92,26 @@ class SapienWorld(CabinetDoorWorld):
         self._robot = robot
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
 
-    def _build_cabinet(self, scene: sapien.Scene, env: Environment) -> None:
-        g: CabinetGeometry = env.cabinet.geometry
-        builder = scene.create_articulation_builder()
-        body = builder.create_link_builder()
-        body.set_name("cabinet_body")
-        body.add_box_collision(sapien.Pose(g.body_center.astype(np.float32)), half_size=g.body_half_size)
-        door = builder.create_link_builder(body)
-        door.set_name("cabinet_door")
-        door.set_joint_name("door_hinge")
-        door.set_joint_properties(
-            "revolute",
-            limits=[[0.0, np.pi / 2]],
-            pose_in_parent=_pose(g.hinge_origin, _HINGE_AXIS),
-            pose_in_child=_pose(np.zeros(3), _HINGE_AXIS),
-            damping=env.door_damping,
-        )
-        volume = float(np.prod(2 * g.door_half_size))
-        door.add_box_collision(
-            sapien.Pose(g.door_center_in_door.astype(np.float32)),
-            half_size=g.door_half_size,
-            density=self.door_mass / volume,
-        )
-        cabinet = builder.build(fix_root_link=True)
-        cabinet.set_name("cabinet")
-        pose = env.cabinet.pose
-        cabinet.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
-        hinge = cabinet.active_joints[0]
-        hinge.set_friction(env.door_friction)
-        cabinet.set_qpos(np.array([self.task.initial_door_angle]))
-        self._cabinet = cabinet
+    def _build_object(self, scene: sapien.Scene, env: Environment) -> None:
+        """The articulated object from its URDF, root fixed at the environment's pose, every
+        joint at 0 but the acted one, which starts at the task's initial position."""
+        loader = scene.create_urdf_loader()
+        builder = loader.load_file_as_articulation_builder(str(env.object.urdf))
+        friction = {}
+        for link in builder.link_builders:
+            link.visual_records = []
+            friction[link.joint_record.name] = link.joint_record.friction
+        articulated = builder.build(fix_root_link=True)
+        articulated.set_name(env.object.name)
+        pose = env.object_pose
+        articulated.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
+        qpos = np.zeros(articulated.dof)
+        for i, joint in enumerate(articulated.active_joints):
+            joint.set_friction(friction[joint.name])  # the loader's friction is not applied (SAPIEN 3.0.3)
+            if joint.name == env.object.joint:
+                qpos[i], self._acted = self.task.initial_door_angle, i
+        articulated.set_qpos(qpos)
+        self._object = articulated
 
     def close(self) -> None:
         self._scene = None
@@ -138,7 +126,7 @@ class SapienWorld(CabinetDoorWorld):
     # -- for recordings -----------------------------------------------------------------
     def _find_bodies(self) -> dict[str, sapien.physx.PhysxArticulationLinkComponent]:
         links = [(f"robot/{link.name}", link) for link in self._robot.links]
-        links += [(f"cabinet/{link.name.removeprefix('cabinet_')}", link) for link in self._cabinet.links]
+        links += [(f"{self._object.name}/{link.name}", link) for link in self._object.links]
         return {name: link for name, link in links if link.collision_shapes}
 
     def shapes(self) -> list[Shape]:
@@ -164,7 +152,7 @@ class SapienWorld(CabinetDoorWorld):
         return Observation(
             ee_pose=self._ee_pose(pose.p, pose.q),
             joints=np.asarray(self._robot.qpos, dtype=float)[self._arm_index],
-            object_joints=np.asarray(self._cabinet.qpos, dtype=float),
+            object_joints=np.asarray(self._object.qpos, dtype=float)[[self._acted]],
         )
 
     def _substep(self, targets: list[float]) -> None:

@@ -1,0 +1,141 @@
+"""Articulated objects described once, as URDF: every simulator and planner loads the same file.
+
+An :class:`ArticulatedObject` is a URDF file plus the name of *the acted joint* (the one the task
+drives to its goal and observes). Its root link is fixed at the pose the task draws for the
+environment. The task writes the URDF: :func:`cabinet_urdf` generates the default cabinet from
+its geometry, or a user's file is taken as it is; either way the acted joint's ``<dynamics>``
+carry the environment's friction and damping (:func:`with_dynamics`) and the text is stored in a
+file named by its content (:func:`write_urdf`), so equal descriptions share one file.
+
+Only what every consumer (SAPIEN, MuJoCo, Pinocchio/coal) loads alike is accepted: collision
+geometry made of ``<box>`` elements, and an acted joint that is revolute or prismatic;
+:func:`check_urdf` raises one :class:`~mpl.checks.ConfigError` naming anything else.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mpl.atomic import atomic_path
+from mpl.checks import ConfigError
+
+#: Joint types whose position the task can drive to a goal.
+ACTED_TYPES = ("revolute", "prismatic")
+#: Collision geometry every consumer loads identically.
+GEOMETRY_TYPES = ("box",)
+
+
+@dataclass(frozen=True)
+class ArticulatedObject:
+    """A URDF file and the name of its acted joint; ``name`` is the URDF's robot name."""
+
+    urdf: Path
+    joint: str
+    name: str
+
+    def text(self) -> str:
+        return self.urdf.read_text()
+
+
+def _num(value: float) -> str:
+    return repr(float(value))  # round-trips exactly: every consumer parses the same float64
+
+
+def _vec(values) -> str:
+    return " ".join(_num(v) for v in values)
+
+
+def _box_link(name: str, center, size, inertial: str = "") -> str:
+    return (f'  <link name="{name}">{inertial}\n    <collision><origin xyz="{_vec(center)}"/>'
+            f'<geometry><box size="{_vec(size)}"/></geometry></collision>\n  </link>\n')
+
+
+def box_inertial(mass: float, center, size) -> str:
+    """A solid box's ``<inertial>`` about its centre: I_xx = m (b^2 + c^2) / 12 with the full
+    edge lengths (the formula MuJoCo and PhysX use for a box of that mass)."""
+    sq = np.square(np.asarray(size, dtype=float))
+    ixx, iyy, izz = (mass * (sq[1] + sq[2]) / 12, mass * (sq[0] + sq[2]) / 12, mass * (sq[0] + sq[1]) / 12)
+    return (f'\n    <inertial><origin xyz="{_vec(center)}"/><mass value="{_num(mass)}"/>'
+            f'<inertia ixx="{_num(ixx)}" iyy="{_num(iyy)}" izz="{_num(izz)}" ixy="0" ixz="0" iyz="0"/></inertial>')
+
+
+def cabinet_urdf(geometry, door_mass: float, friction: float, damping: float, joint: str = "door_hinge") -> str:
+    """The cabinet of :class:`plugins.cabinet.CabinetGeometry` as URDF: a fixed body box and a
+    door box of ``door_mass`` on a revolute hinge about the cabinet's -z (0 closed, pi/2 open)."""
+    g = geometry
+    door_size = 2 * g.door_half_size
+    return (
+        '<?xml version="1.0"?>\n<robot name="cabinet">\n'
+        + _box_link("body", g.body_center, 2 * g.body_half_size)
+        + _box_link("door", g.door_center_in_door, door_size, box_inertial(door_mass, g.door_center_in_door, door_size))
+        + f'  <joint name="{joint}" type="revolute">\n    <parent link="body"/><child link="door"/>\n'
+        f'    <origin xyz="{_vec(g.hinge_origin)}"/><axis xyz="0 0 -1"/>\n'
+        f'    <limit lower="0" upper="{_num(np.pi / 2)}" effort="0" velocity="0"/>\n'
+        f'    <dynamics damping="{_num(damping)}" friction="{_num(friction)}"/>\n  </joint>\n</robot>\n'
+    )
+
+
+def check_urdf(text: str, joint: str, source: str) -> ET.Element:
+    """The parsed URDF if every consumer can load it with ``joint`` acted on; else one ConfigError."""
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise ConfigError(f"{source}: not a readable URDF ({exc})") from None
+    if root.tag != "robot":
+        raise ConfigError(f"{source}: not a URDF (root element <{root.tag}>, expected <robot>)")
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    if joint not in joints:
+        raise ConfigError(f"task.object.joint: no joint {joint!r} in {source}; its joints: {sorted(joints)}")
+    kind = joints[joint].get("type")
+    if kind not in ACTED_TYPES:
+        raise ConfigError(f"task.object.joint: {joint!r} in {source} is {kind!r}; the acted joint must be one of {list(ACTED_TYPES)}")
+    for link in root.findall("link"):
+        for geometry in link.findall("collision/geometry"):
+            for shape in geometry:
+                if shape.tag not in GEOMETRY_TYPES:
+                    raise ConfigError(f"{source}: link {link.get('name')!r} has <{shape.tag}> collision geometry; "
+                                      f"supported: {list(GEOMETRY_TYPES)}")
+    if not root.findall("link/collision"):
+        raise ConfigError(f"{source}: no link has collision geometry")
+    return root
+
+
+def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:
+    """The URDF text with ``joint``'s ``<dynamics>`` set to ``friction`` and ``damping`` (visuals dropped)."""
+    root = ET.fromstring(ET.tostring(root))
+    for link in root.findall("link"):
+        for visual in link.findall("visual"):
+            link.remove(visual)
+    element = next(j for j in root.findall("joint") if j.get("name") == joint)
+    dynamics = element.find("dynamics")
+    if dynamics is None:
+        dynamics = ET.SubElement(element, "dynamics")
+    dynamics.set("damping", _num(damping))
+    dynamics.set("friction", _num(friction))
+    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def cache_dir() -> Path:
+    return Path(tempfile.gettempdir()) / "mpl-urdf"
+
+
+def write_urdf(text: str) -> Path:
+    """A file holding ``text``, named by its content (written once, atomically)."""
+    path = cache_dir() / f"{hashlib.sha256(text.encode()).hexdigest()[:20]}.urdf"
+    if not path.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
+    return path
+
+
+def robot_name(text: str) -> str:
+    match = re.search(r"<robot\b[^>]*\bname=\"([^\"]*)\"", text)
+    return match.group(1) if match else "object"
