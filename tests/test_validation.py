@@ -44,6 +44,9 @@ BAD_INPUTS = [
     (["cache.dir=/proc/mpl-cache"], "cache.dir: cannot write to /proc/mpl-cache"),
     (["executor=ray", "executor.num_cpus=-1"], "executor.num_cpus must be a finite number >= 0"),
     (["executor.max_restarts=-1"], "executor.max_restarts must be an integer >= 0"),
+    (["task.object.urdf=/no/such.urdf"], "task.object.urdf: no such file '/no/such.urdf'"),
+    ([f"task.object.urdf={CONF.parent / 'tests/fixtures/cabinet.urdf'}", "task.object.joint=door"],
+     "task.object.joint: no joint 'door' in task.object.urdf"),
 ]
 
 
