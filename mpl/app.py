@@ -12,22 +12,22 @@ from hydra.types import RunMode
 from hydra.utils import get_method, instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from mpl import schema
 from mpl.collection import collect
-from mpl.components import build_components
+from mpl.components import axis_values, build_components, build_task
 from mpl.dataset import Dataset
 from mpl.evaluation import iter_episodes
 from mpl.execution import Episode
 from mpl.faults import fail_job
-from mpl.plots import plot_door_angles
+from mpl.interfaces import Task
+from mpl.plots import plot_progress
 from mpl.schema import validate
 from mpl.store import job_key
 from mpl.summary import format_table, summarize, write_episodes, write_summary
 from mpl.tracking import JobRun, flatten, job_run, log_config, size_suffix
 
-#: Config keys logged as MLflow params of every job (the whole config is an artifact).
-PARAM_KEYS = ("name", "seed", *(f"task.{axis}" for axis in schema.AXIS_PLOTS), "ensemble.size", "eval.split",
-              "eval.n_envs", "eval.max_steps")
+#: Config keys logged as MLflow params of every job (the whole config is an artifact), with the
+#: task's uncertainty axes (``task.<axis>``).
+PARAM_KEYS = ("name", "seed", "ensemble.size", "eval.split", "eval.n_envs", "eval.max_steps")
 GROUPS = ("task", "simulator", "planner", "switching", "selector", "features", "executor")
 
 
@@ -47,9 +47,10 @@ def method_label(cfg: DictConfig) -> str:
     return f"{size}/{picked['switching']}/{selector}"
 
 
-def job_params(cfg: DictConfig, label: str) -> dict[str, object]:
+def job_params(cfg: DictConfig, label: str, task: Task) -> dict[str, object]:
     flat = flatten(OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False))
-    params: dict[str, object] = {"method": label, "job": cfg.job.name, **{k: flat[k] for k in PARAM_KEYS}}
+    keys = (*PARAM_KEYS, *(f"task.{axis}" for axis in task.uncertainty_axes))
+    params: dict[str, object] = {"method": label, "job": cfg.job.name, **{k: flat[k] for k in keys}}
     params.update(choices(cfg))
     params.update({k: v for k, v in flat.items() if k.startswith(("switching.", "selector.", "train."))
                    and not k.endswith("_target_")})
@@ -67,9 +68,15 @@ def resolve_recording(cfg: DictConfig, out: Path) -> None:
     cfg.record.dir = str(Path(cfg.record.dir or out / "recordings").resolve())
 
 
-def _start(cfg: DictConfig, out: Path, label: str, run: JobRun | None) -> None:
+def task_point(cfg: DictConfig, task: Task) -> str:
+    """The task's main uncertainty axis and its value, as run names show it: ``u=0.10``."""
+    axis, value = next(iter(axis_values(cfg, task).items()))
+    return f"{task.uncertainty_axes[axis].short}={value:.2f}"
+
+
+def _start(cfg: DictConfig, out: Path, label: str, task: Task, run: JobRun | None) -> None:
     if run:
-        run.log_params(job_params(cfg, label))
+        run.log_params(job_params(cfg, label, task))
         log_config(run, cfg, out)
     fail_job(cfg)
 
@@ -85,24 +92,24 @@ def report_errors(records) -> None:
 def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     resolve_recording(cfg, out)
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
-    label = method_label(cfg)
-    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f}{size_suffix(cfg)}", out,
+    label, task = method_label(cfg), components.task
+    with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, task)}{size_suffix(cfg)}", out,
                  job_key(cfg, components.selector.fingerprint)) as run:
-        _start(cfg, out, label, run)
+        _start(cfg, out, label, task, run)
         start = time.perf_counter()
         records, traces = [], []
         for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=label, components=components):
             records.append(record)
             if isinstance(episode, Episode):
-                traces.append(episode.observations[:, -1])
+                traces.append(task.progress.values(episode.observations, task.observation_layout))
         summary = summarize(records)
-        extra = {"method": label, **{axis: float(cfg.task.get(axis, 0.0)) for axis in schema.AXIS_PLOTS},
+        extra = {"method": label, **axis_values(cfg, task),
                  "simulator": choices(cfg)["simulator"], "ensemble_size": int(cfg.ensemble.size),
                  "split": cfg.eval.split, "seed": int(cfg.seed), "wall_time": time.perf_counter() - start}
         write_episodes(out / "episodes.csv", records)
         write_summary(out / "summary.json", summary, {label: summary}, extra)
-        figure = plot_door_angles(traces, [r.success for r in records if not r.error], out / "door_angle.png",
-                                  title=label)
+        figure = plot_progress(traces, [r.success for r in records if not r.error], task.progress,
+                               out / f"{task.progress.key}.png", title=label)
         if run:
             run.log_metrics({**summary, "wall_time": extra["wall_time"]})
             for path in (out / "episodes.csv", out / "summary.json", figure):
@@ -114,7 +121,8 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     recordings = [r.recording for r in records if r.recording]
     if recordings:
         print(f"recordings (open with `rerun FILE`): {', '.join(recordings)}")
-    print(f"\n{cfg.name}: uncertainty {cfg.task.uncertainty} m, {cfg.eval.split} split -> {out}")
+    errors = ", ".join(f"{axis} {value:g}" for axis, value in axis_values(cfg, task).items())
+    print(f"\n{cfg.name}: {errors}, {cfg.eval.split} split -> {out}")
     print(format_table({label: summary}))
     return summary
 
@@ -123,9 +131,9 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
     resolve_recording(cfg, out)
     components = build_components(cfg)
     label = method_label(cfg)
-    with job_run(cfg, f"{cfg.name} {label} u={float(cfg.task.uncertainty):.2f} n={cfg.eval.n_envs}", out,
+    with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, components.task)} n={cfg.eval.n_envs}", out,
                  job_key(cfg, components.selector.fingerprint)) as run:
-        _start(cfg, out, label, run)
+        _start(cfg, out, label, components.task, run)
         dataset, records = collect(cfg, components=components)
         path = dataset.save(out / "dataset.npz")
         summary = summarize(records)
@@ -145,14 +153,15 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
 def train_job(cfg: DictConfig, out: Path) -> dict:
     from mpl.training import build_model, log_dataset, registered_name, train
 
-    dataset = Dataset.load(cfg.train.dataset)  # a bad dataset fails here, before any run exists
+    task = build_task(cfg)
+    dataset = Dataset.load(cfg.train.dataset, task.observation_layout)  # a bad dataset fails here, before any run exists
     features = instantiate(cfg.features)
     build_model(cfg, features)
     label = f"best-{type(features).__name__}"
     key = job_key(cfg, "", {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
                         "model": OmegaConf.to_container(cfg.model, resolve=True)})
     with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out, key) as run:
-        _start(cfg, out, label, run)
+        _start(cfg, out, label, task, run)
         if run:
             log_dataset(run, dataset, Path(cfg.train.dataset))
         result, model_path = train(cfg, dataset, features, out, run)

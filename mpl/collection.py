@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.components import Components
-from mpl.dataset import SCHEMA_VERSION, WINDOW, Dataset
+from mpl.components import Components, axis_values, build_components
+from mpl.dataset import SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
 from mpl.evaluation import EpisodeRecord, iter_episodes, split_root
 from mpl.execution import Episode
 from mpl.features import trace_window
@@ -17,6 +17,7 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
     """Run ``eval.n_envs`` episodes of ``eval.split`` and turn each segment into a sample."""
     columns: dict[str, list] = {k: [] for k in ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length")}
     records = []
+    components = components or build_components(cfg)
     for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=desc, components=components):
         records.append(record)
         if not isinstance(episode, Episode):  # a failed episode leaves no triplets
@@ -36,13 +37,14 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
     }
     metadata = {
         "schema_version": SCHEMA_VERSION,
+        "layout": layout_metadata(components.task.observation_layout),
         "n_samples": len(arrays["progress"]),
         "n_episodes": len(records),
         "split": cfg.eval.split,
         "split_root": split_root(cfg, cfg.eval.split),
         "episode_indices": [0, int(cfg.eval.n_envs)],
         "seed": int(cfg.seed),
-        "uncertainty": float(cfg.task.uncertainty),
+        "uncertainty_axes": axis_values(cfg, components.task),
         "ensemble_size": int(cfg.ensemble.size),
         "code_version": git_commit(),
         "config": OmegaConf.to_yaml(cfg, resolve=True),

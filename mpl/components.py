@@ -27,9 +27,19 @@ def plugin_packages(cfg: DictConfig) -> set[str]:
     return {str(cfg[group]._target_).split(".")[0] for group in ("task", "simulator", "planner")}
 
 
+def build_task(cfg: DictConfig) -> Task:
+    """The configured task alone (what the method needs to know of it: :class:`mpl.interfaces.Task`)."""
+    return instantiate(cfg.task, _convert_="all")
+
+
+def axis_values(cfg: DictConfig, task: Task) -> dict[str, float]:
+    """The configured value of each of the task's uncertainty axes (``task.<axis>``)."""
+    return {axis: float(cfg.task[axis]) for axis in task.uncertainty_axes}
+
+
 def build_components(cfg: DictConfig) -> Components:
     """The task is built first and handed to the simulator and planner, which share it."""
-    task = instantiate(cfg.task, _convert_="all")
+    task = build_task(cfg)
     simulator = instantiate(cfg.simulator, task=task, _convert_="all")
     planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
     return Components(

@@ -1,21 +1,24 @@
 """The meta-policy's training data: (state, plan, progress) triplets, one file per collection.
 
-Schema (version 2), one row per segment of execution (a plan chosen, run until it lost control):
+Schema (version 3), one row per segment of execution (a plan chosen, run until it lost control):
 
 | array      | shape            | dtype   | meaning                                                        |
 | ---------- | ---------------- | ------- | -------------------------------------------------------------- |
-| `window`   | (M, WINDOW, 15)  | float64 | observations up to the choice, oldest first, padded at the start |
-| `context`  | (M, 14)          | float64 | the chosen plan's next and final end-effector waypoints         |
-| `progress` | (M,)             | float64 | distance to goal the plan covered (rad of door closing): label  |
+| `window`   | (M, WINDOW, D)   | float64 | observations up to the choice, oldest first, padded at the start |
+| `context`  | (M, C)           | float64 | the chosen plan's next and final end-effector waypoints         |
+| `progress` | (M,)             | float64 | distance to goal the plan covered (the task's unit): the label  |
 | `plan`     | (M,)             | int64   | index of the chosen plan in its ensemble                        |
 | `episode`  | (M,)             | int64   | episode index within the collection (train/val split unit)      |
 | `env_seed` | (M,)             | int64   | the environment's seed                                          |
 | `start`    | (M,)             | int64   | timestep at which the plan was chosen                           |
 | `length`   | (M,)             | int64   | timesteps it ran                                                |
 
-plus `metadata`, a JSON object: schema version, the collection's config, seeds, code version,
-counts. Files are ``.npz``, written to a temporary name and renamed, so a file either is
-complete or does not exist; ``load`` checks the schema and fails with :class:`DatasetError`.
+plus `metadata`, a JSON object: schema version, the observation layout (`layout`: the size of
+each part of an observation, whose sum is D, and the context's size C, as the collecting task
+stated them), the collection's config, seeds, code version, counts. Files are ``.npz``,
+written to a temporary name and renamed, so a file either is complete or does not exist;
+``load`` checks the schema (against the file's own layout, and against the configured task's
+when given one) and fails with :class:`DatasetError`.
 """
 
 from __future__ import annotations
@@ -30,23 +33,29 @@ from pathlib import Path
 import numpy as np
 
 from mpl.atomic import atomic_path
+from mpl.interfaces import ObservationLayout
 
-#: 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
-SCHEMA_VERSION = 2
+#: 3: array widths from the task's observation layout, stored in the metadata (2 fixed them in
+#: the code); 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
+SCHEMA_VERSION = 3
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
-OBS_DIM = 15
-CONTEXT_DIM = 14
-FIELDS: dict[str, tuple[tuple[int | None, ...], type]] = {
-    "window": ((None, WINDOW, OBS_DIM), np.floating),
-    "context": ((None, CONTEXT_DIM), np.floating),
-    "progress": ((None,), np.floating),
-    "plan": ((None,), np.integer),
-    "episode": ((None,), np.integer),
-    "env_seed": ((None,), np.integer),
-    "start": ((None,), np.integer),
-    "length": ((None,), np.integer),
-}
+FIELDS = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length")
+
+
+def layout_metadata(layout: ObservationLayout) -> dict:
+    """The metadata's ``layout``: what the arrays' widths are made of."""
+    return {"observation": layout.sizes, "context": layout.context_dim}
+
+
+def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]:
+    """Each array's shape (None: the number of samples) and kind, for a metadata ``layout``."""
+    return {
+        "window": ((None, WINDOW, sum(layout["observation"].values())), np.floating),
+        "context": ((None, layout["context"]), np.floating),
+        "progress": ((None,), np.floating),
+        **{name: ((None,), np.integer) for name in ("plan", "episode", "env_seed", "start", "length")},
+    }
 
 
 class DatasetError(ValueError):
@@ -83,7 +92,8 @@ class Dataset:
         return path
 
     @classmethod
-    def load(cls, path: Path | str) -> Dataset:
+    def load(cls, path: Path | str, layout: ObservationLayout | None = None) -> Dataset:
+        """The dataset at ``path``; with ``layout`` (the configured task's), one collected with it."""
         path = Path(path)
         if not path.is_file():
             raise DatasetError(f"dataset file not found: {path}")
@@ -99,6 +109,9 @@ class Dataset:
         except json.JSONDecodeError as err:
             raise DatasetError(f"dataset {path}: metadata is not JSON ({err})") from err
         _validate(contents, metadata, str(path))
+        if layout is not None and metadata["layout"] != layout_metadata(layout):
+            raise DatasetError(f"dataset {path}: collected with the observation layout {metadata['layout']}, "
+                               f"the configured task's is {layout_metadata(layout)}")
         return cls({k: contents[k] for k in FIELDS}, metadata)
 
 
@@ -106,13 +119,17 @@ def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None
     version = metadata.get("schema_version")
     if version != SCHEMA_VERSION:
         raise DatasetError(f"dataset {where}: schema version {version!r}, this code reads {SCHEMA_VERSION}")
+    layout = metadata.get("layout")
+    if not _is_layout(layout):
+        raise DatasetError(f"dataset {where}: metadata 'layout' is {layout!r}, expected "
+                           "{'observation': {part: size, ...}, 'context': size} with positive integer sizes")
     missing = sorted(set(FIELDS) - set(arrays))
     if missing:
         raise DatasetError(f"dataset {where}: missing arrays {missing}")
     n = len(arrays["progress"])
     if n == 0:
         raise DatasetError(f"dataset {where}: no samples")
-    for name, (shape, kind) in FIELDS.items():
+    for name, (shape, kind) in field_shapes(layout).items():
         a = arrays[name]
         expected = tuple(n if s is None else s for s in shape)
         if a.shape != expected or not np.issubdtype(a.dtype, kind):
@@ -121,3 +138,10 @@ def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None
             raise DatasetError(f"dataset {where}: array {name!r} has non-finite values")
     if metadata.get("n_samples") != n:
         raise DatasetError(f"dataset {where}: metadata says {metadata.get('n_samples')} samples, arrays hold {n}")
+
+
+def _is_layout(layout: object) -> bool:
+    if not (isinstance(layout, dict) and set(layout) == {"observation", "context"} and isinstance(layout["observation"], dict)):
+        return False
+    sizes = [*layout["observation"].values(), layout["context"]]
+    return len(sizes) > 1 and all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in sizes)

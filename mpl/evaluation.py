@@ -11,9 +11,8 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 from tqdm import tqdm
 
 from mpl.components import Components, build_components
@@ -21,6 +20,7 @@ from mpl.ensemble import create_ensemble
 from mpl.execution import Episode, FailedEpisode, run_episode
 from mpl.executors import Job
 from mpl.faults import inject
+from mpl.interfaces import Task
 from mpl.recording import EpisodeRecorder
 from mpl.rng import environment_seed, stream
 from mpl.schema import Split
@@ -90,7 +90,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
     recording = ""
     if recorder:
         recording = str(recorder.write(
-            Path(cfg.record.dir) / f"episode_{index:04d}.rrd", episode, ensemble, components.task.goal,
+            Path(cfg.record.dir) / f"episode_{index:04d}.rrd", episode, ensemble, components.task,
             sim.control_dt, title=f"{cfg.name} {cfg.eval.split} episode {index}",
             predicts_progress=components.selector.predicts_progress,
         ))
@@ -125,11 +125,12 @@ def _holds_episode(cfg: DictConfig, index: int, value: object) -> bool:
     return record.index == index and record.env_seed == seed and isinstance(episode, (Episode, FailedEpisode))
 
 
-def failed_record(cfg: DictConfig, index: int, error: str) -> EpisodeRecord:
-    """A failed episode: no success, the step limit used up, the door counted as untouched."""
+def failed_record(cfg: DictConfig, task: Task, index: int, error: str) -> EpisodeRecord:
+    """A failed episode: no success, the step limit used up, the object counted as untouched
+    (``task.initial_distance`` from the goal)."""
     env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
-    initial = float(OmegaConf.select(cfg, "task.initial_door_angle", default=np.pi / 2))
-    return EpisodeRecord(index, env_seed, False, int(cfg.eval.max_steps), initial, 0, "", "", 0.0, 0.0, "", error)
+    return EpisodeRecord(index, env_seed, False, int(cfg.eval.max_steps), float(task.initial_distance), 0, "", "", 0.0,
+                         0.0, "", error)
 
 
 def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int, in_worker: bool):
@@ -138,7 +139,7 @@ def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int
         return run_one(inject(cfg, components, index, attempt, in_worker), cfg, index)
     except Exception as err:  # noqa: BLE001 - one bad episode must not stop a sweep
         message = f"{type(err).__name__}: {err}"
-        return failed_record(cfg, index, message), FailedEpisode(message, traceback.format_exc(limit=3))
+        return failed_record(cfg, components.task, index, message), FailedEpisode(message, traceback.format_exc(limit=3))
 
 
 def resolve_workers(workers: int | None, n_tasks: int) -> int:
@@ -148,7 +149,7 @@ def resolve_workers(workers: int | None, n_tasks: int) -> int:
 
 def _job(cfg: DictConfig, n: int, components: Components) -> Job:
     died = "WorkerDied: the worker process died"
-    on_death = lambda index: (failed_record(cfg, index, died), FailedEpisode(died, ""))  # noqa: E731
+    on_death = lambda index: (failed_record(cfg, components.task, index, died), FailedEpisode(died, ""))  # noqa: E731
     return Job(cfg, components, n, run_safely, build_components, on_death, inline=not cfg.faults.crash)
 
 

@@ -13,7 +13,7 @@ from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, Sim
 
 def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
     """The plan as the paper's features see it from ``obs``: its next and its final
-    end-effector waypoints (7 + 7), the next being the one after where ``obs`` locates."""
+    end-effector waypoints (two poses), the next being the one after where ``obs`` locates."""
     poses = policy.path.ee_poses
     return np.concatenate([poses[min(policy.locate(obs) + 1, len(poses) - 1)], poses[-1]])
 
@@ -32,7 +32,7 @@ class Segment:
 
 @dataclass
 class Episode:
-    """What happened in one episode; ``observations`` has one row per timestep (15 numbers each)."""
+    """What happened in one episode; ``observations`` has one row per timestep (an observation vector each)."""
 
     success: bool
     steps: int

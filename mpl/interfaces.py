@@ -21,12 +21,12 @@ POSE_DIM = 7
 
 @dataclass(frozen=True)
 class Observation:
-    """What the robot observes each timestep: the paper's 15 numbers for the door task.
+    """What the robot observes each timestep; the task states how long each part is
+    (:class:`ObservationLayout`).
 
     ``ee_pose`` is the end-effector position and quaternion (w, x, y, z; of its two signs, the
     one the task's orientation rule picks, so that it moves continuously),
-    ``joints`` the arm's joint angles, ``object_joints`` the articulated object's joint values
-    (the door angle: 0 is closed, pi/2 is open).
+    ``joints`` the arm's joint positions, ``object_joints`` the articulated object's joint values.
     """
 
     ee_pose: np.ndarray
@@ -39,6 +39,81 @@ class Observation:
     @property
     def dim(self) -> int:
         return len(self.ee_pose) + len(self.joints) + len(self.object_joints)
+
+
+@dataclass(frozen=True)
+class ObservationLayout:
+    """How many numbers each part of a task's observations holds, in :meth:`Observation.vector`'s
+    order, and so how wide the method's arrays of observations and plan contexts are."""
+
+    ee_pose: int
+    joints: int
+    object_joints: int
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        return {"ee_pose": self.ee_pose, "joints": self.joints, "object_joints": self.object_joints}
+
+    @property
+    def slices(self) -> dict[str, slice]:
+        """Where each part lies in an observation vector."""
+        out, start = {}, 0
+        for name, size in self.sizes.items():
+            out[name] = slice(start, start + size)
+            start += size
+        return out
+
+    @property
+    def dim(self) -> int:
+        return sum(self.sizes.values())
+
+    @property
+    def context_dim(self) -> int:
+        """The size of a plan's context (:func:`mpl.execution.plan_context`): two end-effector poses."""
+        return 2 * self.ee_pose
+
+    def split(self, vector: np.ndarray) -> Observation:
+        """The observation whose :meth:`Observation.vector` is ``vector``."""
+        if len(vector) != self.dim:
+            raise ValueError(f"an observation of this task holds {self.dim} numbers {self.sizes}, got {len(vector)}")
+        return Observation(*(np.asarray(vector[s]) for s in self.slices.values()))
+
+
+@dataclass(frozen=True)
+class ProgressVariable:
+    """The quantity whose approach to the goal is a task's progress: one of the object's joints.
+
+    ``name`` and ``unit`` (e.g. ``"drawer opening"``, ``"m"``) label figures and recordings;
+    ``index`` is the joint within ``object_joints``; ``bounds`` is the range it moves in (the
+    figures' scale).
+    """
+
+    name: str
+    unit: str
+    bounds: tuple[float, float]
+    index: int = 0
+
+    @property
+    def key(self) -> str:
+        """The name as an identifier: recordings' ``scalars/<key>``, the job's ``<key>.png``."""
+        return self.name.replace(" ", "_")
+
+    @property
+    def label(self) -> str:
+        return f"{self.name} ({self.unit})"
+
+    def values(self, observations: np.ndarray, layout: ObservationLayout) -> np.ndarray:
+        """Its value in each row of ``observations`` ((..., layout.dim) observation vectors)."""
+        return observations[..., layout.slices["object_joints"]][..., self.index]
+
+
+@dataclass(frozen=True)
+class UncertaintyAxis:
+    """One of a task's randomisations, set by a config key ``task.<key>``: how figures label it
+    (``label``, with its unit) and how run and row names abbreviate it (``short``)."""
+
+    label: str
+    short: str
 
 
 @dataclass(frozen=True)
@@ -59,8 +134,8 @@ class Shape:
 class WorldState:
     """A full world state: the robot's own (known) state plus the objects' (estimated) state.
 
-    ``objects`` is planner-specific (for the door task, a cabinet pose and geometry); the method
-    only passes it from ``sample_world`` to ``plan``.
+    ``objects`` is planner-specific (e.g. an object's pose and geometry); the method only passes
+    it from ``sample_world`` to ``plan``.
     """
 
     joints: np.ndarray
@@ -76,7 +151,7 @@ class Goal:
     tolerance: float
 
     def distance(self, obs: Observation) -> float:
-        """Distance to goal: for the door, the angle still to close (0 closed, pi/2 untouched)."""
+        """Distance to goal: the largest of the object joints' distances to their targets."""
         return float(np.max(np.abs(obs.object_joints - self.object_joints)))
 
     def reached(self, obs: Observation) -> bool:
@@ -126,9 +201,22 @@ class PlanPolicy(Protocol):
 
 
 class Task(Protocol):
-    """What is to be done and the randomisation of the worlds it is done in."""
+    """What is to be done and the randomisation of the worlds it is done in, and all that the
+    method knows of it.
+
+    ``observation_layout`` sizes the observations (and so the datasets' arrays); ``progress`` is
+    the object joint whose approach to ``goal`` recordings and figures draw; ``initial_distance``
+    is the distance to goal of an untouched object (a failed episode's); ``uncertainty_axes``
+    names the task's config keys (``task.<key>``, in order, the first the main one) that set its
+    randomisation: logged with every job, and the axes sweep figures can draw against
+    (``sweep_plot``).
+    """
 
     goal: Goal
+    observation_layout: ObservationLayout
+    progress: ProgressVariable
+    initial_distance: float
+    uncertainty_axes: dict[str, UncertaintyAxis]
 
 
 class Simulator(Protocol):
@@ -203,7 +291,7 @@ class FeatureSet(Protocol):
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's
         start by repeating its first observation (see ``mpl.features.observation_window``);
-        ``context``: (..., 14) the plan's next and final end-effector waypoints
+        ``context``: (..., context_dim) the plan's next and final end-effector waypoints
         (``mpl.execution.plan_context``). Returns (..., dim)."""
 
 
@@ -211,8 +299,8 @@ class Selector(Protocol):
     """Scores the plans of an ensemble: ``best(o, plan)`` in Algorithm 1, line 8.
 
     ``history`` is how many observations ``best`` reads (the loop keeps that many);
-    ``predicts_progress`` says whether its scores are predicted progress (the door angle a plan
-    will close), which recordings then plot against the progress realised; ``fingerprint`` is a
+    ``predicts_progress`` says whether its scores are predicted progress (the distance to goal a
+    plan will cover), which recordings then plot against the progress realised; ``fingerprint`` is a
     digest of whatever decides its scores beyond its config (a learned model's weights, ``""``
     when the config decides everything), which the episode cache keys on.
     """

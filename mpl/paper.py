@@ -24,6 +24,8 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
+from mpl.components import build_task
+from mpl.interfaces import Task
 from mpl.sweep import table
 from mpl.version import code_version
 
@@ -124,7 +126,7 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     wall = time.perf_counter() - start
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[step] / name, out / f"{step}.png")
-    report = write(folders, reused, wall, out)
+    report = write(folders, reused, wall, out, build_task(cfg))
     for path in (report, *(out / f"{step}.png" for step in figures)):
         shutil.copy(path, root / path.name)
     print(f"\n[{cfg.job.name}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
@@ -232,8 +234,9 @@ def pivot(rows: list[dict], metric: str, std: str, fmt: str) -> str:
 FIGURES = {"ablation": "ablation.png", "meta_policy": "meta_policy.png"}
 
 
-def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path) -> Path:
-    """``out/report.md``; the sweeps' figures lie beside it and are linked relatively."""
+def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
+    """``out/report.md``; the sweeps' figures lie beside it and are linked relatively (``task``
+    names the table's rows)."""
     ablation, meta = _rows(folders["ablation"]), _rows(folders["meta_policy"])
     collect = json.loads((folders["collect"] / "summary.json").read_text())
     trains = {f: json.loads((folders[f"train_{f}"] / "summary.json").read_text()) for f in ("f1", "f2")}
@@ -250,7 +253,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "",
         "![ablation](ablation.png)",
         "",
-        "```", table(ablation), "```",
+        "```", table(ablation, task), "```",
         "",
         "Against the paper:", "", *ablation_claims(ablation),
         "",
@@ -281,8 +284,9 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
 TRANSFER_FIGURES = {f"eval_trained_in_{sim}": "transfer.png" for sim in TRANSFER_SIMULATORS}
 
 
-def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path) -> Path:
-    """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps."""
+def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
+    """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps (rows
+    named by policy and simulator, so ``task`` is not needed)."""
     rows = [r for step in ("eval_baseline", *TRANSFER_FIGURES) for r in _rows(folders[step])]
     sims = list(TRANSFER_SIMULATORS)
     methods = list(dict.fromkeys(r["method"] for r in rows))

@@ -14,13 +14,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mpl.atomic import atomic_path  # noqa: E402
+from mpl.interfaces import ProgressVariable  # noqa: E402
 
 ERROR_BAR_STD = 0.25
-PANELS = (
-    ("success_rate", "success_std", "Success rate"),
-    ("mean_steps", "std_steps", "Number of steps"),
-    ("mean_distance_to_goal", "std_distance_to_goal", "Distance to goal (rad)"),
-)
+
+
+def panels(unit: str) -> tuple[tuple[str, str, str], ...]:
+    """(mean key, std key, title) of each panel; distances to goal are in the task's ``unit``."""
+    return (
+        ("success_rate", "success_std", "Success rate"),
+        ("mean_steps", "std_steps", "Number of steps"),
+        ("mean_distance_to_goal", "std_distance_to_goal", f"Distance to goal ({unit})"),
+    )
 
 
 def _save(fig, path: Path) -> Path:
@@ -31,13 +36,13 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def plot_methods(rows: Sequence[Mapping], path: Path, title: str = "") -> Path:
+def plot_methods(rows: Sequence[Mapping], path: Path, unit: str, title: str = "") -> Path:
     """One bar per row (labelled by ``row['method']``), one panel per metric."""
     labels = [str(r["method"]) for r in rows]
     fig, axes = plt.subplots(1, 3, figsize=(4 + 1.3 * len(rows), 3.8))
     x = np.arange(len(rows))
     colors = plt.cm.tab10(np.arange(len(rows)) % 10)
-    for ax, (mean, std, name) in zip(axes, PANELS):
+    for ax, (mean, std, name) in zip(axes, panels(unit)):
         ax.bar(x, [r[mean] for r in rows], yerr=[ERROR_BAR_STD * r[std] for r in rows], color=colors, capsize=4)
         ax.set_xticks(x, labels, rotation=30, ha="right")
         ax.set_title(name)
@@ -48,7 +53,7 @@ def plot_methods(rows: Sequence[Mapping], path: Path, title: str = "") -> Path:
     return _save(fig, path)
 
 
-def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, title: str = "") -> Path:
+def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, unit: str, title: str = "") -> Path:
     """One line per method over ``row[x_key]``, one panel per metric."""
     by_method: dict[str, list[Mapping]] = defaultdict(list)
     for row in rows:
@@ -57,10 +62,10 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
     for method, points in by_method.items():
         points = sorted(points, key=lambda r: float(r[x_key]))
         xs = [float(p[x_key]) for p in points]
-        for ax, (mean, std, _) in zip(axes, PANELS):
+        for ax, (mean, std, _) in zip(axes, panels(unit)):
             ax.errorbar(xs, [p[mean] for p in points], yerr=[ERROR_BAR_STD * p[std] for p in points],
                         marker="o", capsize=4, label=method)
-    for ax, (_, _, name) in zip(axes, PANELS):
+    for ax, (_, _, name) in zip(axes, panels(unit)):
         ax.set_title(name)
         ax.set_xlabel(x_label)
         ax.grid(alpha=0.3)
@@ -71,14 +76,16 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
     return _save(fig, path)
 
 
-def plot_door_angles(traces: Sequence[np.ndarray], successes: Sequence[bool], path: Path, title: str = "") -> Path:
-    """Door angle against timestep for every episode of a job (green: success, red: failure)."""
+def plot_progress(traces: Sequence[np.ndarray], successes: Sequence[bool], progress: ProgressVariable, path: Path,
+                  title: str = "") -> Path:
+    """The task's progress variable against timestep in every episode of a job (green: success, red: failure)."""
     fig, ax = plt.subplots(figsize=(6, 3.8))
     for trace, ok in zip(traces, successes):
         ax.plot(trace, color="tab:green" if ok else "tab:red", alpha=0.35, lw=1)
+    low, high = progress.bounds
     ax.set_xlabel("timestep")
-    ax.set_ylabel("door angle (rad)")
-    ax.set_ylim(-0.05, 1.65)
+    ax.set_ylabel(progress.label)
+    ax.set_ylim(low - 0.03 * (high - low), high + 0.05 * (high - low))
     ax.grid(alpha=0.3)
-    ax.set_title(title or "door angle per episode")
+    ax.set_title(title or f"{progress.name} per episode")
     return _save(fig, path)

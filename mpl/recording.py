@@ -2,14 +2,15 @@
 
 What a recording holds, on the timelines ``step`` (timesteps) and ``sim_time`` (seconds):
 
-- ``world/<body>``: every simulated body (robot links, cabinet body, door) with its collision
+- ``world/<body>``: every simulated body (robot links, the object's parts) with its collision
   geometry (``mesh`` and ``boxes`` children, in the body's frame), posed at every timestep;
 - ``world/plans``: each plan of the ensemble as its end-effector line strip (labelled
-  ``plan <i>``), and ``world/hypotheses``: the cabinet each plan was planned for, as
+  ``plan <i>``), and ``world/hypotheses``: the object each plan was planned for, as
   transparent ghost boxes (labelled likewise);
 - ``world/chosen``: the chosen plan's line strip, highlighted, replaced at every switch, and
   ``world/switches``: where the end effector was at each switch; ``events``: a text log of them;
-- ``scalars/door_angle``, ``scalars/distance_to_goal``, and for a learned selector
+- ``scalars/<progress>`` (the task's progress variable, e.g. ``scalars/door_angle``),
+  ``scalars/distance_to_goal``, and for a learned selector
   ``scalars/predicted_progress`` (at each choice) against ``scalars/realised_progress`` (when
   the plan lost control).
 
@@ -27,7 +28,7 @@ import numpy as np
 from mpl.atomic import atomic_path
 from mpl.execution import Episode
 from mpl.geometry import matrix_from_quat
-from mpl.interfaces import Goal, Observation, PlanPolicy, Shape, Simulator
+from mpl.interfaces import Observation, PlanPolicy, Shape, Simulator, Task
 
 PLAN_COLOR = (150, 150, 160, 255)
 CHOSEN_COLOR = (255, 140, 0, 255)
@@ -99,7 +100,7 @@ class EpisodeRecorder:
         path: Path,
         episode: Episode,
         ensemble: Sequence[PlanPolicy],
-        goal: Goal,
+        task: Task,
         control_dt: float,
         title: str,
         predicts_progress: bool = False,
@@ -108,41 +109,32 @@ class EpisodeRecorder:
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._dt = control_dt
         with atomic_path(path) as tmp:
             rec = rr.RecordingStream("mpl", recording_id=f"{title}")
             rec.save(str(tmp))
             rec.send_recording_name(title)
             rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
             self._log_bodies(rec, rr, control_dt)
-            self._log_plans(rec, rr, episode, ensemble)
-            self._log_scalars(rec, rr, episode, goal, control_dt, predicts_progress)
+            self._log_plans(rec, rr, episode, ensemble, task.progress.unit, control_dt)
+            log_scalars(rec, rr, episode, task, control_dt, predicts_progress)
             rec.disconnect()  # flushes everything to the file
         return path
-
-    def _at(self, rec, step: int) -> None:
-        rec.set_time("step", sequence=step)
-        rec.set_time("sim_time", duration=step * self._dt)
-
-    def _times(self, rr, n: int, control_dt: float) -> list:
-        steps = np.arange(n)
-        return [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("sim_time", duration=steps * control_dt)]
 
     def _log_bodies(self, rec, rr, control_dt: float) -> None:
         for body, shapes in _by_body(self.shapes).items():
             for name, archetype in _geometry(rr, body, shapes):
                 rec.log(f"world/{body}/{name}", archetype, static=True)
-        times = self._times(rr, len(self.poses), control_dt)
+        times = _times(rr, len(self.poses), control_dt)
         for body in self.poses[0]:
             poses = np.array([p[body] for p in self.poses])
-            if np.all(poses == poses[0]):  # a body that never moved (the cabinet's) is static
+            if np.all(poses == poses[0]):  # a body that never moved (a fixed base) is static
                 rec.log(f"world/{body}", rr.Transform3D(translation=poses[0, :3], quaternion=_xyzw(poses[0, 3:])),
                         static=True)
                 continue
             rec.send_columns(f"world/{body}", indexes=times,
                              columns=rr.Transform3D.columns(translation=poses[:, :3], quaternion=_xyzw(poses[:, 3:])))
 
-    def _log_plans(self, rec, rr, episode: Episode, ensemble: Sequence[PlanPolicy]) -> None:
+    def _log_plans(self, rec, rr, episode: Episode, ensemble: Sequence[PlanPolicy], unit: str, control_dt: float) -> None:
         labels = [f"plan {i}" for i in range(len(ensemble))]
         rec.log("world/plans", rr.LineStrips3D([p.path.ee_poses[:, :3] for p in ensemble], radii=0.002,
                                                colors=PLAN_COLOR, labels=labels), static=True)
@@ -153,25 +145,39 @@ class EpisodeRecorder:
                 quaternions=[_xyzw(g["quaternion"]) for _, g in ghosts], colors=GHOST_COLOR,
                 labels=[label for label, _ in ghosts], show_labels=False, fill_mode="solid"), static=True)
         for segment in episode.segments:
-            self._at(rec, segment.start)
+            _at(rec, segment.start, control_dt)
             ee = episode.observations[segment.start, :3]
             rec.log("world/chosen", rr.LineStrips3D([ensemble[segment.plan].path.ee_poses[:, :3]], radii=0.006,
                                                     colors=CHOSEN_COLOR, labels=f"plan {segment.plan}"))
             rec.log("world/switches", rr.Points3D([ee], radii=0.015, colors=CHOSEN_COLOR))
             rec.log("events", rr.TextLog(f"step {segment.start}: plan {segment.plan} chosen "
-                                         f"(score {segment.score:.3f}); it closed {segment.progress:.3f} rad "
+                                         f"(score {segment.score:.3f}); it covered {segment.progress:.3f} {unit} "
                                          f"in {segment.end - segment.start} steps"))
 
-    def _log_scalars(self, rec, rr, episode: Episode, goal: Goal, control_dt: float, predicts: bool) -> None:
-        obs = episode.observations
-        times = self._times(rr, len(obs), control_dt)
-        door = obs[:, -1]
-        distance = np.array([goal.distance(Observation(o[:7], o[7:14], o[14:])) for o in obs])
-        rec.send_columns("scalars/door_angle", indexes=times, columns=rr.Scalars.columns(scalars=door))
-        rec.send_columns("scalars/distance_to_goal", indexes=times, columns=rr.Scalars.columns(scalars=distance))
-        if predicts:
-            for segment in episode.segments:
-                self._at(rec, segment.start)
-                rec.log("scalars/predicted_progress", rr.Scalars(segment.score))
-                self._at(rec, segment.end)
-                rec.log("scalars/realised_progress", rr.Scalars(segment.progress))
+
+def _at(rec, step: int, control_dt: float) -> None:
+    rec.set_time("step", sequence=step)
+    rec.set_time("sim_time", duration=step * control_dt)
+
+
+def _times(rr, n: int, control_dt: float) -> list:
+    steps = np.arange(n)
+    return [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("sim_time", duration=steps * control_dt)]
+
+
+def log_scalars(rec, rr, episode: Episode, task: Task, control_dt: float, predicts: bool) -> None:
+    """The task's progress variable and the distance to goal at every timestep, and a learned
+    selector's predicted progress against the progress realised."""
+    obs = episode.observations
+    times = _times(rr, len(obs), control_dt)
+    layout = task.observation_layout
+    distance = np.array([task.goal.distance(layout.split(o)) for o in obs])
+    rec.send_columns(f"scalars/{task.progress.key}", indexes=times,
+                     columns=rr.Scalars.columns(scalars=task.progress.values(obs, layout)))
+    rec.send_columns("scalars/distance_to_goal", indexes=times, columns=rr.Scalars.columns(scalars=distance))
+    if predicts:
+        for segment in episode.segments:
+            _at(rec, segment.start, control_dt)
+            rec.log("scalars/predicted_progress", rr.Scalars(segment.score))
+            _at(rec, segment.end, control_dt)
+            rec.log("scalars/realised_progress", rr.Scalars(segment.progress))

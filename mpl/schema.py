@@ -8,7 +8,8 @@ their documentation live in ``conf/config.yaml`` only: the dataclasses hold no d
 :func:`validate` is called by the :class:`CheckConfig` callback before Hydra creates the output
 folder, and again at the start of every job (a sweep's points differ from its base config).
 Each problem is one ``ConfigError`` that names the key and what is allowed. Plugin parameters
-are checked by the plugins themselves, which :func:`check_everything` instantiates.
+are checked by the plugins themselves, which :func:`check_everything` instantiates; the task is
+built by :func:`validate` too, since choices depend on it (``sweep_plot``: its uncertainty axes).
 """
 
 from __future__ import annotations
@@ -25,11 +26,9 @@ from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from mpl.checks import ConfigError, indices, integer, number
+from mpl.interfaces import Task
 from mpl.tracking import sqlite_path
 
-#: The task's error half-widths (``task.<name>``): logged with every job, and the axes that sweep
-#: figures can draw lines against (``sweep_plot``).
-AXIS_PLOTS = ("uncertainty", "yaw_uncertainty", "width_uncertainty")
 #: The largest ensemble (``ensemble.size``): planning is linear in it, and beyond this a job
 #: would plan for many minutes per episode before it showed any progress.
 MAX_ENSEMBLE = 1000
@@ -43,10 +42,7 @@ class Split(StrEnum):
     test = "test"
 
 
-#: ``sweep_plot``: bars per configuration, or lines against one of the task's error axes.
-SweepPlot = StrEnum("SweepPlot", ["methods", *AXIS_PLOTS])
 SPLITS = tuple(Split)
-PLOTS = tuple(SweepPlot)
 
 
 @dataclass
@@ -186,7 +182,7 @@ class MplConfig:
     models: Models = MISSING
     train: Train = MISSING
     paper: Optional[Paper] = MISSING
-    sweep_plot: SweepPlot = MISSING
+    sweep_plot: str = MISSING  # checked against the configured task's axes by validate()
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.
     task: Any = MISSING
@@ -232,9 +228,25 @@ def _writable(key: str, folder: str | Path) -> None:
         raise ConfigError(f"{key}: cannot write to {path} ({probe}: {err.strerror}); choose another with {key}=...") from None
 
 
+def sweep_plots(task: Task) -> tuple[str, ...]:
+    """``sweep_plot``'s choices: bars per configuration, or lines against one of the task's uncertainty axes."""
+    return ("methods", *task.uncertainty_axes)
+
+
+def check_sweep_plot(plot: str, task: Task, key: str = "sweep_plot") -> str:
+    if plot not in sweep_plots(task):
+        raise ConfigError(f"{key}: {plot!r} is not a sweep figure; expected one of [{', '.join(sweep_plots(task))}]")
+    return plot
+
+
 def validate(cfg: DictConfig) -> None:
-    """Check ranges (the schema's ``__post_init__``), files and folders (see the module docstring)."""
+    """Check ranges (the schema's ``__post_init__``), the choices that depend on the configured
+    task, files and folders (see the module docstring)."""
+    from mpl.components import build_task
+
     build(cfg)
+    task = build_task(cfg)
+    check_sweep_plot(cfg.sweep_plot, task)
     if cfg.cache.episodes or cfg.cache.plans:
         _writable("cache.dir", cfg.cache.dir)
     database = sqlite_path(str(cfg.tracking.uri))
@@ -245,7 +257,7 @@ def validate(cfg: DictConfig) -> None:
     if cfg.job.name == "train":
         from mpl.dataset import Dataset
 
-        Dataset.load(cfg.train.dataset)
+        Dataset.load(cfg.train.dataset, task.observation_layout)
 
 
 def check_everything(cfg: DictConfig) -> None:

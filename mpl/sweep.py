@@ -17,28 +17,30 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
+from mpl.components import build_task
+from mpl.interfaces import Task
 from mpl.plots import plot_against, plot_methods
-from mpl.schema import AXIS_PLOTS, SweepPlot
+from mpl.schema import check_sweep_plot
 from mpl.store import digest
 from mpl.summary import format_table
 from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, override_key, reachable, server_errors, tracking_uri
 from mpl.version import code_version, git_commit
 
-#: Axis labels of the figures drawn against a summary key (``sweep_plot``).
-AXES = {"uncertainty": "cabinet position error (+- m)", "yaw_uncertainty": "cabinet yaw error (+- rad)",
-        "width_uncertainty": "cabinet and door width error (+- m)"}
-assert set(AXES) == set(AXIS_PLOTS)
 #: Override keys left out of a sweep's run name: where and how it runs, not what it computes (and its name).
 UNNAMED = ("name", "experiment", "tracking", "cache", "record", "hydra", "eval.workers", "executor",
            "sweep_plot")
-#: Row fields that tell sweep points apart in labels, with their short names.
-VARYING = {"uncertainty": "u", "yaw_uncertainty": "yaw", "width_uncertainty": "width", "simulator": "sim"}
 
 
-def row_label(row: Mapping, rows: Sequence[Mapping]) -> str:
-    """The method, plus whichever of the task errors and the simulator vary across ``rows``."""
+def varying(task: Task) -> dict[str, str]:
+    """Row fields that tell sweep points apart in labels, with their short names: the task's
+    uncertainty axes and the simulator."""
+    return {**{key: axis.short for key, axis in task.uncertainty_axes.items()}, "simulator": "sim"}
+
+
+def row_label(row: Mapping, rows: Sequence[Mapping], task: Task) -> str:
+    """The method, plus whichever of the task's uncertainty axes and the simulator vary across ``rows``."""
     parts = [str(row["method"])]
-    for key, short in VARYING.items():
+    for key, short in varying(task).items():
         if len({r.get(key) for r in rows}) > 1:
             value = row.get(key)
             parts.append(f"{short}={value:.2f}" if isinstance(value, float) else f"{short}={value}")
@@ -54,16 +56,16 @@ def collect_rows(sweep_dir: Path) -> list[dict]:
     return rows
 
 
-def draw(rows: Sequence[Mapping], plot: SweepPlot | str, path: Path, title: str) -> Path:
-    """The sweep figure ``plot`` (a :class:`SweepPlot`; a name that is none raises ValueError)."""
-    plot = SweepPlot(plot)
-    if plot in AXES:
-        return plot_against(rows, plot, path, AXES[plot], title)
-    return plot_methods([dict(r, method=row_label(r, rows)) for r in rows], path, title)
+def draw(rows: Sequence[Mapping], plot: str, path: Path, title: str, task: Task) -> Path:
+    """The sweep figure ``plot``: ``methods``, or one of ``task``'s uncertainty axes (anything else raises ConfigError)."""
+    unit = task.progress.unit
+    if check_sweep_plot(plot, task) in task.uncertainty_axes:
+        return plot_against(rows, plot, path, task.uncertainty_axes[plot].label, unit, title)
+    return plot_methods([dict(r, method=row_label(r, rows, task)) for r in rows], path, unit, title)
 
 
-def table(rows: Sequence[Mapping]) -> str:
-    return format_table({row_label(r, rows): r for r in rows})
+def table(rows: Sequence[Mapping], task: Task) -> str:
+    return format_table({row_label(r, rows, task): r for r in rows})
 
 
 def sweep_key(config: DictConfig) -> str:
@@ -110,9 +112,10 @@ class SweepReport(Callback):
             return
         wall = time.perf_counter() - self._start
         (sweep_dir / "sweep_summary.json").write_text(json.dumps({"rows": rows, "wall_time": wall}, indent=2))
-        text = table(rows)
+        task = build_task(config)
+        text = table(rows, task)
         (sweep_dir / "sweep_table.txt").write_text(text + "\n")
-        figure = draw(rows, config.sweep_plot, sweep_dir / f"{config.name}.png", f"{config.name} ({len(rows)} jobs)")
+        figure = draw(rows, config.sweep_plot, sweep_dir / f"{config.name}.png", f"{config.name} ({len(rows)} jobs)", task)
         print(f"\n{config.name}: {len(rows)} jobs in {wall:.0f} s -> {sweep_dir}\n{text}\nfigure: {figure}")
         marker = sweep_dir / PARENT_FILE
         if not (config.tracking.enabled and marker.is_file() and reachable(tracking_uri(config))):

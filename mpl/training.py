@@ -84,7 +84,7 @@ def dataset_input(dataset: Dataset, path: Path):
 
     schema = {k: list(v.shape[1:]) for k, v in dataset.arrays.items()}
     profile = {"n_samples": len(dataset), "n_episodes": dataset.n_episodes,
-               "split": dataset.metadata.get("split"), "uncertainty": dataset.metadata.get("uncertainty")}
+               "split": dataset.metadata.get("split"), "uncertainty_axes": dataset.metadata.get("uncertainty_axes")}
     return MlflowDataset(name=f"triplets-{dataset.digest()[:8]}", digest=dataset.digest(), source_type="local",
                          source=str(Path(path).resolve()), schema=json.dumps(schema), profile=json.dumps(profile))
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mpl.checks import ConfigError, interval, number, vector
-from mpl.interfaces import Goal
+from mpl.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
 
 
 @dataclass(frozen=True)
@@ -163,7 +163,18 @@ class CabinetDoorTask:
 
     **Success.** The door angle falls to ``success_threshold`` radians or below (distance to goal
     is the door angle: 0 closed, pi/2 untouched), within the episode's step limit.
+
+    **What the method sees** (:class:`mpl.interfaces.Task`): observations of 15 numbers (the
+    end-effector pose 7, the arm's joints 7, the door angle 1), the door angle as the progress
+    variable, and the three error half-widths as uncertainty axes.
     """
+
+    observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
+    uncertainty_axes = {
+        "uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u"),
+        "yaw_uncertainty": UncertaintyAxis("cabinet yaw error (+- rad)", "yaw"),
+        "width_uncertainty": UncertaintyAxis("cabinet and door width error (+- m)", "width"),
+    }
 
     def __init__(
         self,
@@ -221,3 +232,12 @@ class CabinetDoorTask:
     @property
     def goal(self) -> Goal:
         return Goal(object_joints=np.zeros(1), tolerance=self.success_threshold)
+
+    @property
+    def progress(self) -> ProgressVariable:
+        return ProgressVariable("door angle", "rad", bounds=(0.0, self.initial_door_angle))
+
+    @property
+    def initial_distance(self) -> float:
+        """The door angle left by an episode that never touched the door."""
+        return float(self.initial_door_angle)

@@ -42,7 +42,7 @@ def test_dataset_round_trips_with_its_schema(small_dataset, tmp_path):
     assert loaded.metadata == dataset.metadata and loaded.digest() == dataset.digest()
     for name, array in dataset.arrays.items():
         assert np.array_equal(loaded.arrays[name], array) and loaded.arrays[name].dtype == array.dtype
-    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 2
+    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 3
 
 
 @pytest.mark.parametrize("damage,message", [
