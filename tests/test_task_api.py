@@ -12,12 +12,13 @@ from rerun.chunk import RrdReader
 
 from mpl.checks import ConfigError
 from mpl.dataset import WINDOW, Dataset, DatasetError, layout_metadata
+from mpl.evaluation import failed_record
 from mpl.execution import Episode, Segment
 from mpl.interfaces import Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
 from mpl.recording import log_scalars
 from mpl.schema import check_sweep_plot
 from plugins.cabinet import CabinetDoorTask
-from tests.conftest import ROOT
+from tests.conftest import ROOT, compose_config
 
 
 class DrawerTask:
@@ -89,6 +90,11 @@ def test_sweep_plots_are_the_tasks_axes():
     assert check_sweep_plot("handle_error", DrawerTask()) == "handle_error"
     with pytest.raises(ConfigError, match=r"sweep_plot: 'uncertainty' is not a sweep figure; expected one of \[methods, handle_error\]"):
         check_sweep_plot("uncertainty", DrawerTask())
+
+
+def test_a_failed_episode_leaves_the_object_untouched():
+    record = failed_record(compose_config("eval.max_steps=50"), DrawerTask(), 3, "InjectedFault: boom")
+    assert (record.distance_to_goal, record.steps, record.success, record.error) == (0.3, 50, False, "InjectedFault: boom")
 
 
 def test_layouts_split_vectors_into_observations():
