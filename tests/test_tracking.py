@@ -73,7 +73,7 @@ def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
     assert [r.info.status for r in found] == [status]
 
 
-def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path):
+def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path, capsys):
     proc, out, db = run_py(tmp_path, "name=trk", "ensemble.size=1,2", "eval.n_envs=1", "eval.workers=1",
                            multirun=True)
     assert proc.returncode == 0, proc.stderr
@@ -89,6 +89,14 @@ def test_sweep_groups_its_jobs_and_the_figure_redraws_from_the_store(tmp_path):
     assert (out / "trk.png").stat().st_size > 1000
     figure = report_main(["--experiment", "trk", "--uri", f"sqlite:///{db}", "--out", str(tmp_path / "redrawn.png")])
     assert figure.read_bytes()[:4] == b"\x89PNG"
+    # Lines against one of the task's axes (read from a job's logged config); a name that is none is refused.
+    against = report_main(["--experiment", "trk", "--uri", f"sqlite:///{db}", "--plot", "yaw_uncertainty",
+                           "--out", str(tmp_path / "yaw.png")])
+    assert against.read_bytes()[:4] == b"\x89PNG"
+    with pytest.raises(SystemExit) as exit_info:
+        report_main(["--experiment", "trk", "--uri", f"sqlite:///{db}", "--plot", "pie", "--out", str(tmp_path / "pie.png")])
+    assert exit_info.value.code == 2 and not (tmp_path / "pie.png").exists()
+    assert "--plot: 'pie' is not a sweep figure; expected one of [methods, uncertainty" in capsys.readouterr().err
 
 
 def test_sweeps_of_different_sizes_have_runs_named_apart(tmp_path):
