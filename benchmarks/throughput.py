@@ -76,10 +76,10 @@ def clocks() -> tuple[Clock, Clock]:
     import sapien
 
     from mpl.store import PlanCache
-    from plugins.door_push.planner import DoorPushPlanner
+    from plugins.door_push.planner import PushPlanner
     from plugins.door_push.policy import TimeParameterisation
 
-    planning = Clock((DoorPushPlanner, "plan"), (DoorPushPlanner, "make_policy"),
+    planning = Clock((PushPlanner, "plan"), (PushPlanner, "make_policy"),
                      (TimeParameterisation, "__call__"), (PlanCache, "get"))
     return Clock((sapien.Scene, "step")), planning
 

@@ -10,6 +10,7 @@ defaults:
   - task: cabinet_door
   - simulator: sapien
   - planner: door_push
+  - skill: null       # optional preset of task + planner: door_close | drawer_close (conf/skill/)
   - switching: progress
   - selector: random
   - features: f1

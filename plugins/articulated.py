@@ -20,6 +20,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -44,6 +45,41 @@ class ArticulatedObject:
         return self.urdf.read_text()
 
 
+class ObjectPose(Protocol):
+    """Where an object's root frame stands: a position and a rotation about the vertical."""
+
+    position: np.ndarray
+    yaw: float
+
+
+class ObjectEnvironment(Protocol):
+    """One drawn environment as a simulator builds it: the object's URDF and its root pose."""
+
+    seed: int
+    object: ArticulatedObject
+    object_pose: ObjectPose
+
+
+class ArticulatedTask(Protocol):
+    """What a simulator of an articulated-object task needs of the task: the environments it
+    draws, the acted joint's value at the start, the robot's estimate and the hemisphere of the
+    observed end-effector quaternions."""
+
+    reference_orientation: np.ndarray
+    estimate: object
+
+    @property
+    def initial_object_joints(self) -> np.ndarray:
+        """The acted joint's value at the start of every episode (one number)."""
+
+    def sample_environment(self, seed: int) -> ObjectEnvironment: ...
+
+
+def rot_z(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
 def _num(value: float) -> str:
     return repr(float(value))  # round-trips exactly: every consumer parses the same float64
 
@@ -52,9 +88,11 @@ def _vec(values) -> str:
     return " ".join(_num(v) for v in values)
 
 
-def _box_link(name: str, center, size, inertial: str = "") -> str:
-    return (f'  <link name="{name}">{inertial}\n    <collision><origin xyz="{_vec(center)}"/>'
-            f'<geometry><box size="{_vec(size)}"/></geometry></collision>\n  </link>\n')
+def _box_link(name: str, center, size, inertial: str = "", more: tuple = ()) -> str:
+    """A link of one box (``center``, ``size``), then the boxes ``more`` ((center, size) pairs)."""
+    boxes = "".join(f'\n    <collision><origin xyz="{_vec(c)}"/><geometry><box size="{_vec(z)}"/></geometry></collision>'
+                    for c, z in ((center, size), *more))
+    return f'  <link name="{name}">{inertial}{boxes}\n  </link>\n'
 
 
 def box_inertial(mass: float, center, size) -> str:
@@ -80,6 +118,28 @@ def cabinet_urdf(geometry, door_mass: float, friction: float, damping: float, jo
         f'    <limit lower="0" upper="{_num(np.pi / 2)}" effort="0" velocity="0"/>\n'
         f'    <dynamics damping="{_num(damping)}" friction="{_num(friction)}"/>\n  </joint>\n</robot>\n'
     )
+
+
+def drawer_urdf(geometry, drawer_mass: float, friction: float, damping: float, joint: str = "drawer_slide") -> str:
+    """The cabinet of :class:`plugins.drawer.DrawerGeometry` as URDF: a fixed body box and a
+    drawer of ``drawer_mass`` (its front panel first, then the tray behind it, inside the body
+    when closed) on a prismatic joint along the cabinet's +x (0 closed, positive open)."""
+    g = geometry
+    front, tray = g.front_box, g.tray_box
+    return (
+        '<?xml version="1.0"?>\n<robot name="cabinet">\n'
+        + _box_link("body", g.body_center, g.body_size)
+        + _box_link("drawer", *front, box_inertial(drawer_mass, *front), more=(tray,))
+        + f'  <joint name="{joint}" type="prismatic">\n    <parent link="body"/><child link="drawer"/>\n'
+        f'    <origin xyz="{_vec(g.slide_origin)}"/><axis xyz="1 0 0"/>\n'
+        f'    <limit lower="0" upper="{_num(g.drawer_depth)}" effort="0" velocity="0"/>\n'
+        f'    <dynamics damping="{_num(damping)}" friction="{_num(friction)}"/>\n  </joint>\n</robot>\n'
+    )
+
+
+def acted_type(obj: ArticulatedObject) -> str:
+    """The acted joint's URDF type (one of :data:`ACTED_TYPES`)."""
+    return next(j.get("type") for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
 
 
 def check_urdf(text: str, joint: str, source: str) -> ET.Element:

@@ -9,6 +9,7 @@ sticking straight out of the front. The door's outer face is the one a closing p
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -17,7 +18,7 @@ import numpy as np
 
 from mpl.checks import ConfigError, interval, number, vector
 from mpl.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, with_dynamics, write_urdf
+from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, rot_z, with_dynamics, write_urdf
 
 
 @dataclass(frozen=True)
@@ -87,15 +88,10 @@ class Cabinet:
     """A cabinet as the world holds it or as a hypothesis believes it: pose and geometry."""
 
     pose: CabinetPose
-    geometry: CabinetGeometry
+    geometry: CabinetGeometry  # or another task's geometry (plugins.drawer.DrawerGeometry)
 
     def translated(self, offset: np.ndarray) -> Cabinet:
         return Cabinet(self.pose.translated(offset), self.geometry)
-
-
-def rot_z(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def door_rotation(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> np.ndarray:
@@ -128,12 +124,12 @@ def door_surface_point(
 
 @dataclass(frozen=True)
 class Environment:
-    """One drawn environment: the cabinet as it really is, and how its door really moves."""
+    """One drawn environment: the cabinet as it really is, and how its acted joint really moves."""
 
     seed: int
     cabinet: Cabinet
-    door_friction: float
-    door_damping: float
+    friction: float
+    damping: float
     #: The articulated object to build, its root link at ``cabinet.pose``.
     object: ArticulatedObject
 
@@ -166,7 +162,67 @@ def _user_urdf(spec: dict):
     return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}"), joint
 
 
-class CabinetDoorTask:
+class CabinetTask(ABC):
+    """What the cabinet tasks share (:class:`CabinetDoorTask`, :class:`plugins.drawer.DrawerCloseTask`):
+    a cabinet believed at a nominal pose, truly off it by U(+-uncertainty) m per axis; the acted
+    joint's friction and damping drawn per environment; one acted joint observed, whose goal is 0.
+    Subclasses set ``geometry``, ``success_threshold`` and the acted joint's initial value
+    (:attr:`initial_object_joints`), and write the URDF (:meth:`articulated_object`).
+    """
+
+    observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
+    geometry: object
+    success_threshold: float
+
+    def _set_common(self, nominal_position: Sequence[float], nominal_yaw: float, uncertainty: float,
+                    friction: Sequence[float], damping: Sequence[float], reference_orientation: Sequence[float]) -> None:
+        self.estimate = Cabinet(CabinetPose(np.asarray(vector("task.nominal_position", nominal_position, 3)),
+                                            number("task.nominal_yaw", nominal_yaw)), self.geometry)
+        self.uncertainty = number("task.uncertainty", uncertainty, 0)
+        self.friction = interval("task.friction", friction)
+        self.damping = interval("task.damping", damping)
+        self.reference_orientation = _unit_quaternion("task.reference_orientation", reference_orientation)
+
+    @property
+    @abstractmethod
+    def initial_object_joints(self) -> np.ndarray:
+        """The acted joint's value at the start of every episode (one number)."""
+
+    @abstractmethod
+    def articulated_object(self, geometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
+        """The object of ``geometry`` as URDF, its acted joint with ``friction`` and ``damping``."""
+
+    def position_error(self, rng: np.random.Generator) -> np.ndarray:
+        """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""
+        return rng.uniform(-self.uncertainty, self.uncertainty, size=3)
+
+    def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
+        """Errors beyond the position's (none here; drawn after friction and damping)."""
+        return cabinet
+
+    def hypothesis(self, estimate: Cabinet, rng: np.random.Generator) -> Cabinet:
+        """One cabinet hypothesis around ``estimate``, from the same errors as the world's."""
+        return self.shape_error(estimate.translated(self.position_error(rng)), rng)
+
+    def sample_environment(self, seed: int) -> Environment:
+        rng = np.random.default_rng(np.random.SeedSequence([seed, 0xCAB]))
+        cabinet = self.estimate.translated(self.position_error(rng))
+        friction, damping = float(rng.uniform(*self.friction)), float(rng.uniform(*self.damping))
+        cabinet = self.shape_error(cabinet, rng)
+        return Environment(seed=seed, cabinet=cabinet, friction=friction, damping=damping,
+                           object=self.articulated_object(cabinet.geometry, friction, damping))
+
+    @property
+    def goal(self) -> Goal:
+        return Goal(object_joints=np.zeros(1), tolerance=self.success_threshold)
+
+    @property
+    def initial_distance(self) -> float:
+        """The acted joint's distance to its goal in an episode that never touched the object."""
+        return float(self.initial_object_joints[0])
+
+
+class CabinetDoorTask(CabinetTask):
     """Close a cabinet's left door by pushing it.
 
     **Description.** A Franka Panda on a fixed base faces a cabinet whose left door (hinged on the
@@ -194,7 +250,6 @@ class CabinetDoorTask:
     variable, and the three error half-widths as uncertainty axes.
     """
 
-    observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
     uncertainty_axes = {
         "uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u"),
         "yaw_uncertainty": UncertaintyAxis("cabinet yaw error (+- rad)", "yaw"),
@@ -218,17 +273,12 @@ class CabinetDoorTask:
         object: dict | None = None,
     ) -> None:
         self.geometry = geometry if isinstance(geometry, CabinetGeometry) else CabinetGeometry(**geometry)
-        self.estimate = Cabinet(CabinetPose(np.asarray(vector("task.nominal_position", nominal_position, 3)),
-                                            number("task.nominal_yaw", nominal_yaw)), self.geometry)
-        self.uncertainty = number("task.uncertainty", uncertainty, 0)
+        self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
         self.yaw_uncertainty = number("task.yaw_uncertainty", yaw_uncertainty, 0)
         # Below half the width, so that every drawn cabinet keeps a positive width.
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
-        self.friction = interval("task.friction", friction)
-        self.damping = interval("task.damping", damping)
         self.initial_door_angle = number("task.initial_door_angle", initial_door_angle, 0, ends="(]")
         self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_door_angle, "()")
-        self.reference_orientation = _unit_quaternion("task.reference_orientation", reference_orientation)
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
         self._user_urdf = _user_urdf(object or {})
         if self._user_urdf is not None and self.width_uncertainty > 0:
@@ -244,10 +294,6 @@ class CabinetDoorTask:
             text = with_dynamics(root, joint, friction, damping)
         return ArticulatedObject(write_urdf(text), joint, robot_name(text))
 
-    def position_error(self, rng: np.random.Generator) -> np.ndarray:
-        """One draw of the translational error: U(-uncertainty, uncertainty) per axis."""
-        return rng.uniform(-self.uncertainty, self.uncertainty, size=3)
-
     def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
         """``cabinet`` with a yaw and a width error drawn, each only when its uncertainty is on
         (so the paper's setting draws exactly the numbers it always drew)."""
@@ -259,27 +305,11 @@ class CabinetDoorTask:
             cabinet = Cabinet(cabinet.pose, replace(cabinet.geometry, width=width))
         return cabinet
 
-    def hypothesis(self, estimate: Cabinet, rng: np.random.Generator) -> Cabinet:
-        """One cabinet hypothesis around ``estimate``, from the same errors as the world's."""
-        return self.shape_error(estimate.translated(self.position_error(rng)), rng)
-
-    def sample_environment(self, seed: int) -> Environment:
-        rng = np.random.default_rng(np.random.SeedSequence([seed, 0xCAB]))
-        cabinet = self.estimate.translated(self.position_error(rng))
-        friction, damping = float(rng.uniform(*self.friction)), float(rng.uniform(*self.damping))
-        cabinet = self.shape_error(cabinet, rng)
-        return Environment(seed=seed, cabinet=cabinet, door_friction=friction, door_damping=damping,
-                           object=self.articulated_object(cabinet.geometry, friction, damping))
-
-    @property
-    def goal(self) -> Goal:
-        return Goal(object_joints=np.zeros(1), tolerance=self.success_threshold)
-
     @property
     def progress(self) -> ProgressVariable:
         return ProgressVariable("door angle", "rad", bounds=(0.0, self.initial_door_angle))
 
     @property
-    def initial_distance(self) -> float:
-        """The door angle left by an episode that never touched the door."""
-        return float(self.initial_door_angle)
+    def initial_object_joints(self) -> np.ndarray:
+        """The door angle at the start (an untouched door's, a failed episode's distance)."""
+        return np.array([self.initial_door_angle])

@@ -1,6 +1,8 @@
-"""What every simulator of the cabinet-door task shares, whatever engine steps it.
+"""What every simulator of an articulated-object task shares, whatever engine steps it.
 
-The task itself (description, randomisations, success) is :class:`plugins.cabinet.CabinetDoorTask`.
+The task itself (description, randomisations, success) is the configured task plugin; a world
+needs of it only :class:`plugins.articulated.ArticulatedTask`: the environments it draws (the
+object's URDF and root pose), the acted joint's initial value and the robot's estimate.
 Here: one fresh world per ``reset(seed)``, the robot's estimate, and the control period: one
 timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 ``round(control_dt / timestep)`` physics steps, across which the joint-drive targets move
@@ -17,15 +19,15 @@ from mpl.checks import number, vector
 from mpl.geometry import hemisphere
 from mpl.interfaces import Observation, Shape, WorldState
 from plugins import panda
-from plugins.cabinet import CabinetDoorTask, Environment
+from plugins.articulated import ArticulatedTask, ObjectEnvironment
 
 
-class CabinetDoorWorld(ABC):
-    """A simulator plugin for :class:`CabinetDoorTask`; engines implement the abstract methods."""
+class ArticulatedObjectWorld(ABC):
+    """A simulator plugin for an :class:`ArticulatedTask`; engines implement the abstract methods."""
 
     def __init__(
         self,
-        task: CabinetDoorTask,
+        task: ArticulatedTask,
         home: list[float],
         timestep: float = 1 / 240,
         control_dt: float = 0.05,
@@ -41,7 +43,7 @@ class CabinetDoorWorld(ABC):
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
         self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
                            (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
-        self.env: Environment | None = None
+        self.env: ObjectEnvironment | None = None
         self._target = self.home.copy()
         self._recorded: dict | None = None
 
@@ -51,12 +53,17 @@ class CabinetDoorWorld(ABC):
         return np.concatenate([np.asarray(position, dtype=float), quat])
 
     def reset(self, seed: int) -> None:
-        """A fresh world for environment ``seed``: the robot at home, the door open."""
+        """A fresh world for environment ``seed``: the robot at home, the object at its initial joint value."""
         self.close()
         self.env = self.task.sample_environment(seed)
         self._build(self.env)
         self._target = self.home.copy()
         self._recorded = None
+
+    @property
+    def initial_joint(self) -> float:
+        """The acted joint's value at the start of an episode."""
+        return float(self.task.initial_object_joints[0])
 
     def _bodies(self) -> dict:
         """Every body with collision geometry, by recording name (the engine's own handle as
@@ -66,7 +73,7 @@ class CabinetDoorWorld(ABC):
         return self._recorded
 
     def estimate(self) -> WorldState:
-        """The robot's belief: its own state exactly, the cabinet at its nominal pose."""
+        """The robot's belief: its own state exactly, the object at the task's estimate."""
         obs = self.observe()
         return WorldState(obs.joints, obs.object_joints, self.task.estimate)
 
@@ -81,8 +88,9 @@ class CabinetDoorWorld(ABC):
         self._target = action.copy()
 
     @abstractmethod
-    def _build(self, env: Environment) -> None:
-        """Build the world of ``env``: the Panda at ``home`` and the cabinet with its door open."""
+    def _build(self, env: ObjectEnvironment) -> None:
+        """Build the world of ``env``: the Panda at ``home`` and the object, its acted joint at
+        the task's ``initial_object_joints``."""
 
     @abstractmethod
     def _substep(self, targets: list[float]) -> None:

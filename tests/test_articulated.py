@@ -42,8 +42,8 @@ def test_the_generated_cabinet_carries_the_environments_hinge_dynamics(component
     env = components.task.sample_environment(3)
     text = env.object.text()
     assert env.object.joint == "door_hinge" and env.object.name == "cabinet"
-    assert f'damping="{env.door_damping!r}" friction="{env.door_friction!r}"' in text
-    assert env.object.urdf == write_urdf(cabinet_urdf(env.cabinet.geometry, 2.0, env.door_friction, env.door_damping))
+    assert f'damping="{env.damping!r}" friction="{env.friction!r}"' in text
+    assert env.object.urdf == write_urdf(cabinet_urdf(env.cabinet.geometry, 2.0, env.friction, env.damping))
 
 
 def _task(urdf: Path, joint: str) -> CabinetDoorTask:

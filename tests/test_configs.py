@@ -1,6 +1,7 @@
 """Every option of every config group composes and instantiates; unknown options fail clearly."""
 
 import pytest
+import yaml
 from hydra.errors import ConfigCompositionException, MissingConfigException
 
 from mpl.components import build_components
@@ -12,10 +13,25 @@ OPTIONS = [(g, f.stem) for g in GROUPS for f in sorted((CONF / g).glob("*.yaml")
 EXPERIMENTS = sorted(f.stem for f in (CONF / "experiment").glob("*.yaml"))
 
 
+def _skill_of() -> dict[tuple[str, str], str]:
+    """The skill preset (conf/skill/) that sets each (group, option) it names: a task or planner
+    made for one skill composes with that skill's other parts."""
+    out = {}
+    for f in sorted((CONF / "skill").glob("*.yaml")):
+        for entry in yaml.safe_load(f.read_text())["defaults"]:
+            (key, option), = entry.items()
+            out[(key.removeprefix("override /"), option)] = f.stem
+    return out
+
+
+SKILL_OF = _skill_of()
+
+
 def test_contract_groups_exist():
     for group in ("simulator", "planner", "switching", "selector"):
         assert group in GROUPS
     assert ("simulator", "sapien") in OPTIONS and ("planner", "door_push") in OPTIONS
+    assert SKILL_OF[("task", "drawer_close")] == "drawer_close" and SKILL_OF[("planner", "door_push")] == "door_close"
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +46,8 @@ def model_overrides(tmp_path_factory):
 
 @pytest.mark.parametrize("group,option", OPTIONS)
 def test_every_option_instantiates(group, option, model_overrides):
-    cfg = compose_config(f"{group}={option}", *model_overrides)
+    skill = SKILL_OF.get((group, option))
+    cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *model_overrides)
     components = build_components(cfg)
     assert components.simulator.control_dt > 0
     assert cfg.eval.max_steps == 200

@@ -11,12 +11,12 @@ def test_environment_randomisation_is_seeded_and_bounded(components):
     task = components.task
     a, b, c = task.sample_environment(1), task.sample_environment(1), task.sample_environment(2)
     assert np.array_equal(a.cabinet.pose.position, b.cabinet.pose.position)
-    assert a.door_friction == b.door_friction and a.door_damping == b.door_damping
+    assert a.friction == b.friction and a.damping == b.damping
     assert not np.array_equal(a.cabinet.pose.position, c.cabinet.pose.position)
     errors = np.array([task.sample_environment(s).cabinet.pose.position - task.estimate.pose.position for s in range(200)])
     assert np.all(np.abs(errors) <= task.uncertainty)
     assert np.all(errors.max(axis=0) > 0.8 * task.uncertainty) and np.all(errors.min(axis=0) < -0.8 * task.uncertainty)
-    friction = [task.sample_environment(s).door_friction for s in range(50)]
+    friction = [task.sample_environment(s).friction for s in range(50)]
     assert task.friction[0] <= min(friction) < max(friction) <= task.friction[1]
 
 

@@ -1,5 +1,5 @@
-# Perpendicular door pushes (plugins.door_push.DoorPushPlanner): Pinocchio IK, coal, toppra.
-_target_: plugins.door_push.DoorPushPlanner
+# Perpendicular door pushes (plugins.door_push.PushPlanner): Pinocchio IK, coal, toppra.
+_target_: plugins.door_push.PushPlanner
 contact_distance: [0.08, 0.26]   # contact point: metres from the hinge along the door (the wrist overhangs the free edge beyond)
 contact_height: [0.10, 0.30]     # contact point: metres above the door's bottom edge
 approach_offset: 0.08            # pre-contact stand-off along the door normal (m)

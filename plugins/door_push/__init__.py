@@ -1,3 +1,3 @@
-from plugins.door_push.planner import DoorPushPlanner
+from plugins.door_push.planner import PushPlanner
 
-__all__ = ["DoorPushPlanner"]
+__all__ = ["PushPlanner"]

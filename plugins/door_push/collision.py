@@ -1,7 +1,8 @@
 """The planner's collision model: the Panda's meshes against a hypothesised articulated object.
 
 The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
-collision geometry; its acted joint is set from the planner's angle, every other joint at 0.
+collision geometry; its acted joint (revolute: an angle, prismatic: an opening in metres) is
+set from the planner's value, every other joint at 0.
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ import numpy as np
 import pinocchio as pin
 
 from mpl.checks import ConfigError
-from plugins.articulated import ArticulatedObject
-from plugins.cabinet import Cabinet, CabinetDoorTask
+from plugins.articulated import ArticulatedObject, acted_type
+from plugins.cabinet import Cabinet, CabinetTask
 from plugins.panda import PandaModel
 
 
@@ -28,11 +29,12 @@ class ObjectModel:
     geom: pin.GeometryModel
     joint: int
     moving: frozenset[int]
+    prismatic: bool
 
-    def placements(self, angle: float) -> list[pin.SE3]:
-        """Every collision object's placement in the object's root frame at ``angle``."""
+    def placements(self, value: float) -> list[pin.SE3]:
+        """Every collision object's placement in the object's root frame, the acted joint at ``value``."""
         q = pin.neutral(self.model)
-        q[self.model.joints[self.joint].idx_q] = angle
+        q[self.model.joints[self.joint].idx_q] = value
         data, gdata = self.model.createData(), self.geom.createData()
         pin.forwardKinematics(self.model, data, q)
         pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
@@ -41,16 +43,17 @@ class ObjectModel:
 
     @functools.cached_property
     def leaf(self) -> Leaf:
-        """The first box that the acted joint moves, as a door leaf (see :class:`Leaf`)."""
+        """The first box that the acted joint moves, as the pushed leaf (see :class:`Leaf`)."""
         boxes = [i for i in sorted(self.moving) if isinstance(self.geom.geometryObjects[i].geometry, coal.Box)]
         if not boxes:
-            raise ConfigError("planner=door_push: the acted joint moves no box to push")
+            raise ConfigError("planner: the acted joint moves no box to push")
         index = boxes[0]
         closed = self.placements(0.0)[index]
         data = self.model.createData()
         pin.forwardKinematics(self.model, data, pin.neutral(self.model))
         hinge = data.oMi[self.joint]
-        axis = hinge.rotation @ _joint_axis(self.model.joints[self.joint])
+        # A hinge's axis gives the leaf's height; a slide's (along the front normal) does not: up does.
+        axis = np.array([0.0, 0.0, 1.0]) if self.prismatic else hinge.rotation @ _joint_axis(self.model.joints[self.joint])
         rot = closed.rotation
         normal = int(np.argmax(np.abs(rot[0])))  # the box axis nearest the object's front (+x)
         rest = [k for k in range(3) if k != normal]
@@ -60,6 +63,7 @@ class ObjectModel:
         away = rot[:, width] @ (closed.translation - hinge.translation)
         signs = np.zeros(3)
         signs[[normal, width, height]] = np.sign([rot[0, normal], away, up])
+        signs[signs == 0] = 1.0  # a slide's origin on the face's centre line: measure from either edge
         return Leaf(index, normal, width, height, signs, np.asarray(self.geom.geometryObjects[index].geometry.halfSide))
 
 
@@ -72,13 +76,14 @@ def _joint_axis(joint: pin.JointModel) -> np.ndarray:
         joint = joint.extract()
     if hasattr(joint, "axis"):
         return np.asarray(joint.axis, dtype=float)
-    raise ConfigError(f"planner=door_push: the acted joint must be revolute, got a {name}")
+    raise ConfigError(f"planner: the acted joint's axis is unknown for a {name}")
 
 
 @dataclass(frozen=True)
 class Leaf:
-    """A door leaf: box ``index`` of the object; in its frame, axis ``normal`` (times its sign)
-    points out of the face a closing push touches, ``width`` away from the hinge, ``height`` up."""
+    """The pushed leaf (a door, a drawer's front): box ``index`` of the object; in its frame, axis
+    ``normal`` (times its sign) points out of the face a closing push touches, ``width`` away
+    from the acted joint's origin (a hinge, a slide's origin edge), ``height`` up."""
 
     index: int
     normal: int
@@ -113,17 +118,17 @@ def load_object(obj: ArticulatedObject) -> ObjectModel:
     joint = model.getJointId(obj.joint)
     subtree = set(model.subtrees[joint])
     moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
-    return ObjectModel(model, geom, joint, moving)
+    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic")
 
 
 class CabinetCollisionModel:
     """Self-collision (SRDF pairs) plus every robot link against the articulated object.
 
-    ``contact_links`` may touch the parts that the acted joint moves (the door): they are the
-    pushing end of the arm, and the planned contact puts them on the door's surface.
+    ``contact_links`` may touch the parts that the acted joint moves (the door, the drawer): they
+    are the pushing end of the arm, and the planned contact puts them on the leaf's surface.
     """
 
-    def __init__(self, robot: PandaModel, task: CabinetDoorTask, contact_links: Iterable[str]) -> None:
+    def __init__(self, robot: PandaModel, task: CabinetTask, contact_links: Iterable[str]) -> None:
         if robot.geom is None:
             raise ValueError("the collision model needs a PandaModel built with collision=True")
         self.robot = robot
@@ -161,14 +166,14 @@ class CabinetCollisionModel:
         return load_object(self.task.articulated_object(cabinet.geometry))
 
     def world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
-        """The collision objects of ``cabinet`` (a hypothesis) in the world at ``angle``."""
+        """The collision objects of ``cabinet`` (a hypothesis) in the world, the acted joint at ``angle``."""
         pose = cabinet.pose
         root = pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
         return [root * m for m in self.model_of(cabinet).placements(angle)]
 
     def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float) -> tuple[np.ndarray, np.ndarray]:
-        """A point on the door leaf's pushed face and the face's outward normal, in the world
-        (``distance`` from the hinge edge, ``height`` from the bottom edge)."""
+        """A point on the leaf's pushed face and the face's outward normal, in the world
+        (``distance`` from the hinge's (slide origin's) edge, ``height`` from the bottom edge)."""
         leaf = self.model_of(cabinet).leaf
         placement = self.world_placements(cabinet, angle)[leaf.index]
         return placement.act(leaf.point(distance, height)), placement.rotation @ leaf.outward()

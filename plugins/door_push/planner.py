@@ -1,20 +1,23 @@
-"""Planner plugin ``planner=door_push``: perpendicular pushes that close the door.
+"""Planner plugins ``planner=door_push`` and ``planner=drawer_push``: perpendicular pushes that
+close an articulated object's acted joint, a door's hinge (revolute) or a drawer's slide (prismatic).
 
-``plan`` samples a contact point on the door's outer face (distance from the hinge, height
-from the door's bottom edge) and a hand orientation, then builds three segments of waypoints:
+``plan`` samples a contact point on the pushed leaf's outer face (the door's, the drawer
+front's: distance from the hinge's or the slide origin's edge, height from the bottom edge)
+and a hand orientation, then builds three segments of waypoints:
 
 1. approach: joint-space interpolation from the start state to a pre-contact pose standing
-   ``approach_offset`` off the door along its normal;
+   ``approach_offset`` off the leaf along its normal;
 2. insert: a straight end-effector line onto the contact point;
-3. push: the door angle goes from its current value to the goal and ``push_past`` metres
-   beyond the closed plane, with the hand's flat side kept on the contact point and
-   perpendicular to the door face.
+3. push: the acted joint goes from its current value to the goal and the contact point
+   ``push_past`` metres beyond the closed plane (an angle of ``push_past / distance`` for a
+   hinge, ``push_past`` for a slide), with the hand's flat side kept on the contact point and
+   perpendicular to the leaf's face.
 
 The hand points down and pushes with the end face of its housing (see :class:`Paddle`); the
 fingers stay closed. IK is
 Pinocchio damped least squares, warm-started along the path, within joint limits; a waypoint
 whose joints jump more than ``max_joint_jump`` rad from the last, or any waypoint in collision
-with the hypothesised cabinet (the ``contact_links`` may touch the door), rejects the contact
+with the hypothesised cabinet (the ``contact_links`` may touch the leaf), rejects the contact
 sample and another is drawn, up to ``max_attempts``.
 """
 
@@ -29,7 +32,7 @@ import pinocchio as pin
 from mpl.checks import ConfigError, integer, interval, number
 from mpl.geometry import hemisphere, quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
-from plugins.cabinet import Cabinet, CabinetDoorTask
+from plugins.cabinet import Cabinet, CabinetTask
 from plugins.door_push.collision import CabinetCollisionModel
 from plugins.door_push.policy import (
     PANDA_ACCELERATION_LIMIT,
@@ -44,7 +47,7 @@ _UP = np.array([0.0, 0.0, 1.0])
 
 @dataclass(frozen=True)
 class Contact:
-    """A sampled contact point on the door's outer face (metres from the hinge and the bottom)."""
+    """A sampled contact point on the leaf's outer face (metres from the hinge's edge and the bottom)."""
 
     distance: float
     height: float
@@ -67,12 +70,12 @@ class Paddle:
         number("planner.paddle.center", self.center)
 
 
-class DoorPushPlanner:
+class PushPlanner:
     """See the module docstring."""
 
     def __init__(
         self,
-        task: CabinetDoorTask,
+        task: CabinetTask,
         control_dt: float,
         contact_distance: Sequence[float] = (0.08, 0.26),
         contact_height: Sequence[float] = (0.10, 0.30),
@@ -108,7 +111,7 @@ class DoorPushPlanner:
         self.collision = CabinetCollisionModel(self.robot, task, contact_links)
         width, height = self.collision.object.leaf.size
         if self.contact_distance[1] > width or self.contact_height[1] > height:
-            raise ConfigError(f"planner.contact_distance/contact_height must lie on the door ({width:g} m wide, {height:g} m tall)")
+            raise ConfigError(f"planner.contact_distance/contact_height must lie on the pushed face ({width:g} m wide, {height:g} m tall)")
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
         self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT
@@ -135,7 +138,8 @@ class DoorPushPlanner:
         cabinet: Cabinet = hypothesis.objects
         self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
-        end_angle = float(goal.object_joints[0]) - self.push_past / contact.distance
+        past = self.push_past if self.collision.object.prismatic else self.push_past / contact.distance
+        end_angle = float(goal.object_joints[0]) - past
         pre = self._hand_target(cabinet, start_angle, contact, self.approach_offset)
         solved = self.robot.ik(pre, hypothesis.joints, self.robot.hand_frame, max_iters=300)
         if not solved.success:

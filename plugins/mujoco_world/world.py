@@ -1,13 +1,13 @@
-"""The cabinet-door task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
+"""An articulated-object task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
 
-See :class:`plugins.cabinet.CabinetDoorTask` for the task and
-:class:`plugins.world_base.CabinetDoorWorld` for the control period. The same Panda, read from
-example-robot-data's URDF by MuJoCo's own URDF importer (collision meshes, which MuJoCo
-collides as convex hulls, as SAPIEN does); joint-position actuators with the same stiffness,
-damping and force limit; gravity compensated on the robot's bodies (``gravcomp``); the robot's
-links collide with the object but not with each other, as in SAPIEN. The articulated object is
-the environment's URDF (:mod:`plugins.articulated`) read by the same importer and attached at
-its pose; its joints keep the URDF's damping and friction (as friction loss).
+The task plugin describes itself; see :class:`plugins.world_base.ArticulatedObjectWorld` for the
+control period. The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
+importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN does);
+joint-position actuators with the same stiffness, damping and force limit; gravity compensated
+on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
+each other, as in SAPIEN. The articulated object is the environment's URDF
+(:mod:`plugins.articulated`) read by the same importer and attached at its pose; its joints
+keep the URDF's damping and friction (as friction loss).
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ import numpy as np
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
-from plugins.cabinet import CabinetDoorTask, Environment, rot_z
-from plugins.world_base import CabinetDoorWorld
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.world_base import ArticulatedObjectWorld
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
 _ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
@@ -41,10 +41,10 @@ def panda_urdf_text() -> str:
     return mujoco_urdf(panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/"))
 
 
-class MujocoWorld(CabinetDoorWorld):
+class MujocoWorld(ArticulatedObjectWorld):
     """Simulator plugin ``simulator=mujoco``: see the module docstring."""
 
-    def __init__(self, task: CabinetDoorTask, home: list[float], integrator: str = "implicitfast",
+    def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
                  **settings: float) -> None:
         super().__init__(task, home, **settings)
         integrators = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
@@ -56,7 +56,7 @@ class MujocoWorld(CabinetDoorWorld):
         self.data: mujoco.MjData | None = None
 
     # -- building -----------------------------------------------------------------------
-    def _build(self, env: Environment) -> None:
+    def _build(self, env: ObjectEnvironment) -> None:
         spec = mujoco.MjSpec.from_string(panda_urdf_text())
         spec.option.timestep = self.timestep
         spec.option.integrator = self.integrator
@@ -72,7 +72,7 @@ class MujocoWorld(CabinetDoorWorld):
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
         data.qpos[self._arm_q] = self.home
-        data.qpos[self._acted_q] = self.task.initial_door_angle
+        data.qpos[self._acted_q] = self.initial_joint
         data.ctrl[: len(panda.ARM_JOINTS)] = self.home
         mujoco.mj_forward(model, data)
         self.model, self.data = model, data
@@ -86,7 +86,7 @@ class MujocoWorld(CabinetDoorWorld):
             actuator.forcelimited = True
             actuator.forcerange = [-force_limit, force_limit]
 
-    def _add_object(self, spec: mujoco.MjSpec, env: Environment) -> str:
+    def _add_object(self, spec: mujoco.MjSpec, env: ObjectEnvironment) -> str:
         """Attach the articulated object's URDF at the environment's pose; returns its name prefix."""
         child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
         for geom in child.geoms:

@@ -1,14 +1,15 @@
-"""The cabinet-door task in SAPIEN 3 physics, on the CPU and without a renderer.
+"""An articulated-object task (the configured ``task``) in SAPIEN 3 physics, on the CPU and
+without a renderer.
 
-See :class:`plugins.cabinet.CabinetDoorTask` for the task's description, randomisations and
-success condition. This module only adds the physics: a fresh scene per episode (SAPIEN's
-state restore is not bitwise exact, a fresh build is), the Panda from example-robot-data's
-URDF with joint-position drives and its links exempt from gravity (ideal gravity compensation,
-which a per-step passive-force call would only approximate at a cost), and the articulated
-object from the environment's URDF (:mod:`plugins.articulated`) as a fixed-base articulation,
-its joints with the URDF's damping and friction.
+The task plugin describes itself (description, randomisations, success). This module only
+adds the physics: a fresh scene per episode (SAPIEN's state restore is not bitwise exact, a
+fresh build is), the Panda from example-robot-data's URDF with joint-position drives and its
+links exempt from gravity (ideal gravity compensation, which a per-step passive-force call
+would only approximate at a cost), and the articulated object from the environment's URDF
+(:mod:`plugins.articulated`) as a fixed-base articulation, its joints with the URDF's damping
+and friction.
 
-Control: see :class:`plugins.world_base.CabinetDoorWorld`.
+Control: see :class:`plugins.world_base.ArticulatedObjectWorld`.
 """
 
 from __future__ import annotations
@@ -24,8 +25,8 @@ with warnings.catch_warnings():
 from mpl.geometry import quat_from_matrix
 from mpl.interfaces import Observation, Shape
 from plugins import panda
-from plugins.cabinet import CabinetDoorTask, Environment, rot_z
-from plugins.world_base import CabinetDoorWorld
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.world_base import ArticulatedObjectWorld
 
 sapien.set_log_level("off")
 
@@ -38,16 +39,16 @@ def _pose(position: np.ndarray, rot: np.ndarray) -> sapien.Pose:
 _ROBOT_GROUP = 1 << 30
 
 
-class SapienWorld(CabinetDoorWorld):
+class SapienWorld(ArticulatedObjectWorld):
     """Simulator plugin ``simulator=sapien``: see the module docstring."""
 
-    def __init__(self, task: CabinetDoorTask, home: list[float], **settings: float) -> None:
+    def __init__(self, task: ArticulatedTask, home: list[float], **settings: float) -> None:
         super().__init__(task, home, **settings)
         self._scene: sapien.Scene | None = None
         self._builder = None
 
     # -- building -----------------------------------------------------------------------
-    def _build(self, env: Environment) -> None:
+    def _build(self, env: ObjectEnvironment) -> None:
         scene = sapien.Scene([sapien.physx.PhysxCpuSystem()])
         scene.set_timestep(self.timestep)
         scene.add_ground(0.0, render=False)
@@ -92,7 +93,7 @@ class SapienWorld(CabinetDoorWorld):
         self._robot = robot
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
 
-    def _build_object(self, scene: sapien.Scene, env: Environment) -> None:
+    def _build_object(self, scene: sapien.Scene, env: ObjectEnvironment) -> None:
         """The articulated object from its URDF, root fixed at the environment's pose, every
         joint at 0 but the acted one, which starts at the task's initial position."""
         loader = scene.create_urdf_loader()
@@ -109,7 +110,7 @@ class SapienWorld(CabinetDoorWorld):
         for i, joint in enumerate(articulated.active_joints):
             joint.set_friction(friction[joint.name])  # the loader's friction is not applied (SAPIEN 3.0.3)
             if joint.name == env.object.joint:
-                qpos[i], self._acted = self.task.initial_door_angle, i
+                qpos[i], self._acted = self.initial_joint, i
         articulated.set_qpos(qpos)
         self._object = articulated
 

@@ -1,0 +1,126 @@
+"""The drawer-closing task: a cabinet whose drawer stands open, pushed shut along its slide.
+
+Frames. As the door's cabinet (:mod:`plugins.cabinet`): the cabinet frame's origin is at the
+bottom centre of the body's front face, +x out of the front, +z up; the body fills x in
+[-depth, 0]. The drawer slides along +x: its front panel (``front_thickness`` thick) lies in
+front of the body at x in [0, front_thickness] when closed; the tray behind it is inside the body.
+Its opening (the acted prismatic joint) is 0 closed and positive open (m).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mpl.checks import ConfigError, number
+from mpl.interfaces import ProgressVariable, UncertaintyAxis
+from plugins.articulated import ArticulatedObject, drawer_urdf, robot_name, write_urdf
+from plugins.cabinet import CabinetTask
+
+
+@dataclass(frozen=True)
+class DrawerGeometry:
+    depth: float = 0.40
+    width: float = 0.40
+    height: float = 0.60
+    drawer_bottom: float = 0.30
+    drawer_width: float = 0.34
+    drawer_height: float = 0.16
+    drawer_depth: float = 0.34
+    front_thickness: float = 0.02
+
+    def __post_init__(self) -> None:
+        for name in ("depth", "width", "height", "drawer_width", "drawer_height", "drawer_depth", "front_thickness"):
+            number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
+        number("task.geometry.drawer_bottom", self.drawer_bottom, 0)
+        if self.drawer_bottom + self.drawer_height > self.height + 1e-9 or self.drawer_width > self.width + 1e-9:
+            raise ConfigError(f"task.geometry: the drawer front ({self.drawer_width} wide, from {self.drawer_bottom} to "
+                              f"{self.drawer_bottom + self.drawer_height} high) must lie within the body's front "
+                              f"({self.width} wide, {self.height} high)")
+        if self.drawer_depth > self.depth + 1e-9:
+            raise ConfigError(f"task.geometry.drawer_depth ({self.drawer_depth}) must not exceed the body's depth ({self.depth})")
+
+    @property
+    def body_size(self) -> np.ndarray:
+        return np.array([self.depth, self.width, self.height])
+
+    @property
+    def body_center(self) -> np.ndarray:
+        return np.array([-self.depth / 2, 0.0, self.height / 2])
+
+    @property
+    def slide_origin(self) -> np.ndarray:
+        """The drawer frame's origin when closed: the front's bottom corner on the cabinet's -y side."""
+        return np.array([0.0, -self.drawer_width / 2, self.drawer_bottom])
+
+    @property
+    def front_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The front panel's centre (in the drawer frame) and size."""
+        size = np.array([self.front_thickness, self.drawer_width, self.drawer_height])
+        return np.array([size[0] / 2, size[1] / 2, size[2] / 2]), size
+
+    @property
+    def tray_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The tray behind the front (1 cm inside it on each side), centre in the drawer frame and size."""
+        size = np.array([self.drawer_depth, self.drawer_width - 0.02, self.drawer_height - 0.02])
+        return np.array([-size[0] / 2, self.drawer_width / 2, self.drawer_height / 2]), size
+
+
+class DrawerCloseTask(CabinetTask):
+    """Close a cabinet's drawer by pushing it shut.
+
+    **Description.** A Franka Panda on a fixed base faces a cabinet whose drawer stands open by
+    ``initial_opening`` metres (the same in every environment). The robot must push the drawer
+    shut through contact alone, on its front panel, along the slide; the fingers stay closed
+    and the hand is used as a paddle.
+
+    **Randomisations (per environment seed).** The cabinet's true position is the nominal one plus
+    an independent uniform error in [-uncertainty, +uncertainty] metres on each of x, y and z;
+    the slide's friction (N) and damping (N s/m) are drawn uniformly from ``friction`` and
+    ``damping``. The robot knows its own state, believes the cabinet is at the nominal pose and
+    never sees the true pose or the slide's dynamics; its hypotheses are drawn from the same error.
+
+    **Success.** The drawer's opening falls to ``success_threshold`` metres or below (distance
+    to goal is the opening: 0 closed, ``initial_opening`` untouched), within the episode's step limit.
+
+    **What the method sees** (:class:`mpl.interfaces.Task`): observations of 15 numbers (the
+    end-effector pose 7, the arm's joints 7, the drawer's opening 1), the opening as the progress
+    variable, the position error's half-width as the uncertainty axis. End-effector quaternions
+    are taken in the hemisphere of ``reference_orientation``, as the door's.
+    """
+
+    uncertainty_axes = {"uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u")}
+
+    def __init__(
+        self,
+        geometry: DrawerGeometry | dict,
+        nominal_position: Sequence[float],
+        nominal_yaw: float,
+        uncertainty: float,
+        friction: Sequence[float],
+        damping: Sequence[float],
+        success_threshold: float,
+        initial_opening: float = 0.28,
+        reference_orientation: Sequence[float] = (0.0, 1.0, 0.0, 0.0),
+        drawer_mass: float = 2.0,
+    ) -> None:
+        self.geometry = geometry if isinstance(geometry, DrawerGeometry) else DrawerGeometry(**geometry)
+        self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
+        self.initial_opening = number("task.initial_opening", initial_opening, 0, self.geometry.drawer_depth, "(]")
+        self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_opening, "()")
+        self.drawer_mass = number("task.drawer_mass", drawer_mass, 0, ends="(]")
+
+    def articulated_object(self, geometry: DrawerGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
+        """The cabinet of ``geometry`` as URDF, its slide with ``friction`` and ``damping``."""
+        text = drawer_urdf(geometry, self.drawer_mass, friction, damping)
+        return ArticulatedObject(write_urdf(text), "drawer_slide", robot_name(text))
+
+    @property
+    def initial_object_joints(self) -> np.ndarray:
+        return np.array([self.initial_opening])
+
+    @property
+    def progress(self) -> ProgressVariable:
+        return ProgressVariable("drawer opening", "m", bounds=(0.0, self.initial_opening))

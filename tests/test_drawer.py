@@ -1,0 +1,101 @@
+"""The drawer-closing skill (skill=drawer_close): task randomisation and success, its URDF in
+every simulator, the push planner on a prismatic joint, and a true-pose plan that closes it."""
+
+import numpy as np
+import pytest
+from hydra.errors import InstantiationException
+
+from mpl.checks import ConfigError
+from mpl.components import build_components
+from mpl.interfaces import Observation
+from plugins.door_push.planner import Contact
+from plugins.drawer import DrawerCloseTask
+from tests.conftest import SIMULATORS, compose_config
+
+
+@pytest.fixture(scope="module", params=SIMULATORS)
+def drawer(request):
+    """The drawer skill with no position error, in each simulator."""
+    return build_components(compose_config("skill=drawer_close", "task.uncertainty=0", f"simulator={request.param}"))
+
+
+@pytest.fixture(scope="module")
+def task() -> DrawerCloseTask:
+    return build_components(compose_config("skill=drawer_close")).task
+
+
+def test_the_skill_preset_sets_the_drawer_task_and_planner():
+    cfg = compose_config("skill=drawer_close")
+    assert cfg.task._target_ == "plugins.drawer.DrawerCloseTask"
+    assert list(cfg.planner.contact_height) == [0.04, 0.12] and cfg.planner.approach_offset == 0.08  # door_push's, inherited
+    assert compose_config().task._target_ == compose_config("skill=door_close").task._target_ == "plugins.cabinet.CabinetDoorTask"
+
+
+def test_drawer_randomisation_is_seeded_and_bounded(task):
+    a, b, c = task.sample_environment(1), task.sample_environment(1), task.sample_environment(2)
+    assert np.array_equal(a.cabinet.pose.position, b.cabinet.pose.position) and a.friction == b.friction
+    assert not np.array_equal(a.cabinet.pose.position, c.cabinet.pose.position)
+    envs = [task.sample_environment(s) for s in range(200)]
+    errors = np.array([e.cabinet.pose.position - task.estimate.pose.position for e in envs])
+    assert np.all(np.abs(errors) <= task.uncertainty) and np.all(np.abs(errors).max(axis=0) > 0.8 * task.uncertainty)
+    for key in ("friction", "damping"):
+        values = [getattr(e, key) for e in envs]
+        assert getattr(task, key)[0] <= min(values) < max(values) <= getattr(task, key)[1]
+    assert f'damping="{a.damping!r}" friction="{a.friction!r}"' in a.object.text() and 'type="prismatic"' in a.object.text()
+
+
+def test_drawer_success_is_one_centimetre_or_less_open(task):
+    assert task.observation_layout.dim == 15 and list(task.uncertainty_axes) == ["uncertainty"]
+    assert task.progress.name == "drawer opening" and task.progress.unit == "m"
+    assert task.initial_distance == pytest.approx(0.28) and 0.25 <= task.initial_object_joints[0] <= 0.30
+
+    def obs(opening: float) -> Observation:
+        return Observation(np.zeros(7), np.zeros(7), np.array([opening]))
+
+    assert task.goal.reached(obs(0.01)) and task.goal.reached(obs(0.0)) and not task.goal.reached(obs(0.011))
+
+
+def test_bad_drawer_settings_get_one_clear_error(task):
+    with pytest.raises(ConfigError, match="task.initial_opening"):
+        DrawerCloseTask(task.geometry, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01, initial_opening=0.5)
+    with pytest.raises(ConfigError, match="drawer_depth"):
+        DrawerCloseTask({"drawer_depth": 0.6}, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01)
+    with pytest.raises(InstantiationException, match="planner.contact_distance/contact_height must lie on the pushed face"):
+        build_components(compose_config("task=drawer_close"))  # the door's contact heights miss the drawer front
+
+
+def test_the_drawer_loads_open_and_stays_open_untouched(drawer):
+    sim = drawer.simulator
+    sim.reset(3)
+    assert sim.observe().object_joints[0] == pytest.approx(0.28, abs=1e-5)
+    assert {"cabinet/body", "cabinet/drawer"} <= set(sim.body_poses())
+    for _ in range(20):
+        sim.execute(sim.home)
+    assert sim.observe().object_joints[0] == pytest.approx(0.28, abs=1e-3)
+
+
+def test_the_planner_pushes_along_the_slide_a_little_past_closed(drawer):
+    planner, task = drawer.planner, drawer.task
+    assert planner.collision.object.prismatic
+    drawer.simulator.reset(4)
+    path = planner.plan_contact(drawer.simulator.estimate(), task.goal, Contact(distance=0.17, height=0.08))
+    assert path is not None
+    assert path.object_joints[0, 0] == pytest.approx(0.28) and path.object_joints[-1, 0] == pytest.approx(-planner.push_past)
+    # The hand moves along the cabinet's x axis (world -x: the cabinet faces the robot) by the opening and push_past.
+    travel = path.ee_poses[-1, :3] - path.ee_poses[-planner.n_push - 1, :3]
+    assert travel == pytest.approx([0.28 + planner.push_past, 0.0, 0.0], abs=2e-3)
+
+
+def test_a_plan_for_the_true_pose_closes_the_drawer(drawer):
+    """Closed loop: the tracking policy of a plan for the true cabinet, in each simulator."""
+    sim, planner, task = drawer.simulator, drawer.planner, drawer.task
+    sim.reset(11)
+    truth = sim.estimate()
+    truth = type(truth)(truth.joints, truth.object_joints, sim.env.cabinet)
+    policy = planner.make_policy(planner.plan(truth, task.goal, np.random.default_rng(0)))
+    policy.enter(sim.observe())
+    for _ in range(120):
+        sim.execute(policy.act(sim.observe()))
+        if task.goal.reached(sim.observe()):
+            break
+    assert task.goal.reached(sim.observe())
