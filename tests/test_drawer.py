@@ -1,8 +1,12 @@
 """The drawer-closing skill (skill=drawer_close): task randomisation and success, its URDF in
 every simulator, the push planner on a prismatic joint, and a true-pose plan that closes it."""
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
+import yaml
 from hydra.errors import InstantiationException
 
 from mpl.checks import ConfigError
@@ -10,7 +14,7 @@ from mpl.components import build_components
 from mpl.interfaces import Observation
 from plugins.door_push.planner import Contact
 from plugins.drawer import DrawerCloseTask
-from tests.conftest import SIMULATORS, compose_config
+from tests.conftest import CONF, ROOT, SIMULATORS, compose_config
 
 
 @pytest.fixture(scope="module", params=SIMULATORS)
@@ -99,3 +103,13 @@ def test_a_plan_for_the_true_pose_closes_the_drawer(drawer):
         if task.goal.reached(sim.observe()):
             break
     assert task.goal.reached(sim.observe())
+
+
+def test_simulator_modules_name_no_part_of_a_cabinet():
+    """Worlds load the task's URDF and know no object: no door, drawer or cabinet in their code."""
+    targets = {yaml.safe_load(f.read_text())["_target_"] for f in (CONF / "simulator").glob("*.yaml")}
+    files = [ROOT / "plugins" / "world_base.py", *(ROOT / Path(*t.split(".")[:-1]) for t in targets)]
+    files = [p / "world.py" if p.is_dir() else p for p in files]
+    assert len(files) == 1 + len(SIMULATORS)
+    for path in files:
+        assert not re.findall(r"door|drawer|cabinet", path.read_text(), re.I), path
