@@ -35,10 +35,15 @@ class ObjectModel:
         """Every collision object's placement in the object's root frame, the acted joint at ``value``."""
         q = pin.neutral(self.model)
         q[self.model.joints[self.joint].idx_q] = value
-        data, gdata = self.model.createData(), self.geom.createData()
+        data, gdata = self._data
         pin.forwardKinematics(self.model, data, q)
         pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
         return [gdata.oMg[i].copy() for i in range(self.geom.ngeoms)]
+
+    @functools.cached_property
+    def _data(self) -> tuple[pin.Data, pin.GeometryData]:
+        """Work space for :meth:`placements`, made once (a plan places the object at every waypoint)."""
+        return self.model.createData(), self.geom.createData()
 
 
     @functools.cached_property
@@ -134,6 +139,7 @@ class CabinetCollisionModel:
         self.robot = robot
         self.task = task
         self.object = load_object(task.articulated_object(task.geometry))
+        self._model_of: tuple[object, ObjectModel] = (task.geometry, self.object)
         geom = robot.geom.clone()
         robot_ids = list(range(geom.ngeoms))
         self._ids = [geom.addGeometryObject(pin.GeometryObject(g.name, 0, pin.SE3.Identity(), g.geometry))
@@ -163,7 +169,13 @@ class CabinetCollisionModel:
         self._cabinet = cabinet
 
     def model_of(self, cabinet: Cabinet) -> ObjectModel:
-        return load_object(self.task.articulated_object(cabinet.geometry))
+        """The object model of ``cabinet``'s geometry. The last one is kept: a plan asks for it at
+        every waypoint, and writing and hashing its URDF each time doubled the planning time."""
+        geometry, model = self._model_of
+        if cabinet.geometry != geometry:
+            model = load_object(self.task.articulated_object(cabinet.geometry))
+            self._model_of = (cabinet.geometry, model)
+        return model
 
     def world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
         """The collision objects of ``cabinet`` (a hypothesis) in the world, the acted joint at ``angle``."""
