@@ -94,34 +94,6 @@ class Cabinet:
         return Cabinet(self.pose.translated(offset), self.geometry)
 
 
-def door_rotation(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> np.ndarray:
-    """World rotation of the door frame: the door opens about the cabinet's -z axis."""
-    return pose.rotation() @ rot_z(-angle)
-
-
-def door_frame(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> tuple[np.ndarray, np.ndarray]:
-    """World rotation and origin of the door frame at ``angle``."""
-    return door_rotation(geometry, pose, angle), pose.to_world(geometry.hinge_origin)
-
-
-def door_box_pose(geometry: CabinetGeometry, pose: CabinetPose, angle: float) -> tuple[np.ndarray, np.ndarray]:
-    """World rotation and centre of the door slab."""
-    rot, origin = door_frame(geometry, pose, angle)
-    return rot, origin + rot @ geometry.door_center_in_door
-
-
-def door_surface_point(
-    geometry: CabinetGeometry, pose: CabinetPose, angle: float, distance: float, height: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """A point on the door's outer face and the face's outward normal, in the world.
-
-    ``distance`` is measured from the hinge along the door, ``height`` from the door's bottom edge.
-    """
-    rot, origin = door_frame(geometry, pose, angle)
-    point = origin + rot @ np.array([geometry.door_thickness, distance, height])
-    return point, rot[:, 0]
-
-
 @dataclass(frozen=True)
 class Environment:
     """One drawn environment: the cabinet as it really is, and how its acted joint really moves."""
