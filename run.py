@@ -3,7 +3,7 @@
 import hydra
 from omegaconf import DictConfig
 
-from mpl.app import main as run_job
+from mpl.jobs.app import main as run_job
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")

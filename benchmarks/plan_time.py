@@ -17,9 +17,9 @@ import time
 
 from common import config
 
-from mpl.components import build_components
-from mpl.interfaces import PlanningError
-from mpl.rng import environment_seed, stream
+from mpl.core.rng import environment_seed, stream
+from mpl.jobs.components import build_components
+from mpl.method.interfaces import PlanningError
 
 
 def main(n: int, overrides: list[str]) -> None:

@@ -17,8 +17,8 @@ from pathlib import Path
 from common import config
 from omegaconf import OmegaConf
 
-from mpl.components import build_components
-from mpl.evaluation import run_one
+from mpl.jobs.components import build_components
+from mpl.jobs.evaluation import run_one
 
 
 def timed(components, cfg, index: int, record_dir: str | None) -> float:

@@ -24,11 +24,11 @@ from pathlib import Path
 
 from common import ROOT, config
 
-from mpl.components import build_components
-from mpl.ensemble import create_ensemble
-from mpl.evaluation import run_one
-from mpl.learning import ProgressRegressor
-from mpl.rng import environment_seed
+from mpl.core.rng import environment_seed
+from mpl.jobs.components import build_components
+from mpl.jobs.evaluation import run_one
+from mpl.method.ensemble import create_ensemble
+from mpl.method.learning import ProgressRegressor
 from plugins.features import F2
 
 
@@ -75,7 +75,7 @@ def clocks() -> tuple[Clock, Clock]:
     time-parameterisation (done when a plan is first entered) and loading plans from the cache."""
     import sapien
 
-    from mpl.store import PlanCache
+    from mpl.jobs.store import PlanCache
     from plugins.door_push.planner import PushPlanner
     from plugins.door_push.policy import TimeParameterisation
 
@@ -85,7 +85,7 @@ def clocks() -> tuple[Clock, Clock]:
 
 
 def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label: str) -> None:
-    from mpl.tracking import JobRun, client_for, experiment_id
+    from mpl.records.tracking import JobRun, client_for, experiment_id
 
     components = build_components(cfg)
     run_one(components, cfg, n)  # warm-up: first scene build, imports

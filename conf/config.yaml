@@ -1,8 +1,8 @@
 # Root config. Swappable parts are config groups (one option each per file); every key can be
 # overridden on the command line, e.g. `python run.py task.uncertainty=0.05 ensemble.size=1`.
-# The values below are the defaults (the schema in mpl/schema.py holds types and ranges, no values).
+# The values below are the defaults (the schema in mpl/jobs/schema.py holds types and ranges, no values).
 defaults:
-  - mpl_schema        # types and ranges of every key (mpl/schema.py), checked before a run starts
+  - mpl_schema        # types and ranges of every key (mpl/jobs/schema.py), checked before a run starts
   - _self_            # then these values; the groups below (and +experiment) override them
   # What this run does (conf/job/): evaluate (run episodes and summarise them), collect (training
   # data for the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
@@ -93,9 +93,9 @@ train:
 # The paper and transfer pipelines' settings (set by +experiment=paper).
 paper: null
 
-# The best network (mpl.learning.ProgressRegressor); input_dim comes from the feature set.
+# The best network (mpl.method.learning.ProgressRegressor); input_dim comes from the feature set.
 model:
-  _target_: mpl.learning.ProgressRegressor
+  _target_: mpl.method.learning.ProgressRegressor
   input_dim: ???
   hidden: 64
   layers: 3
@@ -118,7 +118,7 @@ hydra:
         python run.py +experiment=single_plan          one plan for the estimate (the paper's single/fixed)
         python run.py -m +experiment=ablation          single vs multi x fixed vs progress (the paper's Fig. 3)
         python run.py +experiment=paper                the whole reproduction -> outputs/paper/report.md
-        python -m mpl.ui                               browse the results in the MLflow UI
+        python -m mpl.records.ui                               browse the results in the MLflow UI
 
       Experiments (+experiment=NAME) and the other config groups (group=option):
       $APP_CONFIG_GROUPS
@@ -126,9 +126,9 @@ hydra:
       Documentation of each option: the YAML files under conf/, and README.md.
   callbacks:
     check_config:
-      _target_: mpl.schema.CheckConfig
+      _target_: mpl.jobs.schema.CheckConfig
     sweep_report:
-      _target_: mpl.sweep.SweepReport
+      _target_: mpl.jobs.sweep.SweepReport
   run:
     dir: outputs/${name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

@@ -1,16 +1,16 @@
-"""mpl: meta-policy learning over plan ensembles (Chamzas et al.)."""
+"""mpl: meta-policy learning over plan ensembles (Chamzas et al.).
+
+Four layers, each importing only those below it (``lint-imports`` checks it, see pyproject.toml):
+
+- :mod:`mpl.jobs`: what ``run.py`` runs: the config schema, evaluation, collection, training,
+  executors, caches, sweeps and the paper's pipelines;
+- :mod:`mpl.records`: what a run leaves: MLflow tracking and its model registry, rerun
+  recordings, summaries and figures;
+- :mod:`mpl.method`: the method itself (Algorithm 1): interfaces, ensemble, execution,
+  features, dataset and the learned ``best``;
+- :mod:`mpl.core`: checks, geometry, random streams, atomic files, the code version.
+"""
 
 from pathlib import Path
 
-from omegaconf import OmegaConf
-
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
-
-#: ``${mpl_root:}`` in configs: the project's folder.
-OmegaConf.register_new_resolver("mpl_root", lambda: str(PROJECT_ROOT), replace=True)
-
-from mpl import schema  # noqa: E402,F401 - registers the config schema conf/config.yaml builds on
-from mpl.tracking import default_store_uri  # noqa: E402
-
-#: ``${mpl_store:}`` in configs: the embedded MLflow store, by absolute URI.
-OmegaConf.register_new_resolver("mpl_store", default_store_uri, replace=True)

@@ -9,7 +9,7 @@ file named by its content (:func:`write_urdf`), so equal descriptions share one 
 
 Only what every consumer (SAPIEN, MuJoCo, Pinocchio/coal) loads alike is accepted: collision
 geometry made of ``<box>`` elements, and an acted joint that is revolute or prismatic;
-:func:`check_urdf` raises one :class:`~mpl.checks.ConfigError` naming anything else.
+:func:`check_urdf` raises one :class:`~mpl.core.checks.ConfigError` naming anything else.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from typing import Protocol
 
 import numpy as np
 
-from mpl.atomic import atomic_path
-from mpl.checks import ConfigError
+from mpl.core.atomic import atomic_path
+from mpl.core.checks import ConfigError
 
 #: Joint types whose position the task can drive to a goal.
 ACTED_TYPES = ("revolute", "prismatic")

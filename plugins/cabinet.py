@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mpl.checks import ConfigError, interval, number, vector
-from mpl.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
+from mpl.core.checks import ConfigError, interval, number, vector
+from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, rot_z, with_dynamics, write_urdf
 
 
@@ -211,13 +211,13 @@ class CabinetDoorTask(CabinetTask):
 
     **Orientations.** Every end-effector quaternion that the method sees (observations and plan
     waypoints) is the one of its two signs in the hemisphere of ``reference_orientation``
-    (:func:`mpl.geometry.hemisphere`), so that orientations that move smoothly have quaternions
+    (:func:`mpl.core.geometry.hemisphere`), so that orientations that move smoothly have quaternions
     that move smoothly.
 
     **Success.** The door angle falls to ``success_threshold`` radians or below (distance to goal
     is the door angle: 0 closed, pi/2 untouched), within the episode's step limit.
 
-    **What the method sees** (:class:`mpl.interfaces.Task`): observations of 15 numbers (the
+    **What the method sees** (:class:`mpl.method.interfaces.Task`): observations of 15 numbers (the
     end-effector pose 7, the arm's joints 7, the door angle 1), the door angle as the progress
     variable, and the three error half-widths as uncertainty axes.
     """

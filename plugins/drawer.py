@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mpl.checks import ConfigError, number
-from mpl.interfaces import ProgressVariable, UncertaintyAxis
+from mpl.core.checks import ConfigError, number
+from mpl.method.interfaces import ProgressVariable, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, drawer_urdf, robot_name, write_urdf
 from plugins.cabinet import CabinetTask
 
@@ -85,7 +85,7 @@ class DrawerCloseTask(CabinetTask):
     **Success.** The drawer's opening falls to ``success_threshold`` metres or below (distance
     to goal is the opening: 0 closed, ``initial_opening`` untouched), within the episode's step limit.
 
-    **What the method sees** (:class:`mpl.interfaces.Task`): observations of 15 numbers (the
+    **What the method sees** (:class:`mpl.method.interfaces.Task`): observations of 15 numbers (the
     end-effector pose 7, the arm's joints 7, the drawer's opening 1), the opening as the progress
     variable, the position error's half-width as the uncertainty axis. End-effector quaternions
     are taken in the hemisphere of ``reference_orientation``, as the door's.

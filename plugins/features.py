@@ -2,14 +2,14 @@
 
 Observation layout (15): end-effector position (0:3) and quaternion w,x,y,z (3:7), joints
 (7:14), door angle (14). Plan context (14): the plan's next end-effector waypoint (0:7) and its
-final one (7:14), as ``mpl.execution.plan_context`` gives them.
+final one (7:14), as ``mpl.method.execution.plan_context`` gives them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from mpl.geometry import interpolate_pose
+from mpl.core.geometry import interpolate_pose
 
 EE = slice(0, 7)
 EE_POSITION = slice(0, 3)

@@ -6,9 +6,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mpl.execution import plan_context
-from mpl.features import observation_window
-from mpl.interfaces import FeatureSet, Observation, PlanPolicy
+from mpl.method.execution import plan_context
+from mpl.method.features import observation_window
+from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy
 
 
 class RandomSelector:
@@ -36,7 +36,8 @@ class LearnedSelector:
     def __init__(self, model: str, features: FeatureSet, tracking_uri: str | None = None) -> None:
         import torch  # here, not at the top: the other selectors never pay for importing torch
 
-        from mpl.learning import check_compatible, load_regressor
+        from mpl.method.learning import check_compatible
+        from mpl.records.registry import load_regressor
 
         torch.set_num_threads(1)
         self.model = load_regressor(model, tracking_uri)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from collections import deque
 
-from mpl.checks import integer, number
-from mpl.interfaces import Goal, Observation, PlanPolicy
+from mpl.core.checks import integer, number
+from mpl.method.interfaces import Goal, Observation, PlanPolicy
 
 
 class FixedInterval:

@@ -15,9 +15,9 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from mpl.checks import number, vector
-from mpl.geometry import hemisphere
-from mpl.interfaces import Observation, Shape, WorldState
+from mpl.core.checks import number, vector
+from mpl.core.geometry import hemisphere
+from mpl.method.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
 

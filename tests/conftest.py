@@ -10,6 +10,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
+import mpl.jobs  # noqa: F401 - registers the config schema and the resolvers conf/ uses
+
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
 
@@ -59,7 +61,7 @@ def run_py(tmp_path: Path, *overrides: str, multirun: bool = False, env: dict | 
 @pytest.fixture(scope="session")
 def components():
     """Real plugins (SAPIEN, Pinocchio, toppra) for the default config, built once."""
-    from mpl.components import build_components
+    from mpl.jobs.components import build_components
 
     return build_components(compose_config())
 
@@ -70,7 +72,7 @@ SIMULATORS = sorted(f.stem for f in (CONF / "simulator").glob("*.yaml"))
 @pytest.fixture(scope="session", params=SIMULATORS)
 def world_components(request):
     """The default plugins with each simulator plugin in turn: simulator tests run on all."""
-    from mpl.components import build_components
+    from mpl.jobs.components import build_components
 
     return build_components(compose_config(f"simulator={request.param}"))
 
@@ -78,6 +80,6 @@ def world_components(request):
 @pytest.fixture(scope="session")
 def exact_components():
     """The same plugins with no position error: a plan for the estimate fits the world."""
-    from mpl.components import build_components
+    from mpl.jobs.components import build_components
 
     return build_components(compose_config("task.uncertainty=0"))

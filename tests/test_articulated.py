@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mpl.checks import ConfigError
-from mpl.rng import stream
+from mpl.core.checks import ConfigError
+from mpl.core.rng import stream
 from plugins.articulated import cabinet_urdf, write_urdf
 from plugins.cabinet import CabinetDoorTask
 from tests.conftest import SIMULATORS, compose_config
@@ -18,7 +18,7 @@ USER = (f"task.object.urdf={FIXTURE}", "task.object.joint=hinge", "task.uncertai
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
 def test_a_users_urdf_loads_and_a_plan_for_its_true_pose_closes_its_door(simulator):
-    from mpl.components import build_components
+    from mpl.jobs.components import build_components
 
     c = build_components(compose_config(f"simulator={simulator}", *USER))
     sim, planner, task = c.simulator, c.planner, c.task

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from mpl.store import EpisodeStore, PlanCache
+from mpl.jobs.store import EpisodeStore, PlanCache
 from tests.conftest import run_py
 
 FAST = ("eval.n_envs=2", "eval.max_steps=40", "ensemble.size=3", "tracking.enabled=false", "eval.workers=1")
@@ -102,8 +102,8 @@ def test_a_cache_entry_cannot_run_code(tmp_path):
 
 
 def _register(uri: str, model_file: Path) -> None:
-    from mpl.tracking import JobRun, client_for, experiment_id
-    from mpl.training import register
+    from mpl.jobs.training import register
+    from mpl.records.tracking import JobRun, client_for, experiment_id
 
     client = client_for(uri)
     run = JobRun(client, client.create_run(experiment_id(client, "models")).info.run_id)
@@ -114,7 +114,7 @@ def _register(uri: str, model_file: Path) -> None:
 def test_a_retrained_registry_model_is_not_served_from_the_cache(tmp_path):
     """``models:/NAME/latest`` names other weights after a training: episodes run by the old model
     must not be reused for the new one (their key holds the weights' digest, not only the URI)."""
-    from mpl.learning import ProgressRegressor
+    from mpl.method.learning import ProgressRegressor
 
     uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
     files = []

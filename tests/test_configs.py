@@ -4,8 +4,8 @@ import pytest
 import yaml
 from hydra.errors import ConfigCompositionException, MissingConfigException
 
-from mpl.components import build_components
-from mpl.learning import ProgressRegressor
+from mpl.jobs.components import build_components
+from mpl.method.learning import ProgressRegressor
 from tests.conftest import CONF, compose_config
 
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir() and p.name != "experiment")

@@ -9,9 +9,9 @@ import pytest
 import yaml
 from hydra.errors import InstantiationException
 
-from mpl.checks import ConfigError
-from mpl.components import build_components
-from mpl.interfaces import Observation
+from mpl.core.checks import ConfigError
+from mpl.jobs.components import build_components
+from mpl.method.interfaces import Observation
 from plugins.door_push.planner import Contact
 from plugins.drawer import DrawerCloseTask
 from tests.conftest import CONF, ROOT, SIMULATORS, compose_config

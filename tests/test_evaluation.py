@@ -4,8 +4,8 @@ from dataclasses import asdict
 
 import pytest
 
-from mpl.evaluation import iter_episodes, split_root
-from mpl.rng import environment_seed
+from mpl.core.rng import environment_seed
+from mpl.jobs.evaluation import iter_episodes, split_root
 from tests.conftest import compose_config
 
 

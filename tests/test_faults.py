@@ -9,7 +9,7 @@ import time
 import numpy as np
 from mlflow import MlflowClient
 
-from mpl.dataset import Dataset
+from mpl.method.dataset import Dataset
 from tests.conftest import run_command, run_py, stored_episodes
 
 

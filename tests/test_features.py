@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from mpl.features import observation_window, trace_window
-from mpl.geometry import slerp
-from mpl.interfaces import Observation
+from mpl.core.geometry import slerp
+from mpl.method.features import observation_window, trace_window
+from mpl.method.interfaces import Observation
 from plugins.features import F1, F2
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pinocchio as pin
 
-from mpl.geometry import hemisphere, matrix_from_quat, quat_from_matrix, slerp
+from mpl.core.geometry import hemisphere, matrix_from_quat, quat_from_matrix, slerp
 
 
 def half_turn(axis):

@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import torch
 
-from mpl.collection import collect
-from mpl.dataset import SCHEMA_VERSION, WINDOW, Dataset, DatasetError
-from mpl.ensemble import create_ensemble
-from mpl.learning import ModelError, ProgressRegressor, featurize, load_regressor, split_by_episode, train_regressor
-from mpl.rng import stream
+from mpl.core.rng import stream
+from mpl.jobs.collection import collect
+from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, DatasetError
+from mpl.method.ensemble import create_ensemble
+from mpl.method.learning import ModelError, ProgressRegressor, featurize, split_by_episode, train_regressor
+from mpl.records.registry import load_regressor
 from plugins.features import F1, F2
 from plugins.selectors import LearnedSelector
 from tests.conftest import compose_config, run_py
@@ -112,12 +113,12 @@ def test_learned_selector_picks_the_argmax(small_dataset, components, tmp_path):
     ensemble = create_ensemble(components.planner, sim.estimate(), components.task.goal, 5, (0, 3))
     history = [sim.observe()]
     scores = selector.best(history, ensemble, stream(0))
-    from mpl.execution import plan_context
-    from mpl.features import observation_window
+    from mpl.method.execution import plan_context
+    from mpl.method.features import observation_window
     window = observation_window(history, features.history)
     expected = [load_regressor(str(path)).predict(features(window, plan_context(history[0], p)))[0] for p in ensemble]
     assert np.allclose(scores, expected, atol=1e-5)
-    from mpl.execution import run_episode
+    from mpl.method.execution import run_episode
     from plugins.switching import ProgressRule
     episode = run_episode(sim, ensemble, selector, ProgressRule(), components.task.goal, 5, stream(0))
     assert episode.segments[0].plan == int(np.argmax(scores))
@@ -148,7 +149,7 @@ class CodeOnLoad:
 def test_a_model_that_runs_code_when_unpickled_is_refused_from_a_file_and_from_the_registry(tmp_path):
     import mlflow.pytorch
 
-    from mpl.tracking import client_for, experiment_id
+    from mpl.records.tracking import client_for, experiment_id
 
     marker, folder = tmp_path / "code_ran", tmp_path / "evil"
     # What a registry may hold: an MLflow pytorch model (a pickle) beside a model.pt, each running code when unpickled.
@@ -214,7 +215,7 @@ def test_train_job_logs_registers_and_the_selector_loads_the_registered_model(sm
 
 
 def test_training_is_deterministic(small_dataset, tmp_path):
-    from mpl.training import train
+    from mpl.jobs.training import train
 
     dataset, _, _ = small_dataset
     cfg = compose_config("+experiment=train", "train.epochs=15", "tracking.enabled=false")

@@ -6,8 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from mpl.interfaces import PlanningError
-from mpl.rng import stream
+from mpl.core.rng import stream
+from mpl.method.interfaces import PlanningError
 from plugins.door_push.planner import Contact
 
 

@@ -19,7 +19,7 @@ import psutil
 import pytest
 from mlflow import MlflowClient
 
-from mpl.reaper import reap
+from mpl.jobs.reaper import reap
 from tests.conftest import run_command, run_py
 
 METRICS = ("n_episodes", "success_rate", "mean_steps", "mean_distance_to_goal", "std_distance_to_goal")

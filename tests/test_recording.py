@@ -84,7 +84,7 @@ def test_ui_command_serves_the_store_on_loopback(short_run):
     _, db, _ = short_run
     port = free_port()
     log = db.with_name("ui.log").open("w+")
-    proc = subprocess.Popen([sys.executable, "-m", "mpl.ui", "--uri", f"sqlite:///{db}", "--port", str(port)],
+    proc = subprocess.Popen([sys.executable, "-m", "mpl.records.ui", "--uri", f"sqlite:///{db}", "--port", str(port)],
                             stdout=log, stderr=subprocess.STDOUT, text=True, cwd=ROOT)
     base = f"http://127.0.0.1:{port}"
     try:

@@ -37,7 +37,7 @@ def test_help_says_how_to_start_and_lists_the_experiments():
 
     proc = subprocess.run([sys.executable, str(ROOT / "run.py"), "--help"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
-    assert "+experiment=paper" in proc.stdout and "python -m mpl.ui" in proc.stdout
+    assert "+experiment=paper" in proc.stdout and "python -m mpl.records.ui" in proc.stdout
     experiments = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
     assert f"experiment: {', '.join(experiments)}" in proc.stdout
     assert "powered by Hydra" not in proc.stdout

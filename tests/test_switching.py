@@ -5,10 +5,10 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from mpl.ensemble import create_ensemble
-from mpl.execution import run_episode
-from mpl.interfaces import Goal, Observation
-from mpl.rng import stream
+from mpl.core.rng import stream
+from mpl.method.ensemble import create_ensemble
+from mpl.method.execution import run_episode
+from mpl.method.interfaces import Goal, Observation
 from plugins.selectors import RandomSelector
 from plugins.switching import FixedInterval, ProgressRule
 

@@ -10,13 +10,13 @@ import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
 
-from mpl.checks import ConfigError
-from mpl.dataset import WINDOW, Dataset, DatasetError, layout_metadata
-from mpl.evaluation import failed_record
-from mpl.execution import Episode, Segment
-from mpl.interfaces import Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
-from mpl.recording import log_scalars
-from mpl.schema import check_sweep_plot
+from mpl.core.checks import ConfigError
+from mpl.jobs.evaluation import failed_record
+from mpl.jobs.schema import check_sweep_plot
+from mpl.method.dataset import WINDOW, Dataset, DatasetError, layout_metadata
+from mpl.method.execution import Episode, Segment
+from mpl.method.interfaces import Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
+from mpl.records.recording import log_scalars
 from plugins.cabinet import CabinetDoorTask
 from tests.conftest import ROOT, compose_config
 
@@ -130,6 +130,6 @@ def test_the_word_check_sees_code_but_not_docs():
 
 
 def test_the_method_names_no_task():
-    files = sorted((ROOT / "mpl").glob("*.py"))
+    files = sorted((ROOT / "mpl").rglob("*.py"))
     assert len(files) > 20 and {"interfaces.py", "recording.py"} <= {f.name for f in files}
     assert {f.name: words for f in files if (words := task_words(f.read_text()))} == {}

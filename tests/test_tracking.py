@@ -8,7 +8,7 @@ import time
 import pytest
 from mlflow import MlflowClient
 
-from mpl.report import main as report_main
+from mpl.jobs.report import main as report_main
 from tests.conftest import run_command, run_py
 
 

@@ -12,12 +12,12 @@ from pathlib import Path
 import pytest
 from mlflow import MlflowClient
 
-from mpl.ui import command
+from mpl.records.ui import command
 from tests.conftest import free_port, run_command, run_py, stored_episodes
 
 
 class Server:
-    """``mlflow server`` on a SQLite store, serving the artifacts logged through it (as ``mpl.ui`` starts it)."""
+    """``mlflow server`` on a SQLite store, serving the artifacts logged through it (as ``mpl.records.ui`` starts it)."""
 
     def __init__(self, folder: Path) -> None:
         self.folder, self.port = folder, free_port()

@@ -8,9 +8,9 @@ import pytest
 from hydra.errors import InstantiationException
 from omegaconf import MISSING, OmegaConf
 
-from mpl import schema
-from mpl.ensemble import create_ensemble
-from mpl.schema import ConfigError, check_everything
+from mpl.jobs import schema
+from mpl.jobs.schema import ConfigError, check_everything
+from mpl.method.ensemble import create_ensemble
 from tests.conftest import CONF, compose_config, run_py
 
 # (override(s), texts the error must contain)

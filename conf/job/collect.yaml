@@ -1,3 +1,3 @@
 # Run episodes like evaluate and keep the learned best's training data (dataset.npz).
-_target_: mpl.app.collect_job
+_target_: mpl.jobs.app.collect_job
 name: collect

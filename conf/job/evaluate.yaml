@@ -1,4 +1,4 @@
 # Run the configured method on eval.n_envs environments of eval.split and summarise them
 # (summary.json, episodes.csv, a door-angle figure, recordings).
-_target_: mpl.app.evaluate_job
+_target_: mpl.jobs.app.evaluate_job
 name: evaluate

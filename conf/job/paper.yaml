@@ -1,3 +1,3 @@
-# The whole reproduction, step by step (mpl/paper.py), then a report against the paper's claims.
-_target_: mpl.paper.run_pipeline
+# The whole reproduction, step by step (mpl/jobs/paper.py), then a report against the paper's claims.
+_target_: mpl.jobs.paper.run_pipeline
 name: paper

@@ -1,3 +1,3 @@
-# The cross-simulator transfer pipeline (mpl/paper.py), then its report.
-_target_: mpl.paper.run_pipeline
+# The cross-simulator transfer pipeline (mpl/jobs/paper.py), then its report.
+_target_: mpl.jobs.paper.run_pipeline
 name: transfer

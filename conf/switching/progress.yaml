@@ -7,6 +7,6 @@ switching:
   min_phase_progress: 0.02    # fraction of the plan advanced within the window that counts as progress
 # The paper pairs this rule with noise for a single plan: each re-selection of the one plan
 # re-plans it with the end effector shifted by U(+-unstick_noise) m per axis (0 turns it off).
-# The loop applies it (mpl.execution.run_episode), so it is the ensemble's setting, chosen here.
+# The loop applies it (mpl.method.execution.run_episode), so it is the ensemble's setting, chosen here.
 ensemble:
   unstick_noise: 0.10

@@ -15,7 +15,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from mpl.checks import ConfigError
+from mpl.core.checks import ConfigError
 from plugins.articulated import ArticulatedObject, acted_type
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.panda import PandaModel

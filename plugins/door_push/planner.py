@@ -29,9 +29,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from mpl.checks import ConfigError, integer, interval, number
-from mpl.geometry import hemisphere, quat_from_matrix
-from mpl.interfaces import Goal, Path, PlanningError, WorldState
+from mpl.core.checks import ConfigError, integer, interval, number
+from mpl.core.geometry import hemisphere, quat_from_matrix
+from mpl.method.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.door_push.collision import CabinetCollisionModel
 from plugins.door_push.policy import (

@@ -10,8 +10,8 @@ import toppra
 import toppra.algorithm
 import toppra.constraint
 
-from mpl.checks import integer, number
-from mpl.interfaces import Observation, Path, PlanningError
+from mpl.core.checks import integer, number
+from mpl.method.interfaces import Observation, Path, PlanningError
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 

@@ -18,8 +18,8 @@ import re
 import mujoco
 import numpy as np
 
-from mpl.geometry import quat_from_matrix
-from mpl.interfaces import Observation, Shape
+from mpl.core.geometry import quat_from_matrix
+from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
 from plugins.world_base import ArticulatedObjectWorld

@@ -22,8 +22,8 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     import sapien
 
-from mpl.geometry import quat_from_matrix
-from mpl.interfaces import Observation, Shape
+from mpl.core.geometry import quat_from_matrix
+from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
 from plugins.world_base import ArticulatedObjectWorld

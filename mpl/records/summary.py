@@ -5,15 +5,32 @@ from __future__ import annotations
 import csv
 import json
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from mpl.atomic import atomic_path
-from mpl.evaluation import EpisodeRecord
+from mpl.core.atomic import atomic_path
 
 METRICS = ("success", "steps", "distance_to_goal")
+
+
+@dataclass
+class EpisodeRecord:
+    """One row of the per-episode table."""
+
+    index: int
+    env_seed: int
+    success: bool
+    steps: int
+    distance_to_goal: float
+    n_switches: int
+    choices: str
+    switch_steps: str
+    planning_time: float
+    wall_time: float
+    recording: str = ""
+    error: str = ""
 
 
 def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:

@@ -8,41 +8,23 @@ import sys
 import time
 import traceback
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from mpl.components import Components, build_components
-from mpl.ensemble import create_ensemble
-from mpl.execution import Episode, FailedEpisode, run_episode
-from mpl.executors import Job
-from mpl.faults import inject
-from mpl.interfaces import Task
-from mpl.recording import EpisodeRecorder
-from mpl.rng import environment_seed, stream
-from mpl.schema import Split
-from mpl.store import EpisodeStore, episode_key
-
-
-@dataclass
-class EpisodeRecord:
-    """One row of the per-episode table."""
-
-    index: int
-    env_seed: int
-    success: bool
-    steps: int
-    distance_to_goal: float
-    n_switches: int
-    choices: str
-    switch_steps: str
-    planning_time: float
-    wall_time: float
-    recording: str = ""
-    error: str = ""
+from mpl.core.rng import environment_seed, stream
+from mpl.jobs.components import Components, build_components
+from mpl.jobs.executors import Job
+from mpl.jobs.faults import inject
+from mpl.jobs.schema import Split
+from mpl.jobs.store import EpisodeStore, episode_key
+from mpl.method.ensemble import create_ensemble
+from mpl.method.execution import Episode, FailedEpisode, run_episode
+from mpl.method.interfaces import Task
+from mpl.records.recording import EpisodeRecorder
+from mpl.records.summary import EpisodeRecord
 
 
 def split_root(cfg: DictConfig, split: Split | str) -> int:

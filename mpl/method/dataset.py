@@ -32,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mpl.atomic import atomic_path
-from mpl.interfaces import ObservationLayout
+from mpl.core.atomic import atomic_path
+from mpl.method.interfaces import ObservationLayout
 
 #: 3: array widths from the task's observation layout, stored in the metadata (2 fixed them in
 #: the code); 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).

@@ -24,7 +24,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from mpl import PROJECT_ROOT
-from mpl.version import git_commit
+from mpl.core.version import git_commit
 
 #: MLflow settings, unless set in the environment. MLflow's own HTTP defaults (7 retries, backoff factor 2,
 #: 120 s timeout) keep a job waiting about 4 minutes per request when the server is gone; these give up on a
@@ -40,7 +40,7 @@ SQLITE = "sqlite:///"
 
 PARENT_FILE = ".mlflow_parent_run"
 #: MLflow tags this project sets.
-TAG_SWEEP = "mpl.sweep"
+TAG_SWEEP = "mpl.jobs.sweep"
 TAG_SWEEP_NAME = "mpl.sweep_name"
 TAG_ROLE = "mpl.role"
 TAG_COMMIT = "mlflow.source.git.commit"

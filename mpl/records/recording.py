@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from mpl.atomic import atomic_path
-from mpl.execution import Episode
-from mpl.geometry import matrix_from_quat
-from mpl.interfaces import Observation, PlanPolicy, Shape, Simulator, Task
+from mpl.core.atomic import atomic_path
+from mpl.core.geometry import matrix_from_quat
+from mpl.method.execution import Episode
+from mpl.method.interfaces import Observation, PlanPolicy, Shape, Simulator, Task
 
 PLAN_COLOR = (150, 150, 160, 255)
 CHOSEN_COLOR = (255, 140, 0, 255)
@@ -85,7 +85,7 @@ def _merge(meshes: Sequence[Shape]) -> tuple[np.ndarray, np.ndarray]:
 
 
 class EpisodeRecorder:
-    """Observer for :func:`mpl.execution.run_episode` that keeps every body's pose."""
+    """Observer for :func:`mpl.method.execution.run_episode` that keeps every body's pose."""
 
     def __init__(self, sim: Simulator) -> None:
         self.sim = sim

@@ -17,14 +17,24 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.components import build_task
-from mpl.interfaces import Task
-from mpl.plots import plot_against, plot_methods
-from mpl.schema import check_sweep_plot
-from mpl.store import digest
-from mpl.summary import format_table
-from mpl.tracking import PARENT_FILE, TAG_COMMIT, TAG_ROLE, client_for, open_run, override_key, reachable, server_errors, tracking_uri
-from mpl.version import code_version, git_commit
+from mpl.core.version import code_version, git_commit
+from mpl.jobs.components import build_task
+from mpl.jobs.schema import check_sweep_plot
+from mpl.jobs.store import digest
+from mpl.method.interfaces import Task
+from mpl.records.plots import plot_against, plot_methods
+from mpl.records.summary import format_table
+from mpl.records.tracking import (
+    PARENT_FILE,
+    TAG_COMMIT,
+    TAG_ROLE,
+    client_for,
+    open_run,
+    override_key,
+    reachable,
+    server_errors,
+    tracking_uri,
+)
 
 #: Override keys left out of a sweep's run name: where and how it runs, not what it computes (and its name).
 UNNAMED = ("name", "experiment", "tracking", "cache", "record", "hydra", "eval.workers", "executor",

@@ -2,13 +2,35 @@
 
 from __future__ import annotations
 
+from collections.abc import Hashable
+from typing import Protocol
+
 import numpy as np
 
-from mpl.interfaces import Goal, Planner, PlanningError, PlanPolicy, WorldState
-from mpl.rng import stream
-from mpl.schema import Ensemble
-from mpl.store import PlanCache
+from mpl.core.checks import integer
+from mpl.core.rng import stream
+from mpl.method.interfaces import Goal, Planner, PlanningError, PlanPolicy, WorldState
 
+#: The most plans an ensemble may hold (``ensemble.size``): planning is linear in it, and beyond
+#: this a job would plan for many minutes per episode before it showed any progress.
+MAX_SIZE = 1000
+
+
+class PlanCache(Protocol):
+    """Where plans made before are kept, by a key of the estimate and the plan's random stream
+    (the run machinery's :class:`mpl.jobs.store.PlanCache`)."""
+
+    def key(self, estimate: WorldState, stream_keys: tuple) -> Hashable: ...
+
+    def get(self, key: Hashable) -> PlanPolicy | None: ...
+
+    def put(self, key: Hashable, policy: PlanPolicy) -> None: ...
+
+
+def check_planning(size: int, max_hypotheses: int) -> None:
+    """The rules of what builds an ensemble (``ensemble.size`` and ``ensemble.max_hypotheses``)."""
+    integer("ensemble.size", size, 1, MAX_SIZE)
+    integer("ensemble.max_hypotheses", max_hypotheses, 1)
 
 def create_ensemble(
     planner: Planner,
@@ -27,7 +49,7 @@ def create_ensemble(
     estimate, stream and settings is loaded instead of planned again. ``size`` and
     ``max_hypotheses`` must be what the config's ``ensemble`` allows (ConfigError otherwise).
     """
-    Ensemble.check_planning(size, max_hypotheses)
+    check_planning(size, max_hypotheses)
     ensemble = []
     for i in range(size):
         key = cache.key(estimate, (*seed, i)) if cache else None

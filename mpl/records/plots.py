@@ -13,8 +13,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from mpl.atomic import atomic_path  # noqa: E402
-from mpl.interfaces import ProgressVariable  # noqa: E402
+from mpl.core.atomic import atomic_path  # noqa: E402
+from mpl.method.interfaces import ProgressVariable  # noqa: E402
 
 ERROR_BAR_STD = 0.25
 

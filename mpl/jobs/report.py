@@ -1,6 +1,6 @@
 """Redraw a sweep's figure from the MLflow store alone.
 
-    .venv/bin/python -m mpl.report --experiment ablation [--sweep RUN_ID] [--uri URI] [--out FILE]
+    .venv/bin/python -m mpl.jobs.report --experiment ablation [--sweep RUN_ID] [--uri URI] [--out FILE]
 
 Without ``--sweep`` the experiment's latest sweep is used; ``--plot`` is ``methods`` (bars per
 configuration) or one of the sweep's task's uncertainty axes (lines against that error; for the
@@ -16,12 +16,12 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from mpl.checks import ConfigError
-from mpl.components import build_task
-from mpl.interfaces import Task
-from mpl.schema import check_sweep_plot
-from mpl.sweep import draw, table
-from mpl.tracking import TAG_PARENT, TAG_ROLE, client_for, default_store_uri
+from mpl.core.checks import ConfigError
+from mpl.jobs.components import build_task
+from mpl.jobs.schema import check_sweep_plot
+from mpl.jobs.sweep import draw, table
+from mpl.method.interfaces import Task
+from mpl.records.tracking import TAG_PARENT, TAG_ROLE, client_for, default_store_uri
 
 METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_distance_to_goal",
            "std_distance_to_goal", "mean_switches")

@@ -13,8 +13,8 @@ import torch  # noqa: E402
 from hydra.utils import instantiate  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
-from mpl.dataset import Dataset  # noqa: E402
-from mpl.learning import (  # noqa: E402
+from mpl.method.dataset import Dataset  # noqa: E402
+from mpl.method.learning import (  # noqa: E402
     MODEL_ARTIFACT,
     MODEL_FILE,
     TrainResult,
@@ -22,7 +22,7 @@ from mpl.learning import (  # noqa: E402
     split_by_episode,
     train_regressor,
 )
-from mpl.tracking import JobRun  # noqa: E402
+from mpl.records.tracking import JobRun  # noqa: E402
 
 
 def build_model(cfg: DictConfig, features) -> object:

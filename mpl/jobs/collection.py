@@ -5,12 +5,13 @@ from __future__ import annotations
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.components import Components, axis_values, build_components
-from mpl.dataset import SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
-from mpl.evaluation import EpisodeRecord, iter_episodes, split_root
-from mpl.execution import Episode
-from mpl.features import trace_window
-from mpl.version import git_commit
+from mpl.core.version import git_commit
+from mpl.jobs.components import Components, axis_values, build_components
+from mpl.jobs.evaluation import iter_episodes, split_root
+from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
+from mpl.method.execution import Episode
+from mpl.method.features import trace_window
+from mpl.records.summary import EpisodeRecord
 
 
 def collect(cfg: DictConfig, desc: str = "collect", components: Components | None = None) -> tuple[Dataset, list[EpisodeRecord]]:

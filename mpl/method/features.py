@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mpl.interfaces import Observation
+from mpl.method.interfaces import Observation
 
 
 def observation_window(history: Sequence[Observation], length: int) -> np.ndarray:

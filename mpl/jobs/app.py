@@ -12,18 +12,18 @@ from hydra.types import RunMode
 from hydra.utils import get_method, instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.collection import collect
-from mpl.components import axis_values, build_components, build_task
-from mpl.dataset import Dataset
-from mpl.evaluation import iter_episodes
-from mpl.execution import Episode
-from mpl.faults import fail_job
-from mpl.interfaces import Task
-from mpl.plots import plot_progress
-from mpl.schema import validate
-from mpl.store import job_key
-from mpl.summary import format_table, summarize, write_episodes, write_summary
-from mpl.tracking import JobRun, flatten, job_run, log_config, size_suffix
+from mpl.jobs.collection import collect
+from mpl.jobs.components import axis_values, build_components, build_task
+from mpl.jobs.evaluation import iter_episodes
+from mpl.jobs.faults import fail_job
+from mpl.jobs.schema import validate
+from mpl.jobs.store import job_key
+from mpl.method.dataset import Dataset
+from mpl.method.execution import Episode
+from mpl.method.interfaces import Task
+from mpl.records.plots import plot_progress
+from mpl.records.summary import format_table, summarize, write_episodes, write_summary
+from mpl.records.tracking import JobRun, flatten, job_run, log_config, size_suffix
 
 #: Config keys logged as MLflow params of every job (the whole config is an artifact), with the
 #: task's uncertainty axes (``task.<axis>``).
@@ -151,7 +151,7 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
 
 
 def train_job(cfg: DictConfig, out: Path) -> dict:
-    from mpl.training import build_model, log_dataset, registered_name, train
+    from mpl.jobs.training import build_model, log_dataset, registered_name, train
 
     task = build_task(cfg)
     dataset = Dataset.load(cfg.train.dataset, task.observation_layout)  # a bad dataset fails here, before any run exists

@@ -69,7 +69,7 @@ class ObservationLayout:
 
     @property
     def context_dim(self) -> int:
-        """The size of a plan's context (:func:`mpl.execution.plan_context`): two end-effector poses."""
+        """The size of a plan's context (:func:`mpl.method.execution.plan_context`): two end-effector poses."""
         return 2 * self.ee_pose
 
     def split(self, vector: np.ndarray) -> Observation:
@@ -290,9 +290,9 @@ class FeatureSet(Protocol):
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's
-        start by repeating its first observation (see ``mpl.features.observation_window``);
+        start by repeating its first observation (see ``mpl.method.features.observation_window``);
         ``context``: (..., context_dim) the plan's next and final end-effector waypoints
-        (``mpl.execution.plan_context``). Returns (..., dim)."""
+        (``mpl.method.execution.plan_context``). Returns (..., dim)."""
 
 
 class Selector(Protocol):

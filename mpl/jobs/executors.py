@@ -1,16 +1,16 @@
 """Where episodes run: local worker processes (or this process) or Ray actors (``executor=local|ray``).
 
 An executor is the config group ``executor`` instantiated (``_target_``): its constructor takes
-only its settings and checks them, so :func:`mpl.schema.check_everything` can build one before any
+only its settings and checks them, so :func:`mpl.jobs.schema.check_everything` can build one before any
 work starts; :meth:`map` runs a :class:`Job`'s episodes and yields ``(index, result)`` in any
-order; :func:`mpl.evaluation.iter_episodes` puts them back in index order. Each episode depends
+order; :func:`mpl.jobs.evaluation.iter_episodes` puts them back in index order. Each episode depends
 only on its index, so results do not depend on the executor or the number of workers.
 
 A worker that dies takes the episodes it was running with it: they run again in a fresh worker,
 up to ``max_restarts`` times each, then they are recorded as failed (:func:`_with_restarts`, the
 one loop both executors use). Workers end with the process that started them, however it ended:
 local workers watch their parent; a local Ray instance that a job started is reaped with it
-(:mod:`mpl.reaper`).
+(:mod:`mpl.jobs.reaper`).
 
 Local worker processes outlive a job: Hydra runs a sweep's jobs one after another in one process,
 and they all use the same workers, which rebuild their plugins when the configuration changes.
@@ -32,12 +32,12 @@ from typing import Any, Protocol
 
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.checks import integer, number
-from mpl.store import digest
+from mpl.core.checks import integer, number
+from mpl.jobs.store import digest
 
 log = logging.getLogger(__name__)
 
-Result = Any  # (EpisodeRecord, Episode | FailedEpisode), built by mpl.evaluation.run_safely
+Result = Any  # (EpisodeRecord, Episode | FailedEpisode), built by mpl.jobs.evaluation.run_safely
 Work = Callable[[Any, DictConfig, int, int, bool], Result]
 #: Exit status of a local worker whose parent died.
 PARENT_DIED = 87
@@ -261,7 +261,7 @@ class RayExecutor:
 
     Inside a Ray job (the Hydra Ray launcher) it uses that job's cluster; otherwise it connects to
     ``address`` (``null`` starts a local instance in ``temp_dir``, shut down at the end, and reaped
-    by :mod:`mpl.reaper` if this process dies first).
+    by :mod:`mpl.jobs.reaper` if this process dies first).
     """
 
     def __init__(self, address: str | None = None, num_cpus: float = 1.0, temp_dir: str | None = None,
@@ -282,7 +282,7 @@ class RayExecutor:
             options["_temp_dir"] = self.temp_dir
         context = ray.init(**options)
         if not self.address:
-            from mpl import reaper
+            from mpl.jobs import reaper
 
             self._reaper = reaper.start(context.address_info["session_dir"])
         self._started = True

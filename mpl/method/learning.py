@@ -10,7 +10,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,11 +18,10 @@ import numpy as np
 import torch
 from torch import nn
 
-from mpl.atomic import atomic_path
-from mpl.checks import integer
-from mpl.dataset import WINDOW, Dataset
-from mpl.interfaces import FeatureSet
-from mpl.tracking import client_for
+from mpl.core.atomic import atomic_path
+from mpl.core.checks import integer
+from mpl.method.dataset import WINDOW, Dataset
+from mpl.method.interfaces import FeatureSet
 
 MODEL_FORMAT = 1
 #: The model file (:meth:`ProgressRegressor.save`), and the run's artifact folder that holds it.
@@ -80,26 +78,9 @@ class ProgressRegressor(nn.Module):
         return Path(path)
 
 
-def load_regressor(source: str, tracking_uri: str | None = None) -> ProgressRegressor:
-    """A model from a file path or an MLflow model URI (``models:/NAME/VERSION``, ``models:/NAME/latest``,
-    ``runs:/ID/model``). Either way only a ``model.pt`` is read, with ``weights_only``: loading runs no code."""
-    if source is None or str(source) in ("", "???"):
-        raise ModelError("selector.model is not set: give a model file or an MLflow model URI")
-    source = str(source)
-    if not source.startswith(("models:/", "runs:/")):
-        path = Path(source)
-        if not path.is_file():
-            raise ModelError(f"selector.model: no model file at {path}")
-        return _read(path, source)
-    with tempfile.TemporaryDirectory(prefix="mpl-model-") as folder:
-        path = download_model(source, tracking_uri, Path(folder))
-        if not path.is_file():
-            raise ModelError(f"selector.model: {source} holds no {MODEL_FILE} (a model that an older mpl logged "
-                             "as an MLflow pytorch pickle is never loaded: train it again)")
-        return _read(path, source)
-
-
-def _read(path: Path, source: str) -> ProgressRegressor:
+def read_regressor(path: Path, source: str) -> ProgressRegressor:
+    """The model in the ``model.pt`` file at ``path`` (named ``source`` in errors), read with
+    ``weights_only``: reading it runs no code."""
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
         spec = payload["spec"]
@@ -112,35 +93,6 @@ def _read(path: Path, source: str) -> ProgressRegressor:
     except Exception as err:  # torch raises many kinds for a bad file, an UnpicklingError for one that holds code
         raise ModelError(f"selector.model: {source} is not an mpl model file ({type(err).__name__}: {err})") from err
     return model.eval()
-
-
-def download_model(uri: str, tracking_uri: str | None, folder: Path) -> Path:
-    """The ``model.pt`` of a registered model version or of a run's artifacts, downloaded into ``folder``."""
-    import mlflow.artifacts
-    from mlflow.exceptions import MlflowException
-
-    if not tracking_uri:
-        raise ModelError(f"selector.model: {uri} needs tracking.uri, the store that holds it")
-    try:
-        artifacts = _version_source(client_for(tracking_uri), uri) if uri.startswith("models:/") else uri
-        local = Path(mlflow.artifacts.download_artifacts(artifact_uri=artifacts, dst_path=str(folder),
-                                                         tracking_uri=tracking_uri, registry_uri=tracking_uri))
-    except (MlflowException, OSError) as err:
-        raise ModelError(f"selector.model: cannot load {uri} from {tracking_uri} ({err})") from err
-    return local if local.is_file() else local / MODEL_FILE
-
-
-def _version_source(client, uri: str) -> str:
-    """Where the artifacts of ``models:/NAME/VERSION`` (or ``/latest``, the highest version) are."""
-    name, _, version = uri.removeprefix("models:/").partition("/")
-    if version == "latest":
-        versions = [int(v.version) for v in client.search_model_versions(f"name = '{name}'")]
-        if not versions:
-            raise ModelError(f"selector.model: no model named {name!r} is registered in {client.tracking_uri}")
-        version = str(max(versions))
-    elif not version.isdigit():
-        raise ModelError(f"selector.model: {uri} must be models:/NAME/VERSION or models:/NAME/latest")
-    return client.get_model_version_download_uri(name, version)
 
 
 def check_compatible(model: ProgressRegressor, features: FeatureSet) -> None:

@@ -25,13 +25,10 @@ from hydra.core.config_store import ConfigStore
 from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-from mpl.checks import ConfigError, indices, integer, number
-from mpl.interfaces import Task
-from mpl.tracking import sqlite_path
-
-#: The largest ensemble (``ensemble.size``): planning is linear in it, and beyond this a job
-#: would plan for many minutes per episode before it showed any progress.
-MAX_ENSEMBLE = 1000
+from mpl.core.checks import ConfigError, indices, integer, number
+from mpl.method.ensemble import check_planning
+from mpl.method.interfaces import Task
+from mpl.records.tracking import sqlite_path
 
 
 class Split(StrEnum):
@@ -72,14 +69,8 @@ class Ensemble:
     unstick_noise: float = MISSING  # set by the switching option
 
     def __post_init__(self) -> None:
-        self.check_planning(self.size, self.max_hypotheses)
+        check_planning(self.size, self.max_hypotheses)
         number("ensemble.unstick_noise", self.unstick_noise, 0)
-
-    @staticmethod
-    def check_planning(size: int, max_hypotheses: int) -> None:
-        """The rules of what builds an ensemble (also :func:`mpl.ensemble.create_ensemble`'s)."""
-        integer("ensemble.size", size, 1, MAX_ENSEMBLE)
-        integer("ensemble.max_hypotheses", max_hypotheses, 1)
 
 
 @dataclass
@@ -242,7 +233,7 @@ def check_sweep_plot(plot: str, task: Task, key: str = "sweep_plot") -> str:
 def validate(cfg: DictConfig) -> None:
     """Check ranges (the schema's ``__post_init__``), the choices that depend on the configured
     task, files and folders (see the module docstring)."""
-    from mpl.components import build_task
+    from mpl.jobs.components import build_task
 
     build(cfg)
     task = build_task(cfg)
@@ -255,7 +246,7 @@ def validate(cfg: DictConfig) -> None:
     if cfg.record.dir:
         _writable("record.dir", cfg.record.dir)
     if cfg.job.name == "train":
-        from mpl.dataset import Dataset
+        from mpl.method.dataset import Dataset
 
         Dataset.load(cfg.train.dataset, task.observation_layout)
 
@@ -266,7 +257,7 @@ def check_everything(cfg: DictConfig) -> None:
     if cfg.job.name in ("evaluate", "collect"):
         from hydra.utils import instantiate
 
-        from mpl.components import build_components
+        from mpl.jobs.components import build_components
 
         build_components(cfg)
         instantiate(cfg.executor)

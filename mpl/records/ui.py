@@ -1,6 +1,6 @@
 """Start the MLflow UI on the project's store, bound to 127.0.0.1 unless told otherwise.
 
-    .venv/bin/python -m mpl.ui [--port 5000] [--host 127.0.0.1] [--uri sqlite:///...]
+    .venv/bin/python -m mpl.records.ui [--port 5000] [--host 127.0.0.1] [--uri sqlite:///...]
 
 It prints the address to open, then serves until Ctrl-C.
 """
@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 
-from mpl.tracking import default_store_uri, sqlite_path
+from mpl.records.tracking import default_store_uri, sqlite_path
 
 
 def command(uri: str, host: str, port: int) -> list[str]:

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig
 
-from mpl.components import Components
-from mpl.interfaces import Observation, PlanningError
+from mpl.jobs.components import Components
+from mpl.method.interfaces import Observation, PlanningError
 
 #: Exit status of a worker killed by ``faults.crash``.
 CRASH_STATUS = 86

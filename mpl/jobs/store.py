@@ -30,9 +30,9 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.atomic import atomic_path
-from mpl.interfaces import PlanPolicy
-from mpl.version import code_version
+from mpl.core.atomic import atomic_path
+from mpl.core.version import code_version
+from mpl.method.interfaces import PlanPolicy
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
 EPISODE_KEYS = ("task", "simulator", "planner", "switching", "selector", "features", "ensemble", "seeds", "seed",

@@ -24,10 +24,10 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
-from mpl.components import build_task
-from mpl.interfaces import Task
-from mpl.sweep import table
-from mpl.version import code_version
+from mpl.core.version import code_version
+from mpl.jobs.components import build_task
+from mpl.jobs.sweep import table
+from mpl.method.interfaces import Task
 
 DONE = "DONE"
 

@@ -8,8 +8,8 @@ from pathlib import Path
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 
-from mpl.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
-from mpl.store import PlanCache, plan_key_base
+from mpl.jobs.store import PlanCache, plan_key_base
+from mpl.method.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
 
 
 @dataclass
@@ -28,7 +28,7 @@ def plugin_packages(cfg: DictConfig) -> set[str]:
 
 
 def build_task(cfg: DictConfig) -> Task:
-    """The configured task alone (what the method needs to know of it: :class:`mpl.interfaces.Task`)."""
+    """The configured task alone (what the method needs to know of it: :class:`mpl.method.interfaces.Task`)."""
     return instantiate(cfg.task, _convert_="all")
 
 

@@ -5,7 +5,7 @@ with a SIGKILLed job), but each raylet's agents (``ray::DashboardAgent``, ``ray:
 then wait 60 s on the dead GCS before they exit. So a job that starts a local instance also starts
 this reaper with the instance's session folder and a pipe on its stdin; when the pipe closes (the
 job closed it or died), the reaper kills every process that still has a file open in that folder
-(each Ray process keeps its logs there). Run as ``python -m mpl.reaper SESSION_DIR``; it needs
+(each Ray process keeps its logs there). Run as ``python -m mpl.jobs.reaper SESSION_DIR``; it needs
 psutil (a dependency of ``ray[default]``).
 """
 
@@ -19,7 +19,7 @@ import sys
 def start(session_dir: str) -> subprocess.Popen:
     """A reaper for ``session_dir``'s processes: close its stdin to have them killed. In a session of
     its own, so that Ctrl-C in a terminal reaches only the job, which then shuts Ray down itself."""
-    return subprocess.Popen([sys.executable, "-m", "mpl.reaper", session_dir], stdin=subprocess.PIPE,
+    return subprocess.Popen([sys.executable, "-m", "mpl.jobs.reaper", session_dir], stdin=subprocess.PIPE,
                             start_new_session=True)
 
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mpl.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, SimulationError, Simulator, SwitchingRule
+from mpl.method.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, SimulationError, Simulator, SwitchingRule
 
 
 def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:

@@ -1,0 +1,1 @@
+"""The lowest layer: checks, geometry, random streams, atomic files, the code version."""

@@ -1,0 +1,1 @@
+"""What a run leaves behind: MLflow tracking and models, rerun recordings, summaries, figures."""
