@@ -117,8 +117,8 @@ hydra:
         python run.py                                  a few episodes of the default method (seconds)
         python run.py +experiment=single_plan          one plan for the estimate (the paper's single/fixed)
         python run.py -m +experiment=ablation          single vs multi x fixed vs progress (the paper's Fig. 3)
-        python run.py +experiment=paper                the whole reproduction -> outputs/paper/report.md
-        python -m mpl.records.ui                               browse the results in the MLflow UI
+        python run.py +experiment=paper                the whole reproduction -> outputs/paper/<task>/report.md
+        python -m mpl.records.ui                       browse the results in the MLflow UI
 
       Experiments (+experiment=NAME) and the other config groups (group=option):
       $APP_CONFIG_GROUPS

@@ -3,6 +3,7 @@
 Both share one folder, so the transfer pipeline reuses the SAPIEN collection and F2 training
 that the reproduction made, as it would after ``+experiment=paper``."""
 
+import json
 import re
 
 import pytest
@@ -20,12 +21,12 @@ def shared(tmp_path_factory):
 def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    report = (shared / "paper" / "report.md").read_text()
+    report = (shared / "paper" / "cabinet_door" / "report.md").read_text()
     for heading in ("## 1. Plan ensembles and the progress rule", "## 2. Learning a meta-policy"):
         assert heading in report
     assert "multi/progress/random" in report and "LearnedF2" in report and "RandNoProgress" in report
     assert len(re.findall(r"\*\*(holds|does not hold)\*\*", report)) >= 5
-    assert (shared / "paper" / "ablation.png").stat().st_size > 1000
+    assert (shared / "paper" / "cabinet_door" / "ablation.png").stat().st_size > 1000
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
@@ -35,7 +36,20 @@ def test_transfer_pipeline_evaluates_every_model_in_every_simulator(shared):
     proc, _, _ = run_py(shared, "+experiment=transfer", f"paper.root={shared / 'paper'}", *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert proc.stdout.count("reusing") == 2  # the paper's SAPIEN collection and F2 training
-    report = (shared / "paper" / "transfer_report.md").read_text()
+    report = (shared / "paper" / "cabinet_door" / "transfer_report.md").read_text()
     for policy in ("RandProgress", "LearnedF2-sapien", "LearnedF2-mujoco"):
         assert re.search(rf"\| {policy} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ / [0-9.]+ \| [0-9.]+ ± ", report)
     assert report.count("gap ") == 2
+
+
+def test_the_paper_pipeline_runs_every_step_on_the_chosen_skill(tmp_path):
+    """``skill=drawer_close``: every step's command carries the drawer's task and planner, and the
+    report (in the skill's own folder) says so, in the drawer's unit."""
+    root = tmp_path / "paper"
+    proc, _, _ = run_py(tmp_path, "+experiment=paper", "skill=drawer_close", f"paper.root={root}", *TINY)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    steps = [json.loads(done.read_text())["cmd"] for done in (root / "drawer_close").glob("*/DONE")]
+    assert len(steps) == 5 and all("task=drawer_close" in cmd and "planner=drawer_push" in cmd for cmd in steps)
+    report = (root / "drawer_close" / "report.md").read_text()
+    assert "Skill: Close a cabinet's drawer by pushing it shut" in report and "Distance to goal (m)" in report
+    assert not (root / "cabinet_door").exists()

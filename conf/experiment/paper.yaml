@@ -1,13 +1,15 @@
 # @package _global_
 # The whole paper, in order: ablation sweep, collection (1000 train episodes), training on F1
 # and F2, meta-policy sweep; then a Markdown report that sets each result beside the paper's
-# claims. Steps whose command, configs and code are unchanged are reused, not rerun.
+# claims, in outputs/paper/<task>/report.md. Every step runs the chosen skill (default: closing
+# the door). Steps whose command, configs and code are unchanged are reused, not rerun.
 #   python run.py +experiment=paper
+#   python run.py +experiment=paper skill=drawer_close
 #   python run.py +experiment=paper 'paper.overrides=["eval.n_envs=10"]' paper.collect_envs=50   # a quick pass
 defaults:
   - override /job: paper
 name: paper
 paper:
-  root: ${mpl_root:}/outputs/paper   # step folders (cached by command, configs and code version)
+  root: ${mpl_root:}/outputs/paper   # step folders in <root>/<task>/ (cached by command, configs and code version)
   collect_envs: 1000                 # training episodes to collect
   overrides: []                      # extra overrides for every step

@@ -4,9 +4,11 @@ paper's claims) and ``+experiment=transfer`` (the learned ``best`` across simula
 Paper steps: the ablation sweep, data collection, training on F1 and on F2, the meta-policy
 sweep. Transfer steps: collection and F2 training in each simulator, then every model (and
 RandProgress) evaluated in every simulator.
-Each runs as its own ``run.py`` process (exactly the command a user would type) in a folder
-``<paper.root>/<step>-<key>``, where the key hashes the step's command line, the config files
-and the code version. A folder that holds a ``DONE`` marker is reused; one without it (an
+Every step runs the pipeline's skill (its ``task``, ``planner`` and ``simulator`` choices, e.g.
+from ``skill=drawer_close``: :func:`skill_args`). Each runs as its own ``run.py`` process
+(exactly the command a user would type) in a folder ``<paper.root>/<task>/<step>-<key>``, where
+the key hashes the step's command line, the config files and the code version; the report is
+copied beside the steps. A folder that holds a ``DONE`` marker is reused; one without it (an
 interrupted step) is cleared and run again.
 """
 
@@ -21,6 +23,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
@@ -63,28 +66,39 @@ def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
     return folder, False
 
 
+def skill_args(simulator: str | None = None) -> list[str]:
+    """The skill this pipeline runs, for every step: the ``task`` and ``planner`` choices (what
+    ``skill=NAME`` chose, or the user's own), ``simulator`` (the pipeline's choice unless given;
+    "" for none), and the search path that found them (a skill from an outside package)."""
+    hydra = HydraConfig.get()
+    choices = hydra.runtime.choices
+    simulator = choices["simulator"] if simulator is None else simulator
+    search = [o for o in hydra.overrides.hydra if o.startswith("hydra.searchpath=")]
+    return [f"task={choices['task']}", f"planner={choices['planner']}", *([f"simulator={simulator}"] if simulator else []), *search]
+
+
 def _common(cfg: DictConfig) -> list[str]:
     """Overrides every step gets: the run's seed, store and cache, and ``paper.overrides``."""
     return [f"seed={cfg.seed}", f"tracking.enabled={str(cfg.tracking.enabled).lower()}", f"tracking.uri={cfg.tracking.uri}",
             f"cache.dir={cfg.cache.dir}", *cfg.paper.overrides]
 
 
-def _collect(name: str, cfg: DictConfig, *args: str) -> Step:
-    return Step(name, ["+experiment=collect", *args, f"eval.n_envs={cfg.paper.collect_envs}", *_common(cfg)])
+def _collect(name: str, cfg: DictConfig, simulator: str | None = None) -> Step:
+    return Step(name, ["+experiment=collect", *skill_args(simulator), f"eval.n_envs={cfg.paper.collect_envs}", *_common(cfg)])
 
 
 def _train(name: str, cfg: DictConfig, features: str, data: Path) -> Step:
-    return Step(name, ["+experiment=train", f"features={features}", f"train.dataset={data}", *_common(cfg)])
+    return Step(name, ["+experiment=train", *skill_args(simulator=""), f"features={features}", f"train.dataset={data}", *_common(cfg)])
 
 
 def paper_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """The reproduction; later steps name the files earlier ones produced."""
-    pipeline = [Step("ablation", ["+experiment=ablation", *_common(cfg)], multirun=True), _collect("collect", cfg)]
+    pipeline = [Step("ablation", ["+experiment=ablation", *skill_args(), *_common(cfg)], multirun=True), _collect("collect", cfg)]
     if "collect" in folders:
         pipeline += [_train(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in ("f1", "f2")]
     if "train_f1" in folders and "train_f2" in folders:
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
-        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", *models, *_common(cfg)], multirun=True))
+        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", *skill_args(), *models, *_common(cfg)], multirun=True))
     return pipeline
 
 
@@ -98,11 +112,10 @@ def transfer_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     def suffix(sim: str) -> str:
         return "" if sim == TRANSFER_SIMULATORS[0] else f"_{sim}"
 
-    pipeline = [_collect(f"collect{suffix(sim)}", cfg, *([f"simulator={sim}"] if suffix(sim) else []))
-                for sim in TRANSFER_SIMULATORS]
+    pipeline = [_collect(f"collect{suffix(sim)}", cfg, sim) for sim in TRANSFER_SIMULATORS]
     pipeline += [_train(f"train_f2{suffix(sim)}", cfg, "f2", folders[f"collect{suffix(sim)}"] / "dataset.npz")
                  for sim in TRANSFER_SIMULATORS if f"collect{suffix(sim)}" in folders]
-    evaluate = ["+experiment=transfer_eval", *_common(cfg)]
+    evaluate = ["+experiment=transfer_eval", *skill_args(simulator=""), *_common(cfg)]  # it sweeps the simulators
     if all(f"train_f2{suffix(sim)}" in folders for sim in TRANSFER_SIMULATORS):
         pipeline += [Step(f"eval_trained_in_{sim}", ["method=learned_f2", f"label=LearnedF2-{sim}",
                                                      f"models.f2={folders[f'train_f2{suffix(sim)}'] / 'model.pt'}",
@@ -114,7 +127,7 @@ def transfer_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     """Run ``cfg.job``'s pipeline (``job=paper`` or ``job=transfer``) and write its report."""
     steps, write, figures = PIPELINES[cfg.job.name]
-    root = Path(str(cfg.paper.root))
+    root = Path(str(cfg.paper.root)) / HydraConfig.get().runtime.choices["task"]  # one folder per skill
     root.mkdir(parents=True, exist_ok=True)
     version = code_version()
     folders: dict[str, Path] = {}
@@ -234,6 +247,12 @@ def pivot(rows: list[dict], metric: str, std: str, fmt: str) -> str:
 FIGURES = {"ablation": "ablation.png", "meta_policy": "meta_policy.png"}
 
 
+def _describe(task: Task) -> str:
+    """The first line of the task's docstring (its one-line description), or its class name."""
+    doc = (type(task).__doc__ or "").strip()
+    return doc.splitlines()[0].rstrip(".") if doc else type(task).__name__
+
+
 def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
     """``out/report.md``; the sweeps' figures lie beside it and are linked relatively (``task``
     names the table's rows)."""
@@ -242,6 +261,8 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
     trains = {f: json.loads((folders[f"train_{f}"] / "summary.json").read_text()) for f in ("f1", "f2")}
     lines = [
         "# mpl: reproduction of *Meta-Policy Learning over Plan Ensembles*",
+        "",
+        f"Skill: {_describe(task)} (`{' '.join(skill_args())}`).",
         "",
         f"Generated by `python run.py +experiment=paper` in {wall:.0f} s (steps reused from earlier runs take no time).",
         "Every number below was measured by this run's steps on the test split (100 environments per point unless",
@@ -271,7 +292,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "",
         "Success rate:", "", pivot(meta, "success_rate", "success_std", ".2f"),
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f"),
-        "", "Distance to goal (rad):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f"),
+        "", f"Distance to goal ({task.progress.unit}):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f"),
         "",
         "Against the paper:", "", *meta_claims(meta),
         "",
@@ -285,8 +306,7 @@ TRANSFER_FIGURES = {f"eval_trained_in_{sim}": "transfer.png" for sim in TRANSFER
 
 
 def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
-    """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps (rows
-    named by policy and simulator, so ``task`` is not needed)."""
+    """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps."""
     rows = [r for step in ("eval_baseline", *TRANSFER_FIGURES) for r in _rows(folders[step])]
     sims = list(TRANSFER_SIMULATORS)
     methods = list(dict.fromkeys(r["method"] for r in rows))
@@ -307,6 +327,7 @@ def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wal
                         f"RandProgress {base['success_rate']:.2f}.")
     lines = [
         "# Cross-simulator transfer of the learned best (F2, ±10 cm, 100 test environments each)",
+        "", f"Skill: {_describe(task)} (`{' '.join(skill_args(simulator=''))}`).",
         "", f"Generated by `python run.py +experiment=transfer` in {wall:.0f} s.", "", *_steps_table(folders, reused),
         "", *table, "", "Gaps (success rate, in-simulator minus transferred):", "", *gaps, "",
         *[f"![{step}]({step}.png)" for step in TRANSFER_FIGURES], "",
