@@ -137,9 +137,22 @@ def drawer_urdf(geometry, drawer_mass: float, friction: float, damping: float, j
     )
 
 
+def _acted_joint(obj: ArticulatedObject) -> ET.Element:
+    return next(j for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
+
+
 def acted_type(obj: ArticulatedObject) -> str:
     """The acted joint's URDF type (one of :data:`ACTED_TYPES`)."""
-    return next(j.get("type") for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
+    return _acted_joint(obj).get("type")
+
+
+def acted_limits(obj: ArticulatedObject) -> tuple[float, float]:
+    """The acted joint's ``<limit>`` (lower, upper); one ConfigError if it has none."""
+    limit = _acted_joint(obj).find("limit")
+    try:
+        return float(limit.get("lower", 0.0)), float(limit.get("upper"))
+    except (AttributeError, TypeError, ValueError):
+        raise ConfigError(f"task.object.joint: {obj.joint!r} in {obj.urdf} has no <limit upper=...>") from None
 
 
 def check_urdf(text: str, joint: str, source: str) -> ET.Element:

@@ -249,12 +249,17 @@ class CabinetDoorTask(CabinetTask):
         self.yaw_uncertainty = number("task.yaw_uncertainty", yaw_uncertainty, 0)
         # Below half the width, so that every drawn cabinet keeps a positive width.
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
-        self.initial_door_angle = number("task.initial_door_angle", initial_door_angle, 0, ends="(]")
-        self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_door_angle, "()")
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
         self._user_urdf = _user_urdf(object or {})
         if self._user_urdf is not None and self.width_uncertainty > 0:
             raise ConfigError("task.width_uncertainty must be 0 with task.object.urdf: a user's URDF has no width to vary")
+        self.initial_door_angle, self.success_threshold = self._angles(initial_door_angle, success_threshold)
+
+    def _angles(self, initial: float, threshold: float) -> tuple[float, float]:
+        """``task.initial_door_angle`` and ``task.success_threshold``, checked: the door starts
+        open and counts as closed at the threshold or below."""
+        initial = number("task.initial_door_angle", initial, 0, ends="(]")
+        return initial, number("task.success_threshold", threshold, 0, initial, "()")
 
     def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
         """The articulated object as URDF: the user's ``task.object.urdf``, or the cabinet of

@@ -12,6 +12,9 @@ max_attempts: 20                 # contact samples per hypothesis
 contact_links: [panda_hand, panda_leftfinger, panda_rightfinger]   # may touch the door
 velocity_scale: 0.5              # of the Panda's joint velocity limits
 acceleration_scale: 0.5          # of the Panda's joint acceleration limits
+face: outer                      # the face the hand pushes: outer (the one a closing push touches) | inner
+entry_offset: null               # null: no entry segment; else the pre-entry pose's offset from the pre-contact pose (m: normal, along the leaf, up)
+entry_waypoints: 6               # waypoints of the entry's straight line (with entry_offset)
 paddle:
   offset: 0.100                  # the pushing face's distance from the hand frame (m)
   center: 0.02                   # its centre along the hand's z (m)

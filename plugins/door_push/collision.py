@@ -87,8 +87,9 @@ def _joint_axis(joint: pin.JointModel) -> np.ndarray:
 @dataclass(frozen=True)
 class Leaf:
     """The pushed leaf (a door, a drawer's front): box ``index`` of the object; in its frame, axis
-    ``normal`` (times its sign) points out of the face a closing push touches, ``width`` away
-    from the acted joint's origin (a hinge, a slide's origin edge), ``height`` up."""
+    ``normal`` (times its sign) points out of the face a closing push touches (its outer face,
+    ``face`` +1; the inner face opposite is ``face`` -1), ``width`` away from the acted joint's
+    origin (a hinge, a slide's origin edge), ``height`` up."""
 
     index: int
     normal: int
@@ -102,16 +103,20 @@ class Leaf:
         """The face's extent: from the hinge, and along the hinge."""
         return 2 * float(self.half[self.width]), 2 * float(self.half[self.height])
 
-    def point(self, distance: float, height: float) -> np.ndarray:
+    def point(self, distance: float, height: float, face: int = 1) -> np.ndarray:
         """A point on the face, ``distance`` from the hinge edge and ``height`` from the bottom."""
         local = np.zeros(3)
-        local[self.normal] = self.half[self.normal]
+        local[self.normal] = face * self.half[self.normal]
         local[self.width] = distance - self.half[self.width]
         local[self.height] = height - self.half[self.height]
         return self.signs * local
 
-    def outward(self) -> np.ndarray:
-        return self.signs[self.normal] * np.eye(3)[self.normal]
+    def outward(self, face: int = 1) -> np.ndarray:
+        return face * self.signs[self.normal] * np.eye(3)[self.normal]
+
+    def along(self) -> np.ndarray:
+        """The leaf's direction away from the hinge (the slide's origin edge)."""
+        return self.signs[self.width] * np.eye(3)[self.width]
 
 
 @functools.lru_cache(maxsize=64)
@@ -183,12 +188,15 @@ class CabinetCollisionModel:
         root = pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
         return [root * m for m in self.model_of(cabinet).placements(angle)]
 
-    def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float) -> tuple[np.ndarray, np.ndarray]:
-        """A point on the leaf's pushed face and the face's outward normal, in the world
-        (``distance`` from the hinge's (slide origin's) edge, ``height`` from the bottom edge)."""
+    def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float,
+                      face: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A point on the leaf's outer (``face`` 1) or inner (-1) face, the face's outward normal
+        and the leaf's direction away from its hinge, in the world (``distance`` from the
+        hinge's (slide origin's) edge, ``height`` from the bottom edge)."""
         leaf = self.model_of(cabinet).leaf
         placement = self.world_placements(cabinet, angle)[leaf.index]
-        return placement.act(leaf.point(distance, height)), placement.rotation @ leaf.outward()
+        return (placement.act(leaf.point(distance, height, face)), placement.rotation @ leaf.outward(face),
+                placement.rotation @ leaf.along())
 
     def _place(self, angle: float) -> None:
         for oid, placement in zip(self._ids, self.world_placements(self._cabinet, angle)):

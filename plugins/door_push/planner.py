@@ -1,16 +1,23 @@
-"""Planner plugins ``planner=door_push`` and ``planner=drawer_push``: perpendicular pushes that
-close an articulated object's acted joint, a door's hinge (revolute) or a drawer's slide (prismatic).
+"""Planner plugins ``planner=door_push``, ``planner=drawer_push`` and ``planner=door_hook``:
+perpendicular pushes that drive an articulated object's acted joint, a door's hinge (revolute) or
+a drawer's slide (prismatic), to its goal: closing it on the leaf's outer face (the push), or
+opening a door from behind, on its inner face (the hook, ``face: inner``).
 
-``plan`` samples a contact point on the pushed leaf's outer face (the door's, the drawer
-front's: distance from the hinge's or the slide origin's edge, height from the bottom edge)
-and a hand orientation, then builds three segments of waypoints:
+``plan`` samples a contact point on the pushed face (``face``: the leaf's outer face, the one a
+closing push touches, or its inner face; distance from the hinge's or the slide origin's edge,
+height from the bottom edge) and a hand orientation, then builds these segments of waypoints:
 
-1. approach: joint-space interpolation from the start state to a pre-contact pose standing
-   ``approach_offset`` off the leaf along its normal;
-2. insert: a straight end-effector line onto the contact point;
-3. push: the acted joint goes from its current value to the goal and the contact point
-   ``push_past`` metres beyond the closed plane (an angle of ``push_past / distance`` for a
-   hinge, ``push_past`` for a slide), with the hand's flat side kept on the contact point and
+1. approach: joint-space interpolation from the start state to the first pose of the next
+   segment: the pre-entry pose where there is an entry, else the pre-contact pose standing
+   ``approach_offset`` off the face along its normal;
+2. entry (only with ``entry_offset``): a straight end-effector line from the pre-entry pose,
+   ``entry_offset`` from the pre-contact pose (metres along the face's normal, along the leaf away
+   from its hinge, and up), to the pre-contact pose: the hook enters the gap behind a door's free
+   edge this way, where a joint-space approach would strike the door;
+3. insert: a straight end-effector line onto the contact point;
+4. push: the acted joint goes from its current value to the goal and the contact point
+   ``push_past`` metres beyond it (an angle of ``push_past / distance`` for a hinge,
+   ``push_past`` for a slide), with the hand's flat side kept on the contact point and
    perpendicular to the leaf's face.
 
 The hand points down and pushes with the end face of its housing (see :class:`Paddle`); the
@@ -29,7 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from mpl.checks import ConfigError, integer, interval, number
+from mpl.checks import ConfigError, integer, interval, number, vector
 from mpl.geometry import hemisphere, quat_from_matrix
 from mpl.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
@@ -43,6 +50,8 @@ from plugins.door_push.policy import (
 from plugins.panda import PandaModel
 
 _UP = np.array([0.0, 0.0, 1.0])
+#: ``planner.face``: the leaf's face that the hand touches, as :class:`plugins.door_push.collision.Leaf` numbers it.
+FACES = {"outer": 1, "inner": -1}
 
 
 @dataclass(frozen=True)
@@ -91,8 +100,16 @@ class PushPlanner:
         acceleration_scale: float = 0.5,
         paddle: dict | None = None,
         controller: dict | None = None,
+        face: str = "outer",
+        entry_offset: Sequence[float] | None = None,
+        entry_waypoints: int = 6,
     ) -> None:
         self.task = task
+        if face not in FACES:
+            raise ConfigError(f"planner.face must be one of {list(FACES)}, got {face!r}")
+        self.face = FACES[face]
+        self.entry_offset = None if entry_offset is None else np.array(vector("planner.entry_offset", entry_offset, 3))
+        self.n_entry = integer("planner.entry_waypoints", entry_waypoints, 1)
         self.contact_distance = interval("planner.contact_distance", contact_distance)
         self.contact_height = interval("planner.contact_height", contact_height)
         self.n_approach = integer("planner.approach_waypoints", approach_waypoints, 1)
@@ -138,20 +155,19 @@ class PushPlanner:
         cabinet: Cabinet = hypothesis.objects
         self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
-        past = self.push_past if self.collision.object.prismatic else self.push_past / contact.distance
-        end_angle = float(goal.object_joints[0]) - past
-        pre = self._hand_target(cabinet, start_angle, contact, self.approach_offset)
-        solved = self.robot.ik(pre, hypothesis.joints, self.robot.hand_frame, max_iters=300)
+        first, *targets = self._line_targets(cabinet, start_angle, contact)
+        solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300)
         if not solved.success:
             return None
         joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
                   for t in np.linspace(0, 1, self.n_approach + 1)]
-        angles = [start_angle] * len(joints)
-        targets = [self._hand_target(cabinet, start_angle, contact, self.approach_offset * (1 - t))
-                   for t in np.linspace(0, 1, self.n_insert + 1)[1:]]
+        angles = [start_angle] * (len(joints) + len(targets))
+        past = self.push_past if self.collision.object.prismatic else self.push_past / contact.distance
+        goal_angle = float(goal.object_joints[0])
+        end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
         targets += [self._hand_target(cabinet, a, contact, 0.0) for a in push_angles]
-        angles += [start_angle] * self.n_insert + list(push_angles)
+        angles += list(push_angles)
         for target in targets:
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
             if not solved.success or np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
@@ -167,8 +183,21 @@ class PushPlanner:
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
 
+    def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact) -> list[pin.SE3]:
+        """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
+        any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
+        insert = [self._hand_target(cabinet, angle, contact, self.approach_offset * (1 - t))
+                  for t in np.linspace(0, 1, self.n_insert + 1)]
+        if self.entry_offset is None:
+            return insert
+        _, normal, along = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
+        offset = np.column_stack([normal, along, _UP]) @ self.entry_offset
+        pre = insert[0]
+        return [pin.SE3(pre.rotation, pre.translation + (1 - t) * offset)
+                for t in np.linspace(0, 1, self.n_entry + 1)[:-1]] + insert
+
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
-        point, normal = self.collision.surface_point(cabinet, angle, contact.distance, contact.height)
+        point, normal, _ = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
         nx, ny, nz = normal
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
