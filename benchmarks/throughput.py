@@ -1,6 +1,6 @@
 """Benchmark: where the time goes, against the targets in the README.
 
-    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep]
+    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [OVERRIDE ...]
 
 Prints, on this machine:
 1. raw physics steps per second: the same scene stepped with no controller at all;
@@ -9,12 +9,15 @@ Prints, on this machine:
    inside the episodes), with plans made fresh and with plans from the plan cache;
 3. the median time to build a 10-plan ensemble (no plan cache);
 4. the ablation sweep's wall time with 1 and with 2 workers (caches off).
+Every config it runs is the project's (validation split, caches off), then the OVERRIDEs given,
+e.g. ``skill=drawer_close``, for every part of it (the sweep's too).
 Not a test: the numbers depend on the machine and what else runs on it.
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import statistics
 import subprocess
 import sys
@@ -22,7 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from common import ROOT, config
+from common import ROOT
+from common import config as project_config
 
 from mpl.components import build_components
 from mpl.ensemble import create_ensemble
@@ -120,8 +124,8 @@ def ensemble_time(cfg, n: int) -> None:
           f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: < 250 ms]")
 
 
-def sweep_time(workers: int, n_envs: int, tmp: Path) -> float:
-    cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", f"eval.workers={workers}",
+def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> float:
+    cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", *overrides, f"eval.workers={workers}",
            f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s.db",
            f"hydra.sweep.dir={tmp}/sweep{workers}"]
     start = time.perf_counter()
@@ -134,11 +138,13 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--sweep-envs", type=int, default=100)
     parser.add_argument("--no-sweep", action="store_true")
+    parser.add_argument("overrides", nargs="*", metavar="OVERRIDE", help="config overrides for every run, e.g. skill=door_open")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         f2 = F2()
         model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
+        config = functools.partial(project_config, *args.overrides)
         cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
@@ -152,7 +158,7 @@ def main() -> None:
                       f"{label}, plans from the cache (as in a sweep's later points)")
         ensemble_time(config(), args.episodes)
         if not args.no_sweep:
-            one, two = sweep_time(1, args.sweep_envs, tmp), sweep_time(2, args.sweep_envs, tmp)
+            one, two = (sweep_time(n, args.sweep_envs, tmp, args.overrides) for n in (1, 2))
             print(f"4. ablation sweep ({args.sweep_envs} envs per point): 1 worker {one:.0f} s, 2 workers {two:.0f} s, "
                   f"speed-up {one / two:.2f}x   [target: >= 1.6x]")
 

@@ -25,11 +25,6 @@ def door(request):
 
 
 @pytest.fixture(scope="module")
-def task() -> DoorOpenTask:
-    return build_components(compose_config("skill=door_open")).task
-
-
-@pytest.fixture(scope="module")
 def hook():
     """The door-opening skill with no position error (the planner's tests need one simulator)."""
     return build_components(compose_config("skill=door_open", "task.uncertainty=0"))
@@ -53,7 +48,8 @@ def test_the_skill_preset_sets_the_door_opening_task_and_the_hook_planner():
     assert compose_config().planner.face == "outer" and compose_config().planner.entry_offset is None
 
 
-def test_the_door_starts_ajar_and_counts_as_open_from_1_3_rad(task):
+def test_the_door_starts_ajar_and_counts_as_open_from_1_3_rad(hook):
+    task = hook.task
     assert 0.3 <= task.initial_door_angle <= 0.7 and task.initial_object_joints == pytest.approx([task.initial_door_angle])
     assert task.open_angle == pytest.approx(OPEN) and task.initial_distance == pytest.approx(OPEN - task.initial_door_angle)
     assert task.progress.name == "door angle" and task.progress.bounds == pytest.approx((0.0, OPEN))
@@ -67,7 +63,8 @@ def test_the_door_starts_ajar_and_counts_as_open_from_1_3_rad(task):
     assert goal.distance(obs(task.initial_door_angle)) == pytest.approx(task.initial_distance)
 
 
-def test_door_opening_randomisation_is_seeded_and_bounded(task):
+def test_door_opening_randomisation_is_seeded_and_bounded():
+    task = build_components(compose_config("skill=door_open")).task
     a, b, c = task.sample_environment(1), task.sample_environment(1), task.sample_environment(2)
     assert np.array_equal(a.cabinet.pose.position, b.cabinet.pose.position) and a.damping == b.damping
     assert not np.array_equal(a.cabinet.pose.position, c.cabinet.pose.position)
@@ -76,8 +73,8 @@ def test_door_opening_randomisation_is_seeded_and_bounded(task):
     assert f'upper="{OPEN!r}"' in a.object.text() and f'friction="{a.friction!r}"' in a.object.text()
 
 
-def test_bad_door_opening_settings_get_one_clear_error(task):
-    common = (task.geometry, [0.55, -0.225, 0], np.pi, 0.1, (0.02, 0.1), (0.2, 1.0))
+def test_bad_door_opening_settings_get_one_clear_error(hook):
+    common = (hook.task.geometry, [0.55, -0.225, 0], np.pi, 0.1, (0.02, 0.1), (0.2, 1.0))
     with pytest.raises(ConfigError, match=r"task.success_threshold must be a finite number in \(0.7, 1.57"):
         DoorOpenTask(*common, success_threshold=0.5, initial_door_angle=0.7)
     with pytest.raises(ConfigError, match=r"task.initial_door_angle must be a finite number in \(0, 1.57"):
