@@ -43,7 +43,7 @@ def planned(hook):
 def test_the_skill_preset_sets_the_door_opening_task_and_the_hook_planner():
     cfg = compose_config("skill=door_open")
     assert cfg.task._target_ == "plugins.door_open.DoorOpenTask" and cfg.planner._target_ == "plugins.door_push.PushPlanner"
-    assert cfg.planner.face == "inner" and list(cfg.planner.entry_offset) == [0.0, 0.0, 0.2]
+    assert cfg.planner.face == "inner" and list(cfg.planner.entry_offset) == [0.0, 0.0, 0.15]
     assert cfg.planner.push_waypoints == 24 and cfg.task.door_mass == 2.0  # door_push's and cabinet_door's, inherited
     assert compose_config().planner.face == "outer" and compose_config().planner.entry_offset is None
 
@@ -106,10 +106,10 @@ def test_the_hook_enters_from_above_and_sweeps_on_the_inner_face(hook, planned):
     world, path = planned
     n_push, start = planner.n_push, planner.n_approach
     assert path.object_joints[0, 0] == pytest.approx(0.7) and path.object_joints[-1, 0] == pytest.approx(OPEN)
-    # The entry: a straight line down from 0.2 m above the pre-contact pose.
+    # The entry: a straight line down from 0.15 m above the pre-contact pose.
     entry = np.array([planner.robot.frame_pose(q, planner.robot.hand_frame).translation
                       for q in path.joints[start:start + planner.n_entry + 1]])
-    assert entry[0] - entry[-1] == pytest.approx([0.0, 0.0, 0.2], abs=1e-3)
+    assert entry[0] - entry[-1] == pytest.approx([0.0, 0.0, 0.15], abs=1e-3)
     # Every push waypoint presses the inner face: the pushing face's middle on the contact point, the hand in
     # the gap in front of the face (along its normal), the door's middle behind it.
     collision = planner.collision

@@ -8,6 +8,6 @@ face: inner                      # the face the hand presses on: the door's inne
 contact_distance: [0.29, 0.33]   # contact point: metres from the hinge, near the free edge (0.35)
 contact_height: [0.34, 0.38]     # contact point: metres above the door's bottom edge (its top edge: 0.40), the wrist above the door
 approach_offset: 0.02            # pre-contact stand-off off the inner face, inside the gap (m)
-entry_offset: [0.0, 0.0, 0.20]    # pre-entry pose from the pre-contact one (m): along the face normal, along the door away from the hinge, up
+entry_offset: [0.0, 0.0, 0.15]    # pre-entry pose from the pre-contact one (m): along the face normal, along the door away from the hinge, up
 entry_waypoints: 6
 push_past: 0.0                   # the sweep ends at the goal: the hinge's upper limit

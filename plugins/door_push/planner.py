@@ -56,7 +56,7 @@ FACES = {"outer": 1, "inner": -1}
 
 @dataclass(frozen=True)
 class Contact:
-    """A sampled contact point on the leaf's outer face (metres from the hinge's edge and the bottom)."""
+    """A sampled contact point on the pushed face (metres from the hinge's edge and the bottom)."""
 
     distance: float
     height: float
