@@ -31,7 +31,7 @@ def task() -> DrawerCloseTask:
 def test_the_skill_preset_sets_the_drawer_task_and_planner():
     cfg = compose_config("skill=drawer_close")
     assert cfg.task._target_ == "plugins.drawer.DrawerCloseTask"
-    assert list(cfg.planner.contact_height) == [0.04, 0.12] and cfg.planner.approach_offset == 0.08  # door_push's, inherited
+    assert list(cfg.planner.contact_height) == [0.07, 0.11] and cfg.planner.approach_offset == 0.08  # door_push's, inherited
     assert compose_config().task._target_ == compose_config("skill=door_close").task._target_ == "plugins.cabinet.CabinetDoorTask"
 
 
@@ -90,19 +90,39 @@ def test_the_planner_pushes_along_the_slide_a_little_past_closed(drawer):
     assert travel == pytest.approx([0.28 + planner.push_past, 0.0, 0.0], abs=2e-3)
 
 
-def test_a_plan_for_the_true_pose_closes_the_drawer(drawer):
-    """Closed loop: the tracking policy of a plan for the true cabinet, in each simulator."""
+def closes(drawer, seed: int, contact: Contact | None = None) -> bool:
+    """Whether the tracking policy of a plan for the true cabinet of environment ``seed`` closes
+    the drawer within 120 steps: the plan for ``contact``, or a sampled one."""
     sim, planner, task = drawer.simulator, drawer.planner, drawer.task
-    sim.reset(11)
+    sim.reset(seed)
     truth = sim.estimate()
     truth = type(truth)(truth.joints, truth.object_joints, sim.env.cabinet)
-    policy = planner.make_policy(planner.plan(truth, task.goal, np.random.default_rng(0)))
+    path = planner.plan(truth, task.goal, np.random.default_rng(0)) if contact is None else planner.plan_contact(truth, task.goal, contact)
+    assert path is not None
+    policy = planner.make_policy(path)
     policy.enter(sim.observe())
     for _ in range(120):
         sim.execute(policy.act(sim.observe()))
         if task.goal.reached(sim.observe()):
-            break
-    assert task.goal.reached(sim.observe())
+            return True
+    return False
+
+
+def test_a_plan_for_the_true_pose_closes_the_drawer(drawer):
+    """Closed loop: the tracking policy of a plan for the true cabinet, in each simulator."""
+    assert closes(drawer, 11)
+
+
+def test_every_corner_of_the_contact_ranges_closes_the_stiffest_drawer(drawer):
+    """Issue 12: under the slide's load the hand sags and drifts to the robot's right, and from
+    contacts near the front's corners (low on the left, high on the right) it slid off the front
+    and stalled; the contact ranges keep clear of them, even at the highest friction drawn."""
+    seed = max(range(30), key=lambda s: drawer.task.sample_environment(s).friction)
+    assert drawer.task.sample_environment(seed).friction > 4.5
+    planner = drawer.planner
+    for distance in planner.contact_distance:
+        for height in planner.contact_height:
+            assert closes(drawer, seed, Contact(distance, height)), (distance, height)
 
 
 def test_simulator_modules_name_no_part_of_a_cabinet():

@@ -3,8 +3,12 @@
 defaults:
   - door_push
   - _self_
-contact_distance: [0.05, 0.29]   # contact point: metres from the drawer front's left edge (as the robot sees it)
-contact_height: [0.04, 0.12]     # contact point: metres above the drawer front's bottom edge
+# The contact ranges keep the pushing face off the front's corners. Under the slide's load the
+# hand sags and drifts to the robot's right while it pushes; from contacts low on the left
+# (below 0.07 m) or high on the right (above 0.11 m past 0.25 m, or anywhere past 0.28 m) it
+# slides off the front and stalls (chosen on the train and val splits, both simulators; README).
+contact_distance: [0.05, 0.25]   # contact point: metres from the drawer front's left edge (as the robot sees it)
+contact_height: [0.07, 0.11]     # contact point: metres above the drawer front's bottom edge (the face spans it -0.04 to +0.02)
 push_past: 0.01                  # the last waypoint pushes the front this far past closed (m)
 controller:
   object_weight: 2.0             # weight of the drawer's opening (m) when locating the robot on the plan
