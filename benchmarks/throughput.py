@@ -1,8 +1,9 @@
 """Benchmark: where the time goes, against the targets in the README.
 
-    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep]
+    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [KEY=VALUE ...]
 
-Prints, on this machine:
+The trailing Hydra overrides apply to every measurement, e.g. ``skill=drawer_close``; none: the
+door. The physics is timed on SAPIEN's steps, so the simulator stays SAPIEN. Prints, on this machine:
 1. raw physics steps per second: the same scene stepped with no controller at all;
 2. full episode timesteps per second, planning, control, features (the learned F2 selector)
    and MLflow logging included, and the share of that time the physics itself takes (timed
@@ -120,10 +121,10 @@ def ensemble_time(cfg, n: int) -> None:
           f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: < 250 ms]")
 
 
-def sweep_time(workers: int, n_envs: int, tmp: Path) -> float:
+def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> float:
     cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", f"eval.workers={workers}",
            f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s.db",
-           f"hydra.sweep.dir={tmp}/sweep{workers}"]
+           f"hydra.sweep.dir={tmp}/sweep{workers}", *overrides]
     start = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
     return time.perf_counter() - start
@@ -134,25 +135,27 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--sweep-envs", type=int, default=100)
     parser.add_argument("--no-sweep", action="store_true")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides for every measurement, e.g. skill=drawer_close")
     args = parser.parse_args()
+    if "sapien" not in config(*args.overrides).simulator._target_:
+        parser.error("the physics is timed on SAPIEN's steps: leave simulator= out")
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         f2 = F2()
         model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
-        cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
+        cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db", *args.overrides)
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
         physics, planning = clocks()
         label = f"{args.episodes} x LearnedF2 with 10 plans"
         full_episodes(cfg, args.episodes, physics, planning, tmp, f"{label}, plans made fresh")
         cached = ["cache.plans=true", f"cache.dir={tmp}/cache"]
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
-                      f"{label}, no plans cached yet")
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
-                      f"{label}, plans from the cache (as in a sweep's later points)")
-        ensemble_time(config(), args.episodes)
+        cached = config("method=learned_f2", f"models.f2={model}", *cached, *args.overrides)
+        full_episodes(cached, args.episodes, physics, planning, tmp, f"{label}, no plans cached yet")
+        full_episodes(cached, args.episodes, physics, planning, tmp, f"{label}, plans from the cache (as in a sweep's later points)")
+        ensemble_time(config(*args.overrides), args.episodes)
         if not args.no_sweep:
-            one, two = sweep_time(1, args.sweep_envs, tmp), sweep_time(2, args.sweep_envs, tmp)
+            one, two = (sweep_time(w, args.sweep_envs, tmp, args.overrides) for w in (1, 2))
             print(f"4. ablation sweep ({args.sweep_envs} envs per point): 1 worker {one:.0f} s, 2 workers {two:.0f} s, "
                   f"speed-up {one / two:.2f}x   [target: >= 1.6x]")
 
