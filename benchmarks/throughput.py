@@ -1,23 +1,21 @@
 """Benchmark: where the time goes, against the targets in the README.
 
-    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [OVERRIDE ...]
+    .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [KEY=VALUE ...]
 
-Prints, on this machine:
+The trailing Hydra overrides apply to every measurement, e.g. ``skill=drawer_close``; none: the
+door. The physics is timed on SAPIEN's steps, so the simulator stays SAPIEN. Prints, on this machine:
 1. raw physics steps per second: the same scene stepped with no controller at all;
 2. full episode timesteps per second, planning, control, features (the learned F2 selector)
    and MLflow logging included, and the share of that time the physics itself takes (timed
    inside the episodes), with plans made fresh and with plans from the plan cache;
 3. the median time to build a 10-plan ensemble (no plan cache);
 4. the ablation sweep's wall time with 1 and with 2 workers (caches off).
-Every config it runs is the project's (validation split, caches off), then the OVERRIDEs given,
-e.g. ``skill=drawer_close``, for every part of it (the sweep's too).
 Not a test: the numbers depend on the machine and what else runs on it.
 """
 
 from __future__ import annotations
 
 import argparse
-import functools
 import statistics
 import subprocess
 import sys
@@ -25,8 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from common import ROOT
-from common import config as project_config
+from common import ROOT, config
 
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_components
@@ -125,9 +122,9 @@ def ensemble_time(cfg, n: int) -> None:
 
 
 def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> float:
-    cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", *overrides, f"eval.workers={workers}",
+    cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", f"eval.workers={workers}",
            f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s.db",
-           f"hydra.sweep.dir={tmp}/sweep{workers}"]
+           f"hydra.sweep.dir={tmp}/sweep{workers}", *overrides]
     start = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
     return time.perf_counter() - start
@@ -138,27 +135,27 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--sweep-envs", type=int, default=100)
     parser.add_argument("--no-sweep", action="store_true")
-    parser.add_argument("overrides", nargs="*", metavar="OVERRIDE", help="config overrides for every run, e.g. skill=door_open")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides for every measurement, e.g. skill=drawer_close")
     args = parser.parse_args()
+    if "sapien" not in config(*args.overrides).simulator._target_:
+        parser.error("the physics is timed on SAPIEN's steps: leave simulator= out")
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         f2 = F2()
         model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
-        config = functools.partial(project_config, *args.overrides)
-        cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db")
+        cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db", *args.overrides)
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
         physics, planning = clocks()
         label = f"{args.episodes} x LearnedF2 with 10 plans"
         full_episodes(cfg, args.episodes, physics, planning, tmp, f"{label}, plans made fresh")
         cached = ["cache.plans=true", f"cache.dir={tmp}/cache"]
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
-                      f"{label}, no plans cached yet")
-        full_episodes(config("method=learned_f2", f"models.f2={model}", *cached), args.episodes, physics, planning, tmp,
-                      f"{label}, plans from the cache (as in a sweep's later points)")
-        ensemble_time(config(), args.episodes)
+        cached = config("method=learned_f2", f"models.f2={model}", *cached, *args.overrides)
+        full_episodes(cached, args.episodes, physics, planning, tmp, f"{label}, no plans cached yet")
+        full_episodes(cached, args.episodes, physics, planning, tmp, f"{label}, plans from the cache (as in a sweep's later points)")
+        ensemble_time(config(*args.overrides), args.episodes)
         if not args.no_sweep:
-            one, two = (sweep_time(n, args.sweep_envs, tmp, args.overrides) for n in (1, 2))
+            one, two = (sweep_time(w, args.sweep_envs, tmp, args.overrides) for w in (1, 2))
             print(f"4. ablation sweep ({args.sweep_envs} envs per point): 1 worker {one:.0f} s, 2 workers {two:.0f} s, "
                   f"speed-up {one / two:.2f}x   [target: >= 1.6x]")
 

@@ -37,7 +37,7 @@ class DoorOpenTask(CabinetDoorTask):
     generated cabinet) with a tolerance of that limit less ``success_threshold``, so the distance
     to goal is the angle still to open (limit - angle; an untouched door's: limit - initial angle).
 
-    **What the method sees** (:class:`mpl.interfaces.Task`): observations of 15 numbers (the
+    **What the method sees** (:class:`mpl.method.interfaces.Task`): observations of 15 numbers (the
     end-effector pose 7, the arm's joints 7, the door angle 1), the door angle as the progress
     variable, and the door-closing task's three uncertainty axes.
     """
