@@ -77,8 +77,8 @@ def clocks() -> tuple[Clock, Clock]:
     import sapien
 
     from mpl.jobs.store import PlanCache
-    from plugins.door_push.planner import PushPlanner
-    from plugins.door_push.policy import TimeParameterisation
+    from plugins.push.planner import PushPlanner
+    from plugins.push.policy import TimeParameterisation
 
     planning = Clock((PushPlanner, "plan"), (PushPlanner, "make_policy"),
                      (TimeParameterisation, "__call__"), (PlanCache, "get"))

@@ -111,7 +111,7 @@ def cabinet_urdf(geometry, door_mass: float, friction: float, damping: float, jo
     door_size = 2 * g.door_half_size
     return (
         '<?xml version="1.0"?>\n<robot name="cabinet">\n'
-        + _box_link("body", g.body_center, 2 * g.body_half_size)
+        + _box_link("body", g.body_center, g.body_size)
         + _box_link("door", g.door_center_in_door, door_size, box_inertial(door_mass, g.door_center_in_door, door_size))
         + f'  <joint name="{joint}" type="revolute">\n    <parent link="body"/><child link="door"/>\n'
         f'    <origin xyz="{_vec(g.hinge_origin)}"/><axis xyz="0 0 -1"/>\n'

@@ -22,16 +22,38 @@ from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, rob
 
 
 @dataclass(frozen=True)
-class CabinetGeometry:
+class CabinetBody:
+    """The cabinet's body, a box ``depth`` x ``width`` x ``height`` (m) behind its front face (x = 0)."""
+
     depth: float = 0.40
     width: float = 0.35
     height: float = 0.80
+
+    def __post_init__(self) -> None:
+        for name in ("depth", "width", "height"):
+            number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
+
+    @property
+    def body_size(self) -> np.ndarray:
+        return np.array([self.depth, self.width, self.height])
+
+    @property
+    def body_center(self) -> np.ndarray:
+        """Body box centre in the cabinet frame."""
+        return np.array([-self.depth / 2, 0.0, self.height / 2])
+
+
+@dataclass(frozen=True)
+class CabinetGeometry(CabinetBody):
+    """The body and its left door (hinged at y = -width / 2)."""
+
     door_bottom: float = 0.30
     door_height: float = 0.50
     door_thickness: float = 0.02
 
     def __post_init__(self) -> None:
-        for name in ("depth", "width", "height", "door_height", "door_thickness"):
+        super().__post_init__()
+        for name in ("door_height", "door_thickness"):
             number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
         number("task.geometry.door_bottom", self.door_bottom, 0)
         if self.door_bottom + self.door_height > self.height + 1e-9:
@@ -41,15 +63,6 @@ class CabinetGeometry:
     @property
     def door_width(self) -> float:
         return self.width
-
-    @property
-    def body_half_size(self) -> np.ndarray:
-        return np.array([self.depth, self.width, self.height]) / 2
-
-    @property
-    def body_center(self) -> np.ndarray:
-        """Body box centre in the cabinet frame."""
-        return np.array([-self.depth / 2, 0.0, self.height / 2])
 
     @property
     def hinge_origin(self) -> np.ndarray:

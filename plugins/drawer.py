@@ -17,12 +17,13 @@ import numpy as np
 from mpl.core.checks import ConfigError, number
 from mpl.method.interfaces import ProgressVariable, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, drawer_urdf, robot_name, write_urdf
-from plugins.cabinet import CabinetTask
+from plugins.cabinet import CabinetBody, CabinetTask
 
 
 @dataclass(frozen=True)
-class DrawerGeometry:
-    depth: float = 0.40
+class DrawerGeometry(CabinetBody):
+    """The body and its drawer: the front panel and the tray behind it."""
+
     width: float = 0.40
     height: float = 0.60
     drawer_bottom: float = 0.30
@@ -32,7 +33,8 @@ class DrawerGeometry:
     front_thickness: float = 0.02
 
     def __post_init__(self) -> None:
-        for name in ("depth", "width", "height", "drawer_width", "drawer_height", "drawer_depth", "front_thickness"):
+        super().__post_init__()
+        for name in ("drawer_width", "drawer_height", "drawer_depth", "front_thickness"):
             number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
         number("task.geometry.drawer_bottom", self.drawer_bottom, 0)
         if self.drawer_bottom + self.drawer_height > self.height + 1e-9 or self.drawer_width > self.width + 1e-9:
@@ -41,14 +43,6 @@ class DrawerGeometry:
                               f"({self.width} wide, {self.height} high)")
         if self.drawer_depth > self.depth + 1e-9:
             raise ConfigError(f"task.geometry.drawer_depth ({self.drawer_depth}) must not exceed the body's depth ({self.depth})")
-
-    @property
-    def body_size(self) -> np.ndarray:
-        return np.array([self.depth, self.width, self.height])
-
-    @property
-    def body_center(self) -> np.ndarray:
-        return np.array([-self.depth / 2, 0.0, self.height / 2])
 
     @property
     def slide_origin(self) -> np.ndarray:

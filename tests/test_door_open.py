@@ -12,7 +12,7 @@ from mpl.core.checks import ConfigError
 from mpl.jobs.components import build_components
 from mpl.method.interfaces import Observation
 from plugins.door_open import DoorOpenTask
-from plugins.door_push.planner import Contact
+from plugins.push.planner import Contact
 from tests.conftest import SIMULATORS, compose_config, run_py
 
 OPEN = np.pi / 2  # the generated cabinet's hinge limit
@@ -42,7 +42,7 @@ def planned(hook):
 
 def test_the_skill_preset_sets_the_door_opening_task_and_the_hook_planner():
     cfg = compose_config("skill=door_open")
-    assert cfg.task._target_ == "plugins.door_open.DoorOpenTask" and cfg.planner._target_ == "plugins.door_push.PushPlanner"
+    assert cfg.task._target_ == "plugins.door_open.DoorOpenTask" and cfg.planner._target_ == "plugins.push.PushPlanner"
     assert cfg.planner.face == "inner" and list(cfg.planner.entry_offset) == [0.0, 0.0, 0.15]
     assert cfg.planner.push_waypoints == 24 and cfg.task.door_mass == 2.0  # door_push's and cabinet_door's, inherited
     assert compose_config().planner.face == "outer" and compose_config().planner.entry_offset is None

@@ -12,7 +12,7 @@ from hydra.errors import InstantiationException
 from mpl.core.checks import ConfigError
 from mpl.jobs.components import build_components
 from mpl.method.interfaces import Observation
-from plugins.door_push.planner import Contact
+from plugins.push.planner import Contact
 from plugins.drawer import DrawerCloseTask
 from tests.conftest import CONF, ROOT, SIMULATORS, compose_config
 
@@ -64,7 +64,7 @@ def test_bad_drawer_settings_get_one_clear_error(task):
         DrawerCloseTask(task.geometry, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01, initial_opening=0.5)
     with pytest.raises(ConfigError, match="drawer_depth"):
         DrawerCloseTask({"drawer_depth": 0.6}, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01)
-    with pytest.raises(InstantiationException, match="planner.contact_distance/contact_height must lie on the pushed face"):
+    with pytest.raises(InstantiationException, match=r"planner.contact_distance/contact_height must lie on the pushed face.*choose the skill preset \(skill=NAME"):
         build_components(compose_config("task=drawer_close"))  # the door's contact heights miss the drawer front
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from mpl.core.rng import stream
 from mpl.method.interfaces import PlanningError
-from plugins.door_push.planner import Contact
+from plugins.push.planner import Contact
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from plugins.cabinet import CabinetPose
-from plugins.door_push.planner import Contact
+from plugins.push.planner import Contact
 
 
 def test_environment_randomisation_is_seeded_and_bounded(components):

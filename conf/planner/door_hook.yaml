@@ -1,4 +1,4 @@
-# Door opening from behind (plugins.door_push.PushPlanner on the door's inner face): the hand
+# Door opening from behind (plugins.push.PushPlanner on the door's inner face): the hand
 # enters the gap behind the ajar door's free edge and sweeps it open. Every parameter as in
 # door_push.yaml (documented there) but these.
 defaults:

@@ -1,5 +1,5 @@
-# Perpendicular door pushes (plugins.door_push.PushPlanner): Pinocchio IK, coal, toppra.
-_target_: plugins.door_push.PushPlanner
+# Perpendicular door pushes (plugins.push.PushPlanner): Pinocchio IK, coal, toppra.
+_target_: plugins.push.PushPlanner
 contact_distance: [0.08, 0.26]   # contact point: metres from the hinge along the door (the wrist overhangs the free edge beyond)
 contact_height: [0.10, 0.30]     # contact point: metres above the door's bottom edge
 approach_offset: 0.08            # pre-contact stand-off along the door normal (m)
@@ -18,7 +18,7 @@ entry_waypoints: 6               # waypoints of the entry's straight line (with 
 paddle:
   offset: 0.100                  # the pushing face's distance from the hand frame (m)
   center: 0.02                   # its centre along the hand's z (m)
-controller:                      # waypoint tracking (plugins.door_push.policy.TrackingPolicy)
+controller:                      # waypoint tracking (plugins.push.policy.TrackingPolicy)
   kp: 0.5
   ki: 1.0
   integral_limit: 0.05           # rad s

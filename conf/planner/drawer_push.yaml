@@ -1,4 +1,4 @@
-# Pushes that close a drawer (plugins.door_push.PushPlanner, the door's planner on a prismatic
+# Pushes that close a drawer (plugins.push.PushPlanner, the door's planner on a prismatic
 # acted joint): every parameter as in door_push.yaml (documented there) but these.
 defaults:
   - door_push

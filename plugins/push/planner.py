@@ -40,17 +40,17 @@ from mpl.core.checks import ConfigError, integer, interval, number, vector
 from mpl.core.geometry import hemisphere, quat_from_matrix
 from mpl.method.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
-from plugins.door_push.collision import CabinetCollisionModel
-from plugins.door_push.policy import (
+from plugins.panda import PandaModel
+from plugins.push.collision import CabinetCollisionModel
+from plugins.push.policy import (
     PANDA_ACCELERATION_LIMIT,
     TimeParameterisation,
     TrackingGains,
     TrackingPolicy,
 )
-from plugins.panda import PandaModel
 
 _UP = np.array([0.0, 0.0, 1.0])
-#: ``planner.face``: the leaf's face that the hand touches, as :class:`plugins.door_push.collision.Leaf` numbers it.
+#: ``planner.face``: the leaf's face that the hand touches, as :class:`plugins.push.collision.Leaf` numbers it.
 FACES = {"outer": 1, "inner": -1}
 
 
@@ -128,7 +128,9 @@ class PushPlanner:
         self.collision = CabinetCollisionModel(self.robot, task, contact_links)
         width, height = self.collision.object.leaf.size
         if self.contact_distance[1] > width or self.contact_height[1] > height:
-            raise ConfigError(f"planner.contact_distance/contact_height must lie on the pushed face ({width:g} m wide, {height:g} m tall)")
+            raise ConfigError(f"planner.contact_distance/contact_height must lie on the pushed face ({width:g} m wide, {height:g} m tall); "
+                              "a task with its own object wants its own planner options: choose the skill preset "
+                              "(skill=NAME, conf/skill/) rather than task= alone")
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
         self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT

@@ -202,13 +202,13 @@ class CabinetCollisionModel:
         for oid, placement in zip(self._ids, self.world_placements(self._cabinet, angle)):
             self.geom.geometryObjects[oid].placement = placement
 
-    def collides(self, q: np.ndarray, door_angle: float) -> bool:
-        self._place(door_angle)
+    def collides(self, q: np.ndarray, angle: float) -> bool:
+        self._place(angle)
         return bool(pin.computeCollisions(self.robot.model, self.robot.data, self.geom, self.data, q, True))
 
-    def colliding_pairs(self, q: np.ndarray, door_angle: float) -> list[tuple[str, str]]:
+    def colliding_pairs(self, q: np.ndarray, angle: float) -> list[tuple[str, str]]:
         """Names of the colliding pairs, for diagnostics and tests."""
-        self._place(door_angle)
+        self._place(angle)
         pin.computeCollisions(self.robot.model, self.robot.data, self.geom, self.data, q, False)
         names = [g.name for g in self.geom.geometryObjects]
         return [

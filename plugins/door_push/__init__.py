@@ -1,3 +1,0 @@
-from plugins.door_push.planner import PushPlanner
-
-__all__ = ["PushPlanner"]

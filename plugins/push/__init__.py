@@ -1,0 +1,3 @@
+from plugins.push.planner import PushPlanner
+
+__all__ = ["PushPlanner"]
