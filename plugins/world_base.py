@@ -11,6 +11,8 @@ linearly from the last action to the new one.
 
 from __future__ import annotations
 
+import functools
+import re
 from abc import ABC, abstractmethod
 
 import numpy as np
@@ -20,6 +22,17 @@ from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
+
+
+def without_visuals(text: str) -> str:
+    """A URDF's text without its ``<visual>`` elements (the worlds simulate collision geometry only)."""
+    return re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
+
+
+@functools.cache
+def panda_urdf_text() -> str:
+    """The published Panda URDF without visuals, its meshes at absolute paths (no package lookup)."""
+    return without_visuals(panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/"))
 
 
 class ArticulatedObjectWorld(ABC):

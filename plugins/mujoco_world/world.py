@@ -22,7 +22,7 @@ from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
-from plugins.world_base import ArticulatedObjectWorld
+from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text, without_visuals
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
 _ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
@@ -30,15 +30,14 @@ _ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
 
 def mujoco_urdf(text: str) -> str:
     """A URDF as MuJoCo should read it: no visuals, no fused links (every link stays a body)."""
-    text = re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
     compiler = '<mujoco><compiler fusestatic="false" discardvisual="true" strippath="false"/></mujoco>'
-    return re.sub(r"(<robot\b[^>]*>)", r"\1" + compiler, text, count=1)
+    return re.sub(r"(<robot\b[^>]*>)", r"\1" + compiler, without_visuals(text), count=1)
 
 
 @functools.cache
-def panda_urdf_text() -> str:
-    """The published URDF, readable by MuJoCo: absolute mesh paths (see :func:`mujoco_urdf`)."""
-    return mujoco_urdf(panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/"))
+def mujoco_panda_urdf() -> str:
+    """The published URDF, readable by MuJoCo (see :func:`mujoco_urdf`)."""
+    return mujoco_urdf(panda_urdf_text())
 
 
 class MujocoWorld(ArticulatedObjectWorld):
@@ -57,7 +56,7 @@ class MujocoWorld(ArticulatedObjectWorld):
 
     # -- building -----------------------------------------------------------------------
     def _build(self, env: ObjectEnvironment) -> None:
-        spec = mujoco.MjSpec.from_string(panda_urdf_text())
+        spec = mujoco.MjSpec.from_string(mujoco_panda_urdf())
         spec.option.timestep = self.timestep
         spec.option.integrator = self.integrator
         for body in spec.bodies[1:]:

@@ -1,0 +1,8 @@
+# PyBullet in DIRECT mode (plugins.pybullet_world.PybulletWorld): the same task, robot, control and randomisation as sapien.
+_target_: plugins.pybullet_world.PybulletWorld
+home: [0.3, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398]   # the ready pose turned 0.3 rad to the left
+timestep: 0.004166666666666667   # 1/240 s
+control_dt: 0.05                 # one timestep of Algorithm 1: 200 timesteps are 10 s
+stiffness: 1000.0                # joint drive stiffness (an implicit PD in torque mode)
+damping: 100.0                   # joint drive damping
+force_limit: 100.0               # joint drive force limit

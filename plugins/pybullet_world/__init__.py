@@ -1,0 +1,3 @@
+from plugins.pybullet_world.world import PybulletWorld
+
+__all__ = ["PybulletWorld"]

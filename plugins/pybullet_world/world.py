@@ -1,0 +1,206 @@
+"""An articulated-object task in PyBullet (``simulator=pybullet``), DIRECT mode, behind the same
+interface as SAPIEN and MuJoCo.
+
+The task plugin describes itself; see :class:`plugins.world_base.ArticulatedObjectWorld` for the
+control period. A fresh simulation per episode (a Panda without visuals loads in milliseconds).
+The same Panda, read from example-robot-data's URDF by PyBullet's importer (collision meshes as
+convex hulls; no self-collision, PyBullet's default). PyBullet's own position motors are a
+velocity-level constraint, not a spring, so the drives are computed here, in torque mode, every
+physics step: the joint-position drive of SAPIEN (PhysX), implicit in the next step's velocity,
+``tau = clip(k (target - q - dt v') - c v', +-force_limit)`` with ``v'`` the velocity that the
+robot's mass matrix and that torque give (contacts aside), plus the gravity torques (ideal
+gravity compensation, outside the force limit as in the other simulators).
+The articulated object is the environment's URDF (:mod:`plugins.articulated`), fixed at its pose;
+PyBullet keeps its joint limits and damping, and each joint's URDF friction becomes a velocity
+motor with target 0 whose force is capped at that friction (Coulomb friction, as MuJoCo's
+friction loss). Links keep no velocity damping of PyBullet's own and touch with SAPIEN's contact
+friction (:data:`CONTACT_FRICTION`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import functools
+import os
+import sys
+import weakref
+
+import numpy as np
+import pybullet as p
+from scipy.spatial import ConvexHull
+
+from mpl.core.geometry import quat_from_matrix
+from mpl.method.interfaces import Observation, Shape
+from plugins import panda
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
+from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text
+
+_LIBC = ctypes.CDLL(None)
+
+
+@contextlib.contextmanager
+def _quiet():
+    """PyBullet's URDF importer prints a warning to the process's standard output for each link
+    without inertial data (a fixed root link needs none): sent to /dev/null while it loads."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+    try:
+        yield
+    finally:
+        _LIBC.fflush(None)  # C's buffered output goes to /dev/null too
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+_MOVABLE = (p.JOINT_REVOLUTE, p.JOINT_PRISMATIC)
+#: Contact friction of every link: SAPIEN's default material (static = dynamic = 0.3); PyBullet's own is 0.5.
+CONTACT_FRICTION = 0.3
+
+
+@functools.cache
+def panda_urdf_file() -> str:
+    """The published URDF without visuals, its meshes at absolute paths (see :func:`panda_urdf_text`)."""
+    return str(write_urdf(panda_urdf_text()))
+
+
+def _wxyz(quat_xyzw) -> np.ndarray:
+    return np.array([quat_xyzw[3], quat_xyzw[0], quat_xyzw[1], quat_xyzw[2]])
+
+
+def _pose(position, quat_xyzw) -> np.ndarray:
+    return np.concatenate([np.asarray(position, dtype=float), _wxyz(quat_xyzw)])
+
+
+class PybulletWorld(ArticulatedObjectWorld):
+    """Simulator plugin ``simulator=pybullet``: see the module docstring."""
+
+    def __init__(self, task: ArticulatedTask, home: list[float], **settings: float) -> None:
+        super().__init__(task, home, **settings)
+        self._client = p.connect(p.DIRECT)
+        weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
+
+
+    def _call(self, function, *args, **kwargs):
+        return function(*args, **kwargs, physicsClientId=self._client)
+
+    # -- building -----------------------------------------------------------------------
+    def _build(self, env: ObjectEnvironment) -> None:
+        self._call(p.resetSimulation)
+        self._call(p.setGravity, 0.0, 0.0, -9.81)
+        self._call(p.setTimeStep, self.timestep)
+        self._build_robot()
+        self._build_object(env)
+
+    def _load(self, path: str, **pose: list[float]) -> int:
+        """A fixed-base URDF, its links with :data:`CONTACT_FRICTION` and without PyBullet's default
+        velocity damping (the other simulators have none)."""
+        with _quiet():
+            body = self._call(p.loadURDF, path, useFixedBase=True, **pose)
+        for link in range(-1, self._call(p.getNumJoints, body)):
+            self._call(p.changeDynamics, body, link, linearDamping=0.0, angularDamping=0.0)
+            # A separate call: with the damping keys in the same call, pybullet 3.2.7 ignores the friction.
+            self._call(p.changeDynamics, body, link, lateralFriction=CONTACT_FRICTION)
+        return body
+
+    def _movable(self, body: int) -> list[tuple]:
+        infos = [self._call(p.getJointInfo, body, j) for j in range(self._call(p.getNumJoints, body))]
+        return [info for info in infos if info[2] in _MOVABLE]
+
+    def _build_robot(self) -> None:
+        robot = self._load(panda_urdf_file())
+        joints = {info[1].decode(): info[0] for info in self._movable(robot)}
+        links = {self._call(p.getJointInfo, robot, j)[12].decode(): j for j in range(self._call(p.getNumJoints, robot))}
+        names = (*panda.ARM_JOINTS, *panda.FINGER_JOINTS)
+        self._drive_index = [joints[name] for name in names]
+        self._fingers = [panda.FINGER_POSITION] * len(panda.FINGER_JOINTS)
+        for index, value in zip(self._drive_index, [*self.home, *self._fingers]):
+            self._call(p.resetJointState, robot, index, value)
+        self._call(p.setJointMotorControlArray, robot, self._drive_index, p.VELOCITY_CONTROL,
+                   forces=[0.0] * len(names))  # off: the drives are torques (see the module docstring)
+        self._robot, self._tcp = robot, links[panda.EE_FRAME]
+
+    def _build_object(self, env: ObjectEnvironment) -> None:
+        """The articulated object from its URDF, root fixed at the environment's pose, every
+        joint at 0 but the acted one, which starts at the task's initial position."""
+        pose = env.object_pose
+        w, x, y, z = quat_from_matrix(rot_z(pose.yaw))
+        body = self._load(str(env.object.urdf), basePosition=list(pose.position), baseOrientation=[x, y, z, w])
+        for info in self._movable(body):
+            index, friction = info[0], info[7]
+            self._call(p.setJointMotorControl2, body, index, p.VELOCITY_CONTROL, targetVelocity=0.0, force=friction)
+            if info[1].decode() == env.object.joint:
+                self._call(p.resetJointState, body, index, self.initial_joint)
+                self._acted = index
+        self._object, self._object_name = body, env.object.name
+
+    def close(self) -> None:
+        if p.isConnected(self._client):
+            self._call(p.resetSimulation)
+
+    # -- for recordings -----------------------------------------------------------------
+    def _find_bodies(self) -> dict[str, tuple[int, int]]:
+        out = {}
+        for body, prefix in ((self._robot, "robot"), (self._object, self._object_name)):
+            links = [(-1, self._call(p.getBodyInfo, body)[0].decode())]
+            links += [(j, self._call(p.getJointInfo, body, j)[12].decode()) for j in range(self._call(p.getNumJoints, body))]
+            out |= {f"{prefix}/{name}": (body, link) for link, name in links if self._call(p.getCollisionShapeData, body, link)}
+        return out
+
+    def _inertial(self, body: int, link: int) -> tuple:
+        """The link's inertial frame in its link frame (PyBullet places shapes and bases in it)."""
+        info = self._call(p.getDynamicsInfo, body, link)
+        return info[3], info[4]
+
+    def shapes(self) -> list[Shape]:
+        out = []
+        for name, (body, link) in self._bodies().items():
+            inertial = self._inertial(body, link)
+            meshes = 0
+            for data in self._call(p.getCollisionShapeData, body, link):
+                position, quat = p.multiplyTransforms(*inertial, data[5], data[6])
+                local = _pose(position, quat)
+                if data[2] == p.GEOM_BOX:
+                    out.append(Shape(name, local, half_size=np.asarray(data[3], dtype=float) / 2))
+                elif data[2] == p.GEOM_MESH:
+                    vertices = np.array(self._call(p.getMeshData, body, link, collisionShapeIndex=meshes)[1], dtype=float)
+                    meshes += 1
+                    out.append(Shape(name, local, vertices=vertices, triangles=ConvexHull(vertices).simplices))
+        return out
+
+    def _link_pose(self, body: int, link: int) -> tuple:
+        if link >= 0:
+            state = self._call(p.getLinkState, body, link, computeForwardKinematics=True)
+            return state[4], state[5]
+        com = self._call(p.getBasePositionAndOrientation, body)
+        return p.multiplyTransforms(*com, *p.invertTransform(*self._inertial(body, -1)))
+
+    def body_poses(self) -> dict[str, np.ndarray]:
+        return {name: _pose(*self._link_pose(*handle)) for name, handle in self._bodies().items()}
+
+    # -- Algorithm 1's observe, and the physics of execute ---------------------------------
+    def observe(self) -> Observation:
+        arm = self._call(p.getJointStates, self._robot, self._drive_index[: len(self.home)])
+        position, quat = self._link_pose(self._robot, self._tcp)
+        return Observation(
+            ee_pose=self._ee_pose(position, _wxyz(quat)),
+            joints=np.array([s[0] for s in arm]),
+            object_joints=np.array([self._call(p.getJointState, self._object, self._acted)[0]]),
+        )
+
+    def _substep(self, targets: list[float]) -> None:
+        states = self._call(p.getJointStates, self._robot, self._drive_index)
+        q = np.array([s[0] for s in states])
+        v = np.array([s[1] for s in states])
+        zeros = [0.0] * len(q)
+        mass = np.array(self._call(p.calculateMassMatrix, self._robot, q.tolist()))
+        gravity = np.array(self._call(p.calculateInverseDynamics, self._robot, q.tolist(), zeros, zeros))
+        stiffness, damping, force_limit = self.drive
+        error = np.array([*targets, *self._fingers]) - q
+        dt = self.timestep
+        v_next = np.linalg.solve(mass + dt * (damping + dt * stiffness) * np.eye(len(q)), mass @ v + dt * stiffness * error)
+        torque = np.clip(stiffness * (error - dt * v_next) - damping * v_next, -force_limit, force_limit) + gravity
+        self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.TORQUE_CONTROL, forces=torque.tolist())
+        self._call(p.stepSimulation)
