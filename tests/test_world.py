@@ -103,6 +103,22 @@ def test_same_actions_give_the_same_trajectory(world_components):
     assert not np.allclose(runs[0][7:14], sim.home)  # the arm did move
 
 
+def test_an_episode_does_not_depend_on_the_episodes_before_it(world_components):
+    """Workers run different subsets of the environments: a world that ran seed 2 first runs
+    seed 9 exactly as a world that just started (PyBullet keeps one connection for both)."""
+    sim = world_components.simulator
+    drive = dict(zip(("stiffness", "damping", "force_limit"), sim.drive))
+    fresh = type(sim)(sim.task, list(sim.home), timestep=sim.timestep, control_dt=sim.control_dt, **drive)
+    runs = []
+    for world, seeds in ((sim, (2, 9)), (fresh, (9,))):
+        for seed in seeds:
+            world.reset(seed)
+            for k in range(8):
+                world.execute(world.home + 0.03 * k)
+        runs.append(world.observe().vector())
+    assert np.array_equal(runs[0], runs[1])
+
+
 def test_shapes_and_body_poses_describe_the_same_bodies(world_components):
     sim = world_components.simulator
     sim.reset(2)
