@@ -112,7 +112,7 @@ def test_the_float_keys_were_found():
     keys = {key for _, key in FLOAT_CASES}
     assert {"train.lr", "train.val_fraction", "task.uncertainty", "task.friction[1]", "simulator.stiffness",
             "planner.controller.kp", "planner.paddle.offset", "ensemble.unstick_noise"} <= keys
-    assert any(option == "simulator=mujoco" for option, _ in FLOAT_CASES)
+    assert {"simulator=mujoco", "simulator=pybullet"} <= {option for option, _ in FLOAT_CASES}
 
 
 def _override(option: str, key: str, value: float) -> str:
