@@ -82,7 +82,6 @@ class PybulletWorld(ArticulatedObjectWorld):
         self._client = p.connect(p.DIRECT)
         weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
 
-
     def _call(self, function, *args, **kwargs):
         return function(*args, **kwargs, physicsClientId=self._client)
 
