@@ -12,8 +12,8 @@ from hydra.errors import InstantiationException
 from mpl.core.checks import ConfigError
 from mpl.jobs.components import build_components
 from mpl.method.interfaces import Observation
-from plugins.push.planner import Contact
 from plugins.drawer import DrawerCloseTask
+from plugins.push.planner import Contact
 from tests.conftest import CONF, ROOT, SIMULATORS, compose_config
 
 
@@ -64,7 +64,8 @@ def test_bad_drawer_settings_get_one_clear_error(task):
         DrawerCloseTask(task.geometry, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01, initial_opening=0.5)
     with pytest.raises(ConfigError, match="drawer_depth"):
         DrawerCloseTask({"drawer_depth": 0.6}, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01)
-    with pytest.raises(InstantiationException, match=r"planner.contact_distance/contact_height must lie on the pushed face.*choose the skill preset \(skill=NAME"):
+    wrong_face = r"planner.contact_distance/contact_height must lie on the pushed face.*choose the skill preset \(skill=NAME"
+    with pytest.raises(InstantiationException, match=wrong_face):
         build_components(compose_config("task=drawer_close"))  # the door's contact heights miss the drawer front
 
 

@@ -37,9 +37,11 @@ def test_transfer_pipeline_evaluates_every_model_in_every_simulator(shared):
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert proc.stdout.count("reusing") == 2  # the paper's SAPIEN collection and F2 training
     report = (shared / "paper" / "cabinet_door" / "transfer_report.md").read_text()
-    for policy in ("RandProgress", "LearnedF2-sapien", "LearnedF2-mujoco"):
-        assert re.search(rf"\| {policy} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ / [0-9.]+ \| [0-9.]+ ± ", report)
-    assert report.count("gap ") == 2
+    for policy in ("RandProgress", "LearnedF2-sapien", "LearnedF2-mujoco", "LearnedF2-pybullet"):
+        cell = r"[0-9.]+ ± [0-9.]+ / [0-9.]+ / [0-9.]+"
+        assert re.search(rf"\| {policy} \| {cell} \| {cell} \| {cell} \|", report)
+        assert re.search(rf"\| {policy} \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|$", report, re.M)  # the 3 x 3 matrix's row
+    assert report.count("gap ") == 6
 
 
 def test_the_paper_pipeline_runs_every_step_on_the_chosen_skill(tmp_path):

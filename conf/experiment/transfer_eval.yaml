@@ -1,6 +1,7 @@
 # @package _global_
 # One evaluation sweep of the transfer experiment (+experiment=transfer runs these): the
-# configured method in every simulator, at +-10 cm on 100 test environments.
+# configured method at +-10 cm on 100 test environments, in every simulator the pipeline sweeps
+# (simulator=sapien,mujoco,pybullet on its command line: mpl/jobs/paper.py, TRANSFER_SIMULATORS).
 name: transfer
 task:
   uncertainty: 0.10
@@ -8,7 +9,3 @@ eval:
   n_envs: 100
 record:
   episodes: []
-hydra:
-  sweeper:
-    params:
-      simulator: sapien,mujoco
