@@ -16,6 +16,7 @@ defaults:
   - features: f1
   - method: null      # optional preset of switching/selector/features, e.g. method=learned_f2
   - executor: local   # where episodes run: local (worker processes) | ray (Ray actors)
+  - sensors: null     # optional camera whose image observations carry: depth (conf/sensors/; simulator=mujoco)
   - override hydra/job_logging: stdout   # log to the console only (mpl prints its results; run.log stayed empty)
 
 # Method name in tables and figures; null derives it (e.g. multi/progress/random).

@@ -7,23 +7,37 @@ Here: one fresh world per ``reset(seed)``, the robot's estimate, and the control
 timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 ``round(control_dt / timestep)`` physics steps, across which the joint-drive targets move
 linearly from the last action to the new one.
+
+Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;
+given a ``camera`` (:class:`plugins.sensors.DepthCamera`, ``sensors=depth``) its observations then
+carry the camera's depth image. An engine that cannot is refused a camera, before anything is
+built (:func:`mpl.jobs.components.build_simulator` names the simulators that can), with
+``no_render_reason`` saying why.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
 
-from mpl.core.checks import number, vector
+from mpl.core.checks import ConfigError, number, vector
 from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
+from plugins.sensors import DepthCamera
 
 
 class ArticulatedObjectWorld(ABC):
     """A simulator plugin for an :class:`ArticulatedTask`; engines implement the abstract methods."""
+
+    #: Whether this engine renders a ``camera`` (then it implements :meth:`_render_depth`).
+    renders: ClassVar[bool] = False
+    #: Why an engine that does not render cannot (in the error that refuses it a camera).
+    no_render_reason: ClassVar[str] = ""
 
     def __init__(
         self,
@@ -34,7 +48,11 @@ class ArticulatedObjectWorld(ABC):
         stiffness: float = 1000.0,
         damping: float = 100.0,
         force_limit: float = 100.0,
+        camera: DepthCamera | None = None,
     ) -> None:
+        if camera is not None and not self.renders:
+            raise ConfigError(f"{type(self).__name__} cannot render ({self.no_render_reason}): it takes no camera")
+        self.camera = camera
         self.task = task
         self.home = np.array(vector("simulator.home", home, len(panda.ARM_JOINTS)))
         self.timestep = number("simulator.timestep", timestep, 0, ends="(]")
@@ -96,8 +114,19 @@ class ArticulatedObjectWorld(ABC):
     def _substep(self, targets: list[float]) -> None:
         """Set the arm's drive targets and advance the physics by one ``timestep``."""
 
+    def observe(self) -> Observation:
+        """Algorithm 1's observe: the robot's and the object's state, and the camera's depth image if any."""
+        obs = self._observe()
+        return obs if self.camera is None else dataclasses.replace(obs, depth=self.camera.clip(self._render_depth()))
+
     @abstractmethod
-    def observe(self) -> Observation: ...
+    def _observe(self) -> Observation:
+        """The state part of an observation: end-effector pose, arm joints, object joints."""
+
+    def _render_depth(self) -> np.ndarray:
+        """The camera's depth image now: (height, width) metres along its optical axis (see
+        :mod:`plugins.sensors`); engines with ``renders = True`` implement it."""
+        raise NotImplementedError(f"{type(self).__name__} does not render")
 
     @abstractmethod
     def _find_bodies(self) -> dict:

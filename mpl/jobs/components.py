@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from hydra.utils import instantiate
-from omegaconf import DictConfig
+from hydra.utils import get_class, instantiate
+from omegaconf import DictConfig, OmegaConf
 
+from mpl import PROJECT_ROOT
+from mpl.core.checks import ConfigError
 from mpl.jobs.store import PlanCache, plan_key_base
 from mpl.method.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
 
@@ -37,10 +39,44 @@ def axis_values(cfg: DictConfig, task: Task) -> dict[str, float]:
     return {axis: float(cfg.task[axis]) for axis in task.uncertainty_axes}
 
 
+def _options(group: str) -> dict[str, str]:
+    """The options of a config group in ``conf/`` and their ``_target_``s, by option name."""
+    paths = sorted((PROJECT_ROOT / "conf" / group).glob("*.yaml"))
+    return {p.stem: str(target) for p in paths if (target := OmegaConf.load(p).get("_target_"))}
+
+
+def _option(group: str, target: str) -> str:
+    """The name of the ``group`` option whose ``_target_`` is ``target`` (``target`` itself if none)."""
+    return next((name for name, t in _options(group).items() if t == target), target)
+
+
+def _renders(target: str) -> bool:
+    """Whether a simulator class renders sensors: its class attribute ``renders``."""
+    try:
+        return bool(getattr(get_class(target), "renders", False))
+    except Exception:  # noqa: BLE001 - an option whose plugin cannot be imported here renders nothing here
+        return False
+
+
+def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
+    """The configured simulator for ``task``; with a sensor configured (``sensors``), the sensor
+    built and handed to it as ``camera``. A simulator that cannot render (no class attribute
+    ``renders = True``) is refused one, with an error naming those that can."""
+    if cfg.get("sensors") is None:
+        return instantiate(cfg.simulator, task=task, _convert_="all")
+    target = str(cfg.simulator._target_)
+    if not _renders(target):
+        reason = getattr(get_class(target), "no_render_reason", "")
+        can = [name for name, t in _options("simulator").items() if _renders(t)]
+        raise ConfigError(f"simulator={_option('simulator', target)} cannot render{f' ({reason})' if reason else ''}: "
+                          f"sensors={_option('sensors', str(cfg.sensors._target_))} needs simulator={' or '.join(can)}")
+    return instantiate(cfg.simulator, task=task, camera=instantiate(cfg.sensors, _convert_="all"), _convert_="all")
+
+
 def build_components(cfg: DictConfig) -> Components:
     """The task is built first and handed to the simulator and planner, which share it."""
     task = build_task(cfg)
-    simulator = instantiate(cfg.simulator, task=task, _convert_="all")
+    simulator = build_simulator(cfg, task)
     planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
     return Components(
         task=task,

@@ -183,6 +183,7 @@ class MplConfig:
     selector: Any = MISSING
     features: Any = MISSING
     executor: Any = MISSING  # checked by the executor class, which check_everything instantiates
+    sensors: Any = MISSING  # null (none) or a sensor, checked by its class and the simulator (build_simulator)
 
     def __post_init__(self) -> None:
         integer("seed", self.seed, 0)

@@ -35,8 +35,8 @@ from mpl.core.version import code_version
 from mpl.method.interfaces import PlanPolicy
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
-EPISODE_KEYS = ("task", "simulator", "planner", "switching", "selector", "features", "ensemble", "seeds", "seed",
-                "faults")
+EPISODE_KEYS = ("task", "simulator", "sensors", "planner", "switching", "selector", "features", "ensemble", "seeds",
+                "seed", "faults")
 EPISODE_EVAL_KEYS = ("split", "max_steps")
 
 

@@ -27,11 +27,15 @@ class Observation:
     ``ee_pose`` is the end-effector position and quaternion (w, x, y, z; of its two signs, the
     one the task's orientation rule picks, so that it moves continuously),
     ``joints`` the arm's joint positions, ``object_joints`` the articulated object's joint values.
+    ``depth`` is a camera's depth image where a sensor is configured (``sensors=...``; None
+    otherwise): float32 metres along the camera's optical axis, shape (height, width). The
+    :meth:`vector` (what features, datasets and caches hold) is the state part only.
     """
 
     ee_pose: np.ndarray
     joints: np.ndarray
     object_joints: np.ndarray
+    depth: np.ndarray | None = None
 
     def vector(self) -> np.ndarray:
         return np.concatenate([self.ee_pose, self.joints, self.object_joints])
@@ -219,14 +223,31 @@ class Task(Protocol):
     uncertainty_axes: dict[str, UncertaintyAxis]
 
 
+class Camera(Protocol):
+    """A fixed camera whose images observations carry (:attr:`Observation.depth`): ``width`` x
+    ``height`` pixels, vertical field of view ``fov_y`` (degrees), at ``position`` in the world,
+    turned by ``rotation`` (camera to world, 3 x 3; the camera's x to the image's right, y up,
+    looking along -z, as in OpenGL); its depth images lie within [``near``, ``far``] metres."""
+
+    width: int
+    height: int
+    fov_y: float
+    near: float
+    far: float
+    position: np.ndarray
+    rotation: np.ndarray
+
+
 class Simulator(Protocol):
     """A physics world with one robot and one articulated object.
 
     ``reset(seed)`` builds the environment drawn from ``seed`` (true object pose, dynamics);
-    ``estimate()`` is what the robot believes about that world before acting.
+    ``estimate()`` is what the robot believes about that world before acting. ``camera`` is the
+    configured sensor whose images ``observe()`` adds (None: observations hold no image).
     """
 
     control_dt: float
+    camera: Camera | None
 
     def reset(self, seed: int) -> None: ...
 

@@ -9,6 +9,9 @@ What a recording holds, on the timelines ``step`` (timesteps) and ``sim_time`` (
   transparent ghost boxes (labelled likewise);
 - ``world/chosen``: the chosen plan's line strip, highlighted, replaced at every switch, and
   ``world/switches``: where the end effector was at each switch; ``events``: a text log of them;
+- ``world/camera`` (where the simulator has a camera, ``sensors=...``): the camera's pose and
+  pinhole, and ``world/camera/depth``: its depth image (metres) at every timestep, which the
+  viewer shows as an image and as points in 3D;
 - ``scalars/<progress>`` (the task's progress variable, e.g. ``scalars/door_angle``),
   ``scalars/distance_to_goal``, and for a learned selector
   ``scalars/predicted_progress`` (at each choice) against ``scalars/realised_progress`` (when
@@ -20,6 +23,7 @@ and written in columns at the end, which keeps the overhead small.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -28,7 +32,7 @@ import numpy as np
 from mpl.core.atomic import atomic_path
 from mpl.core.geometry import matrix_from_quat
 from mpl.method.execution import Episode
-from mpl.method.interfaces import Observation, PlanPolicy, Shape, Simulator, Task
+from mpl.method.interfaces import Camera, Observation, PlanPolicy, Shape, Simulator, Task
 
 PLAN_COLOR = (150, 150, 160, 255)
 CHOSEN_COLOR = (255, 140, 0, 255)
@@ -91,9 +95,12 @@ class EpisodeRecorder:
         self.sim = sim
         self.shapes: list[Shape] = sim.shapes()
         self.poses: list[dict[str, np.ndarray]] = []
+        self.depths: list[np.ndarray] = []
 
     def __call__(self, t: int, obs: Observation) -> None:
         self.poses.append(self.sim.body_poses())
+        if obs.depth is not None:
+            self.depths.append(obs.depth)
 
     def write(
         self,
@@ -115,6 +122,8 @@ class EpisodeRecorder:
             rec.send_recording_name(title)
             rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
             self._log_bodies(rec, rr, control_dt)
+            if self.depths:
+                self._log_camera(rec, rr, self.sim.camera, control_dt)
             self._log_plans(rec, rr, episode, ensemble, task.progress.unit, control_dt)
             log_scalars(rec, rr, episode, task, control_dt, predicts_progress)
             rec.disconnect()  # flushes everything to the file
@@ -133,6 +142,15 @@ class EpisodeRecorder:
                 continue
             rec.send_columns(f"world/{body}", indexes=times,
                              columns=rr.Transform3D.columns(translation=poses[:, :3], quaternion=_xyzw(poses[:, 3:])))
+
+    def _log_camera(self, rec, rr, camera: Camera, control_dt: float) -> None:
+        rec.log("world/camera", rr.Transform3D(translation=camera.position, mat3x3=camera.rotation), static=True)
+        rec.log("world/camera", rr.Pinhole(fov_y=math.radians(camera.fov_y), aspect_ratio=camera.width / camera.height,
+                                           resolution=[camera.width, camera.height], camera_xyz=rr.ViewCoordinates.RUB),
+                static=True)
+        for step, depth in enumerate(self.depths):
+            _at(rec, step, control_dt)
+            rec.log("world/camera/depth", rr.DepthImage(depth, meter=1.0, depth_range=(camera.near, camera.far)))
 
     def _log_plans(self, rec, rr, episode: Episode, ensemble: Sequence[PlanPolicy], unit: str, control_dt: float) -> None:
         labels = [f"plan {i}" for i in range(len(ensemble))]

@@ -8,24 +8,36 @@ on the robot's bodies (``gravcomp``); the robot's links collide with the object 
 each other, as in SAPIEN. The articulated object is the environment's URDF
 (:mod:`plugins.articulated`) read by the same importer and attached at its pose; its joints
 keep the URDF's damping and friction (as friction loss).
+
+With a ``camera`` (``sensors=depth``) the model holds it as a fixed MJCF camera, and
+``mujoco.Renderer`` renders its depth offscreen through EGL (``MUJOCO_GL=egl``, set by this
+package before MuJoCo is imported unless already set; Mesa's llvmpipe renders on the CPU).
+The renderer's near and far planes are the camera's, so its depth (already linear metres
+along the optical axis) is exact within them. Where no EGL device is found, a camera is refused
+with one error that says so (:func:`rendering_error`).
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import re
 
 import mujoco
 import numpy as np
 
+from mpl.core.checks import ConfigError
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.sensors import DepthCamera
 from plugins.world_base import ArticulatedObjectWorld
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
 _ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
+#: The name of the sensor's camera in the model.
+_CAMERA = "sensor_camera"
 
 
 def mujoco_urdf(text: str) -> str:
@@ -33,6 +45,21 @@ def mujoco_urdf(text: str) -> str:
     text = re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
     compiler = '<mujoco><compiler fusestatic="false" discardvisual="true" strippath="false"/></mujoco>'
     return re.sub(r"(<robot\b[^>]*>)", r"\1" + compiler, text, count=1)
+
+
+@functools.cache
+def rendering_error() -> str | None:
+    """Why MuJoCo cannot render in this process (None: it can), found once by making and freeing
+    a 1 x 1 offscreen context of its configured backend."""
+    try:
+        context = mujoco.GLContext(1, 1)
+        context.make_current()
+        context.free()
+    except Exception as err:  # noqa: BLE001 - any backend failure (missing libEGL, no device) means no rendering
+        return (f"no EGL device: MuJoCo (MUJOCO_GL={os.environ.get('MUJOCO_GL')!r}) could not make an offscreen "
+                f"context ({type(err).__name__}: {err}); install the system's EGL (Mesa's libEGL, e.g. apt-get "
+                f"install libegl1 libgl1-mesa-dri) or run without sensors")
+    return None
 
 
 @functools.cache
@@ -44,9 +71,14 @@ def panda_urdf_text() -> str:
 class MujocoWorld(ArticulatedObjectWorld):
     """Simulator plugin ``simulator=mujoco``: see the module docstring."""
 
+    renders = True
+
     def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
-                 **settings: float) -> None:
-        super().__init__(task, home, **settings)
+                 camera: DepthCamera | None = None, **settings: float) -> None:
+        if camera is not None and (error := rendering_error()):
+            raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
+        super().__init__(task, home, camera=camera, **settings)
+        self._renderer: mujoco.Renderer | None = None
         integrators = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
         if integrator not in integrators:
@@ -67,6 +99,8 @@ class MujocoWorld(ArticulatedObjectWorld):
         self._robot_bodies = len(spec.bodies)
         self._add_actuators(spec)
         prefix = self._add_object(spec, env)
+        if self.camera is not None:
+            self._add_camera(spec, self.camera)
         model = spec.compile()
         data = mujoco.MjData(model)
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
@@ -77,6 +111,8 @@ class MujocoWorld(ArticulatedObjectWorld):
         mujoco.mj_forward(model, data)
         self.model, self.data = model, data
         self._tcp = model.body(panda.EE_FRAME).id
+        if self.camera is not None:
+            self._renderer = self._depth_renderer(model, self.camera)
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
         stiffness, damping, force_limit = self.drive
@@ -97,8 +133,31 @@ class MujocoWorld(ArticulatedObjectWorld):
         frame.attach_body(child.worldbody.first_body(), prefix, "")
         return prefix
 
+    @staticmethod
+    def _add_camera(spec: mujoco.MjSpec, camera: DepthCamera) -> None:
+        spec.worldbody.add_camera(name=_CAMERA, pos=camera.position, quat=quat_from_matrix(camera.rotation),
+                                  fovy=camera.fov_y)
+        spec.visual.global_.offwidth = max(spec.visual.global_.offwidth, camera.width)
+        spec.visual.global_.offheight = max(spec.visual.global_.offheight, camera.height)
+
+    @staticmethod
+    def _depth_renderer(model: mujoco.MjModel, camera: DepthCamera) -> mujoco.Renderer:
+        """An offscreen depth renderer of ``model`` whose clipping planes are the camera's
+        (MuJoCo states them as fractions of the model's extent)."""
+        model.vis.map.znear = camera.near / model.stat.extent
+        model.vis.map.zfar = camera.far / model.stat.extent
+        renderer = mujoco.Renderer(model, camera.height, camera.width)
+        renderer.enable_depth_rendering()
+        return renderer
+
+    def _render_depth(self) -> np.ndarray:
+        self._renderer.update_scene(self.data, camera=_CAMERA)
+        return self._renderer.render()
+
     def close(self) -> None:
-        self.model = self.data = None
+        if self._renderer is not None:
+            self._renderer.close()
+        self.model = self.data = self._renderer = None
 
     # -- for recordings -----------------------------------------------------------------
     def _find_bodies(self) -> dict[str, int]:
@@ -130,7 +189,7 @@ class MujocoWorld(ArticulatedObjectWorld):
         return {name: np.concatenate([d.xpos[b], d.xquat[b]]) for name, b in self._bodies().items()}
 
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
-    def observe(self) -> Observation:
+    def _observe(self) -> Observation:
         d = self.data
         return Observation(
             ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),

@@ -42,6 +42,9 @@ _ROBOT_GROUP = 1 << 30
 class SapienWorld(ArticulatedObjectWorld):
     """Simulator plugin ``simulator=sapien``: see the module docstring."""
 
+    no_render_reason = ("no rendering device: SAPIEN renders through Vulkan, and its renderer finds no device on "
+                        "the CPU machines this world is built for, so it simulates physics only")
+
     def __init__(self, task: ArticulatedTask, home: list[float], **settings: float) -> None:
         super().__init__(task, home, **settings)
         self._scene: sapien.Scene | None = None
@@ -148,7 +151,7 @@ class SapienWorld(ArticulatedObjectWorld):
         return {name: np.concatenate([pose.p, pose.q]).astype(float) for name, pose in poses.items()}
 
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
-    def observe(self) -> Observation:
+    def _observe(self) -> Observation:
         pose = self._ee.entity_pose
         return Observation(
             ee_pose=self._ee_pose(pose.p, pose.q),
