@@ -6,6 +6,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException
 
 from mpl.jobs.components import build_components
 from mpl.method.learning import ProgressRegressor
+from plugins.mujoco_world.world import rendering_error
 from tests.conftest import CONF, compose_config
 
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir() and p.name != "experiment")
@@ -25,6 +26,8 @@ def _skill_of() -> dict[tuple[str, str], str]:
 
 
 SKILL_OF = _skill_of()
+#: Groups whose options need another group's choice: a sensor needs a simulator that renders.
+NEEDS = {"sensors": ["simulator=mujoco"]}
 
 
 def test_contract_groups_exist():
@@ -47,7 +50,9 @@ def model_overrides(tmp_path_factory):
 @pytest.mark.parametrize("group,option", OPTIONS)
 def test_every_option_instantiates(group, option, model_overrides):
     skill = SKILL_OF.get((group, option))
-    cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *model_overrides)
+    if group == "sensors" and (error := rendering_error()):
+        pytest.skip(f"MuJoCo cannot render here: {error}")
+    cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *NEEDS.get(group, []), *model_overrides)
     components = build_components(cfg)
     assert components.simulator.control_dt > 0
     assert cfg.eval.max_steps == 200

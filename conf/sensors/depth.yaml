@@ -12,4 +12,4 @@ look_at: [0.45, -0.3, 0.45] # the point it looks at (m), world frame; must diffe
 up: [0.0, 0.0, 1.0]        # towards the image's top; not along the line of sight
 fov_y: 60.0                # vertical field of view (degrees), in (0, 180)
 near: 0.05                 # nearest depth rendered (m), > 0; nearer surfaces read near
-far: 3.0                   # farthest depth (m), >= near; farther surfaces (and empty space) read far
+far: 3.0                   # farthest depth (m), > near; farther surfaces (and empty space) read far

@@ -56,9 +56,10 @@ def rendering_error() -> str | None:
         context.make_current()
         context.free()
     except Exception as err:  # noqa: BLE001 - any backend failure (missing libEGL, no device) means no rendering
-        return (f"no EGL device: MuJoCo (MUJOCO_GL={os.environ.get('MUJOCO_GL')!r}) could not make an offscreen "
-                f"context ({type(err).__name__}: {err}); install the system's EGL (Mesa's libEGL, e.g. apt-get "
-                f"install libegl1 libgl1-mesa-dri) or run without sensors")
+        backend = os.environ.get("MUJOCO_GL", "")
+        return (f"no {backend.upper() or 'OpenGL'} device: MuJoCo (MUJOCO_GL={backend!r}) could not make an offscreen "
+                f"context ({type(err).__name__}: {str(err).strip()}); install the system's EGL (Mesa's libEGL, e.g. "
+                f"apt-get install libegl1 libgl1-mesa-dri) or run without sensors")
     return None
 
 
