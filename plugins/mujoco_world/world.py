@@ -144,10 +144,10 @@ class MujocoWorld(ArticulatedObjectWorld):
     @staticmethod
     def _depth_renderer(model: mujoco.MjModel, camera: DepthCamera) -> mujoco.Renderer:
         """An offscreen depth renderer of ``model`` whose clipping planes are the camera's
-        (MuJoCo states them as fractions of the model's extent)."""
+        (MuJoCo states them as fractions of the model's extent); its smallest font, as it draws no text."""
         model.vis.map.znear = camera.near / model.stat.extent
         model.vis.map.zfar = camera.far / model.stat.extent
-        renderer = mujoco.Renderer(model, camera.height, camera.width)
+        renderer = mujoco.Renderer(model, camera.height, camera.width, font_scale=mujoco.mjtFontScale.mjFONTSCALE_50)
         renderer.enable_depth_rendering()
         return renderer
 
