@@ -176,3 +176,29 @@ def test_a_recording_holds_the_depth_image_at_every_timestep(tmp_path):
     assert "DepthImage:meter" in str(next(c for c in chunks if c.entity_path == "/world/camera/depth").to_record_batch().schema)
     verify = subprocess.run([str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=120, env=QUIET)
     assert verify.returncode == 0, verify.stderr + verify.stdout
+
+
+def test_the_camera_drives_pybullets_tiny_renderer_as_the_readme_shows():
+    """What a PyBullet world's ``_render_depth`` would be (README, "Depth camera"): the camera's
+    view and projection, and ``linearize`` of the depth buffer, put a box where it is."""
+    p = pytest.importorskip("pybullet")
+    camera = DepthCamera(**{**CAMERA, "width": 128, "height": 96})
+    client = p.connect(p.DIRECT)
+    try:
+        half = [0.2, 0.2, 0.2]
+        p.createMultiBody(0, p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client),
+                          p.createVisualShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client),
+                          basePosition=camera.look_at.tolist(), physicsClientId=client)
+        view = p.computeViewMatrix(camera.position.tolist(), camera.look_at.tolist(), camera.up.tolist())
+        projection = p.computeProjectionMatrixFOV(camera.fov_y, camera.aspect, camera.near, camera.far)
+        _, _, _, buffer, _ = p.getCameraImage(camera.width, camera.height, view, projection,
+                                              renderer=p.ER_TINY_RENDERER, physicsClientId=client)
+    finally:
+        p.disconnect(client)
+    depth = camera.clip(camera.linearize(np.reshape(buffer, (camera.height, camera.width))))
+    off = off_box(back_project(camera, depth), (camera.look_at, np.eye(3), np.array(half)))
+    seen = depth < camera.far - 1e-3  # empty space reads far (up to rounding)
+    assert seen[camera.height // 2, camera.width // 2] and 0.02 < np.mean(seen) < 0.9
+    # What the pixels see lies on the box's surface: within a centimetre, as TinyRenderer's pixels
+    # sit half a pixel off OpenGL's centres (a few mm here), more on the silhouette's edge.
+    assert np.median(off[seen]) < 0.005 and np.mean(off[seen] < 0.01) > 0.9
