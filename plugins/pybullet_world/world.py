@@ -27,32 +27,40 @@ import sys
 import weakref
 
 import numpy as np
-import pybullet as p
 from scipy.spatial import ConvexHull
 
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
+from plugins.sensors import DepthCamera
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text
 
 _LIBC = ctypes.CDLL(None)
 
 
 @contextlib.contextmanager
-def _quiet():
-    """PyBullet's URDF importer prints a warning to the process's standard output for each link
-    without inertial data (a fixed root link needs none): sent to /dev/null while it loads."""
+def _quiet(*fds: int):
+    """C-level output to the file descriptors ``fds`` goes to /dev/null meanwhile: PyBullet prints
+    its build time to both streams on import, and its URDF importer a warning to standard output
+    for each link without inertial data (a fixed root link needs none)."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = [os.dup(fd) for fd in fds]
     with open(os.devnull, "w") as null:
-        os.dup2(null.fileno(), 1)
+        for fd in fds:
+            os.dup2(null.fileno(), fd)
     try:
         yield
     finally:
         _LIBC.fflush(None)  # C's buffered output goes to /dev/null too
-        os.dup2(saved, 1)
-        os.close(saved)
+        for fd, copy in zip(fds, saved):
+            os.dup2(copy, fd)
+            os.close(copy)
+
+
+with _quiet(1, 2):
+    import pybullet as p
 
 
 _MOVABLE = (p.JOINT_REVOLUTE, p.JOINT_PRISMATIC)
@@ -77,8 +85,10 @@ def _pose(position, quat_xyzw) -> np.ndarray:
 class PybulletWorld(ArticulatedObjectWorld):
     """Simulator plugin ``simulator=pybullet``: see the module docstring."""
 
-    def __init__(self, task: ArticulatedTask, home: list[float], **settings: float) -> None:
-        super().__init__(task, home, **settings)
+    renders = True  # TinyRenderer, on the CPU
+
+    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: float) -> None:
+        super().__init__(task, home, camera=camera, **settings)
         self._client = p.connect(p.DIRECT)
         weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
 
@@ -96,7 +106,7 @@ class PybulletWorld(ArticulatedObjectWorld):
     def _load(self, path: str, **pose: list[float]) -> int:
         """A fixed-base URDF, its links with :data:`CONTACT_FRICTION` and without PyBullet's default
         velocity damping (the other simulators have none)."""
-        with _quiet():
+        with _quiet(1):
             body = self._call(p.loadURDF, path, useFixedBase=True, **pose)
         for link in range(-1, self._call(p.getNumJoints, body)):
             self._call(p.changeDynamics, body, link, linearDamping=0.0, angularDamping=0.0)
@@ -180,7 +190,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         return {name: _pose(*self._link_pose(*handle)) for name, handle in self._bodies().items()}
 
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
-    def observe(self) -> Observation:
+    def _observe(self) -> Observation:
         arm = self._call(p.getJointStates, self._robot, self._drive_index[: len(self.home)])
         position, quat = self._link_pose(self._robot, self._tcp)
         return Observation(
@@ -188,6 +198,14 @@ class PybulletWorld(ArticulatedObjectWorld):
             joints=np.array([s[0] for s in arm]),
             object_joints=np.array([self._call(p.getJointState, self._object, self._acted)[0]]),
         )
+
+    def _render_depth(self) -> np.ndarray:
+        """TinyRenderer's depth buffer (non-linear in [0, 1]) as metres along the optical axis."""
+        c = self.camera
+        view = p.computeViewMatrix(list(c.position), list(c.look_at), list(c.up))
+        projection = p.computeProjectionMatrixFOV(c.fov_y, c.aspect, c.near, c.far)
+        _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, view, projection, renderer=p.ER_TINY_RENDERER)
+        return c.linearize(np.reshape(buffer, (c.height, c.width)))
 
     def _substep(self, targets: list[float]) -> None:
         states = self._call(p.getJointStates, self._robot, self._drive_index)
