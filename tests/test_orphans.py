@@ -33,6 +33,15 @@ def kill_midway(cmd: list[str], tmp_path: Path, started: int = 2) -> tuple[int, 
     return proc.pid, children
 
 
+def command_line(process: psutil.Process) -> str:
+    """Its command line; "" for one that has already ended (a zombie has none to read): a short-lived
+    child, such as a ``git`` call, can end between the listing of the job's children and this."""
+    try:
+        return " ".join(process.cmdline())
+    except (psutil.ZombieProcess, psutil.NoSuchProcess):
+        return ""
+
+
 def survivors(children: list[psutil.Process], marker: str | None = None) -> list[str]:
     """``children`` still alive after :data:`GRACE_S`, plus any process naming ``marker`` on its command line."""
     deadline = time.time() + GRACE_S
@@ -47,8 +56,8 @@ def survivors(children: list[psutil.Process], marker: str | None = None) -> list
 def test_local_workers_end_with_a_killed_job(tmp_path):
     cmd, _, _ = run_command(tmp_path, "eval.n_envs=60", "eval.workers=2", "tracking.enabled=false")
     _, children = kill_midway(cmd, tmp_path)
-    workers = [p for p in children if "multiprocessing" in " ".join(p.cmdline())]
-    assert len(workers) >= 2, [p.cmdline() for p in children]
+    workers = [p for p in children if "multiprocessing" in command_line(p)]
+    assert len(workers) >= 2, [command_line(p) for p in children]
     left = survivors(children)
     for pid in left:  # do not leave them to the next test
         psutil.Process(int(pid.split()[0])).kill()
