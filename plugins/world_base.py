@@ -104,8 +104,8 @@ class ArticulatedObjectWorld(ABC):
         return self._recorded
 
     def estimate(self) -> WorldState:
-        """The robot's belief: its own state exactly, the object at the task's estimate."""
-        obs = self.observe()
+        """The robot's belief: its own state exactly, the object at the task's estimate (no image rendered)."""
+        obs = self._observe()
         return WorldState(obs.joints, obs.object_joints, self.task.estimate)
 
     def execute(self, action: np.ndarray) -> None:

@@ -89,6 +89,10 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: float) -> None:
         super().__init__(task, home, camera=camera, **settings)
+        # The camera is fixed: its view and projection matrices are made once, not per frame.
+        self._camera_matrices = None if camera is None else (
+            p.computeViewMatrix(list(camera.position), list(camera.look_at), list(camera.up)),
+            p.computeProjectionMatrixFOV(camera.fov_y, camera.aspect, camera.near, camera.far))
         self._client = p.connect(p.DIRECT)
         weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
 
@@ -97,7 +101,7 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     # -- building -----------------------------------------------------------------------
     def _build(self, env: ObjectEnvironment) -> None:
-        self._call(p.resetSimulation)
+        """Into the simulation :meth:`close` has just emptied (``reset`` closes before it builds)."""
         self._call(p.setGravity, 0.0, 0.0, -9.81)
         self._call(p.setTimeStep, self.timestep)
         self._build_robot()
@@ -202,9 +206,7 @@ class PybulletWorld(ArticulatedObjectWorld):
     def _render_depth(self) -> np.ndarray:
         """TinyRenderer's depth buffer (non-linear in [0, 1]) as metres along the optical axis."""
         c = self.camera
-        view = p.computeViewMatrix(list(c.position), list(c.look_at), list(c.up))
-        projection = p.computeProjectionMatrixFOV(c.fov_y, c.aspect, c.near, c.far)
-        _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, view, projection, renderer=p.ER_TINY_RENDERER)
+        _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, *self._camera_matrices, renderer=p.ER_TINY_RENDERER)
         return c.linearize(np.reshape(buffer, (c.height, c.width)))
 
     def _substep(self, targets: list[float]) -> None:
