@@ -53,7 +53,7 @@ def main(frames: int, overrides: list[str]) -> None:
     resets = reset_time(sim, range(5)) - reset_time(plain, range(5))
     step = lambda world: lambda: world.execute(world.home)  # noqa: E731
     render = per_call(sim._render_depth, frames, step(sim))
-    observe = per_call(sim.observe, frames, step(sim))
+    observe = per_call(lambda: sim.observe().depth, frames, step(sim))  # the image is rendered when read
     state = per_call(plain.observe, frames, step(plain))
     print(f"{cfg.simulator._target_} depth {camera.width}x{camera.height} (fov_y {camera.fov_y:g} deg), {frames} frames:")
     print(f"  render     {1000 * render:7.3f} ms per frame")

@@ -1,6 +1,7 @@
 """Benchmark: where the time goes, against the targets in the README.
 
     .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [KEY=VALUE ...]
+    .venv/bin/python benchmarks/throughput.py --images SIMULATOR [--episodes N] [KEY=VALUE ...]
 
 The trailing Hydra overrides apply to every measurement, e.g. ``skill=drawer_close``; none: the
 door. The physics is timed on SAPIEN's steps, so the simulator stays SAPIEN. Prints, on this machine:
@@ -10,6 +11,10 @@ door. The physics is timed on SAPIEN's steps, so the simulator stays SAPIEN. Pri
    inside the episodes), with plans made fresh and with plans from the plan cache;
 3. the median time to build a 10-plan ensemble (no plan cache);
 4. the ablation sweep's wall time with 1 and with 2 workers (caches off).
+With ``--images SIMULATOR`` (one that renders), instead: the wall time of LearnedF3 episodes
+(``sensors=depth``, the depth image encoded at each selection) against LearnedF2 episodes (no
+camera) in that simulator, plans from the plan cache, models untrained (the same architecture as
+trained ones; their choices, and so episode lengths, differ, so time per timestep is printed too).
 Not a test: the numbers depend on the machine and what else runs on it.
 """
 
@@ -30,7 +35,7 @@ from mpl.jobs.components import build_components
 from mpl.jobs.evaluation import run_one
 from mpl.method.ensemble import create_ensemble
 from mpl.method.learning import ProgressRegressor
-from plugins.features import F2
+from plugins.features import F2, F3
 
 
 def raw_physics(cfg, seconds: float = 3.0) -> float:
@@ -130,13 +135,45 @@ def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> fl
     return time.perf_counter() - start
 
 
+def timed_episodes(cfg, n: int) -> tuple[float, int]:
+    """Wall time and timesteps of episodes 0..n-1, after one untimed pass that fills the plan cache."""
+    components = build_components(cfg)
+    for i in range(n):
+        run_one(components, cfg, i)
+    start = time.perf_counter()
+    steps = sum(run_one(components, cfg, i)[0].steps for i in range(n))
+    return time.perf_counter() - start, steps
+
+
+def image_episodes(simulator: str, n: int, tmp: Path, overrides: list[str]) -> None:
+    """LearnedF3 episodes (with the camera) against LearnedF2 episodes (without), plans cached."""
+    common = [f"simulator={simulator}", "cache.plans=true", f"cache.dir={tmp}/cache", "tracking.enabled=false", *overrides]
+    camera = config("sensors=depth", *common).sensors
+    f2, f3 = F2(), F3()
+    models = {"f2": ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt"),
+              "f3": ProgressRegressor(f3.dim, feature_set="F3", history=f3.history,
+                                      image_shape=[camera.height, camera.width]).save(tmp / "f3.pt")}
+    times = {}
+    for name, extra in (("f2", []), ("f3", ["sensors=depth"])):
+        wall, steps = timed_episodes(config(f"method=learned_{name}", f"models.{name}={models[name]}", *common, *extra), n)
+        times[name] = wall / n
+        print(f"{simulator}, {n} x Learned{name.upper()} with 10 plans: {1e3 * wall / n:6.1f} ms per episode, "
+              f"{1e3 * wall / steps:5.2f} ms per timestep ({steps / n:.0f} timesteps per episode)", flush=True)
+    print(f"F3 episodes take {times['f3'] / times['f2']:.2f}x the time of F2 episodes   [target: <= 2x]")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--sweep-envs", type=int, default=100)
     parser.add_argument("--no-sweep", action="store_true")
+    parser.add_argument("--images", metavar="SIMULATOR", help="F3 against F2 episodes in SIMULATOR (mujoco or pybullet)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides for every measurement, e.g. skill=drawer_close")
     args = parser.parse_args()
+    if args.images:
+        with tempfile.TemporaryDirectory() as tmp_name:
+            image_episodes(args.images, args.episodes, Path(tmp_name), args.overrides)
+        return
     if "sapien" not in config(*args.overrides).simulator._target_:
         parser.error("the physics is timed on SAPIEN's steps: leave simulator= out")
     with tempfile.TemporaryDirectory() as tmp_name:

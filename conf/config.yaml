@@ -79,6 +79,7 @@ tracking:
 models:
   f1: models:/mpl-best-f1/latest
   f2: models:/mpl-best-f2/latest
+  f3: models:/mpl-best-f3/latest
 
 # Training of the learned best (job=train).
 train:
@@ -94,12 +95,16 @@ train:
 # The paper and transfer pipelines' settings (set by +experiment=paper).
 paper: null
 
-# The best network (mpl.method.learning.ProgressRegressor); input_dim comes from the feature set.
+# The best network (mpl.method.learning.ProgressRegressor); input_dim comes from the feature set,
+# image_shape from the dataset's images where the feature set reads them (features=f3).
 model:
   _target_: mpl.method.learning.ProgressRegressor
   input_dim: ???
+  image_shape: null
   hidden: 64
   layers: 3
+  channels: [8, 16, 16]  # the depth encoder's convolutions (F3 only): output channels of each
+  embedding: 32          # numbers the depth encoder gives the regressor (F3 only)
 
 # Sweep figure: `methods` (bars per configuration), or lines against one of the task's errors:
 # `uncertainty`, `yaw_uncertainty` or `width_uncertainty`.

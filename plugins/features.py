@@ -1,4 +1,5 @@
-"""The paper's feature sets for the learned ``best`` network (``features=f1``, ``features=f2``).
+"""Feature sets for the learned ``best`` network: the paper's ``features=f1`` and ``features=f2``,
+and ``features=f3`` (F2 and the depth image at the selection).
 
 Observation layout (15): end-effector position (0:3) and quaternion w,x,y,z (3:7), joints
 (7:14), door angle (14). Plan context (14): the plan's next end-effector waypoint (0:7) and its
@@ -10,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from mpl.core.geometry import interpolate_pose
+from mpl.method.dataset import IMAGE_DTYPE
 
 EE = slice(0, 7)
 EE_POSITION = slice(0, 3)
@@ -21,6 +23,7 @@ class F1:
 
     dim = 29
     history = 1
+    images = False
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         return np.concatenate([window[..., -1, :], context], axis=-1)
@@ -48,6 +51,7 @@ class F2:
     dim = 175
     history = 6
     previous = 5
+    images = False
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         current, next_ee, final_ee = window[..., -1, :], context[..., EE], context[..., 7:]
@@ -63,3 +67,19 @@ class F2:
             older, newer = window[..., -1 - j, :], window[..., -j, :]
             parts += [older, newer[..., EE_POSITION] - older[..., EE_POSITION], newer[..., JOINTS] - older[..., JOINTS]]
         return np.concatenate(parts, axis=-1)
+
+
+class F3(F2):
+    """F3 = F2 (175) and the depth image observed at the selection (``sensors=depth``), which the
+    model's CNN branch encodes (:class:`mpl.method.learning.DepthEncoder`).
+
+    The camera sees where the object really is, which each plan's hypothesis only guesses: with
+    the image beside the plan's waypoints, ``best`` can learn which hypothesis fits.
+    """
+
+    images = True
+
+    def image(self, depth: np.ndarray) -> np.ndarray:
+        """The network's image input: float32 metres, rounded through float16 as datasets store
+        images, so a model sees at selection exactly what it was trained on."""
+        return np.asarray(depth, dtype=IMAGE_DTYPE).astype(np.float32)

@@ -17,6 +17,7 @@ class RandomSelector:
     history = 1
     predicts_progress = False
     fingerprint = ""
+    image_shape = None
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
@@ -45,6 +46,7 @@ class LearnedSelector:
         self.fingerprint = self.model.digest()  # models:/NAME/latest names other weights after a training
         self.features = features
         self.history = features.history
+        self.image_shape = self.model.image_shape
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
@@ -52,4 +54,5 @@ class LearnedSelector:
         window = observation_window(history, self.history)
         contexts = np.stack([plan_context(history[-1], policy) for policy in ensemble])
         windows = np.broadcast_to(window, (len(ensemble), *window.shape))
-        return self.model.predict(self.features(windows, contexts))
+        image = self.features.image(history[-1].depth[None]) if self.image_shape else None
+        return self.model.predict(self.features(windows, contexts), image)

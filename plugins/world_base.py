@@ -10,8 +10,10 @@ linearly from the last action to the new one.
 
 Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;
 given a ``camera`` (:class:`plugins.sensors.DepthCamera`, ``sensors=depth``) its observations then
-carry the camera's depth image. An engine that cannot is refused a camera, before anything is
-built (:func:`mpl.jobs.components.build_simulator` names the simulators that can), with
+carry the camera's depth image, rendered when first read, which must be before the next
+``execute`` or ``reset`` (reading it later is an error, not an image of another state). An
+engine that cannot is refused a camera, before anything is built
+(:func:`mpl.jobs.components.build_simulator` names the simulators that can), with
 ``no_render_reason`` saying why.
 """
 
@@ -77,6 +79,7 @@ class ArticulatedObjectWorld(ABC):
         self.env: ObjectEnvironment | None = None
         self._target = self.home.copy()
         self._recorded: dict | None = None
+        self._state_id = 0  # counts the states the world has been in (executes and resets)
 
     def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
         """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
@@ -90,6 +93,7 @@ class ArticulatedObjectWorld(ABC):
         self._build(self.env)
         self._target = self.home.copy()
         self._recorded = None
+        self._state_id += 1
 
     @property
     def initial_joint(self) -> float:
@@ -117,6 +121,7 @@ class ArticulatedObjectWorld(ABC):
         for row in targets.tolist():
             self._substep(row)
         self._target = action.copy()
+        self._state_id += 1
 
     @abstractmethod
     def _build(self, env: ObjectEnvironment) -> None:
@@ -130,7 +135,14 @@ class ArticulatedObjectWorld(ABC):
     def observe(self) -> Observation:
         """Algorithm 1's observe: the robot's and the object's state, and the camera's depth image if any."""
         obs = self._observe()
-        return obs if self.camera is None else dataclasses.replace(obs, depth=self.camera.clip(self._render_depth()))
+        return obs if self.camera is None else dataclasses.replace(obs, render=functools.partial(self._render, self._state_id))
+
+    def _render(self, state_id: int) -> np.ndarray:
+        """The depth image of the state ``state_id`` (see the module docstring), while the world is still in it."""
+        if state_id != self._state_id:
+            raise RuntimeError("an observation's depth image is rendered when first read, which must be before the "
+                               "world's next execute() or reset(): read it then")
+        return self.camera.clip(self._render_depth())
 
     @abstractmethod
     def _observe(self) -> Observation:

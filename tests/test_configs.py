@@ -26,8 +26,9 @@ def _skill_of() -> dict[tuple[str, str], str]:
 
 
 SKILL_OF = _skill_of()
-#: Groups whose options need another group's choice: a sensor needs a simulator that renders.
-NEEDS = {"sensors": ["simulator=mujoco"]}
+#: Groups (or options) that need other choices: a sensor needs a simulator that renders, and
+#: LearnedF3 a sensor too.
+NEEDS = {"sensors": ["simulator=mujoco"], ("method", "learned_f3"): ["simulator=mujoco", "sensors=depth"]}
 
 
 def test_contract_groups_exist():
@@ -44,15 +45,17 @@ def model_overrides(tmp_path_factory):
     folder = tmp_path_factory.mktemp("models")
     f1 = ProgressRegressor(29, feature_set="F1").save(folder / "f1.pt")
     f2 = ProgressRegressor(175, feature_set="F2", history=6).save(folder / "f2.pt")
-    return [f"models.f1={f1}", f"models.f2={f2}"]
+    f3 = ProgressRegressor(175, feature_set="F3", history=6, image_shape=[96, 128]).save(folder / "f3.pt")
+    return [f"models.f1={f1}", f"models.f2={f2}", f"models.f3={f3}"]
 
 
 @pytest.mark.parametrize("group,option", OPTIONS)
 def test_every_option_instantiates(group, option, model_overrides):
     skill = SKILL_OF.get((group, option))
-    if group == "sensors" and (error := rendering_error()):
+    needs = NEEDS.get((group, option), NEEDS.get(group, []))
+    if "sensors=depth" in needs + [f"{group}={option}"] and (error := rendering_error()):
         pytest.skip(f"MuJoCo cannot render here: {error}")
-    cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *NEEDS.get(group, []), *model_overrides)
+    cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *needs, *model_overrides)
     components = build_components(cfg)
     assert components.simulator.control_dt > 0
     assert cfg.eval.max_steps == 200

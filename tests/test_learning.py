@@ -43,7 +43,7 @@ def test_dataset_round_trips_with_its_schema(small_dataset, tmp_path):
     assert loaded.metadata == dataset.metadata and loaded.digest() == dataset.digest()
     for name, array in dataset.arrays.items():
         assert np.array_equal(loaded.arrays[name], array) and loaded.arrays[name].dtype == array.dtype
-    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 3
+    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 4
 
 
 @pytest.mark.parametrize("damage,message", [
@@ -81,7 +81,7 @@ def test_save_is_atomic_and_rejects_bad_arrays(small_dataset, tmp_path):
 def test_training_lowers_validation_loss(small_dataset):
     dataset, _, _ = small_dataset
     for features in (F1(), F2()):
-        x, y = featurize(dataset, features)
+        x, y, _ = featurize(dataset, features)
         assert x.shape == (len(dataset), features.dim)
         train_mask, val_mask = split_by_episode(dataset.arrays["episode"], 0.25, seed=0)
         assert not set(dataset.arrays["episode"][train_mask]) & set(dataset.arrays["episode"][val_mask])
@@ -103,7 +103,7 @@ def test_network_is_three_layers_with_batch_norm():
 def test_learned_selector_picks_the_argmax(small_dataset, components, tmp_path):
     dataset, _, _ = small_dataset
     features = F2()
-    x, y = featurize(dataset, features)
+    x, y, _ = featurize(dataset, features)
     model = ProgressRegressor(features.dim, feature_set="F2", history=features.history)
     train_regressor(x, y, np.ones(len(y), bool), model, seed=0, epochs=5)
     path = model.save(tmp_path / "model.pt")

@@ -13,7 +13,7 @@ from rerun.chunk import RrdReader
 from mpl.core.checks import ConfigError
 from mpl.jobs.evaluation import failed_record
 from mpl.jobs.schema import check_sweep_plot
-from mpl.method.dataset import WINDOW, Dataset, DatasetError, layout_metadata
+from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, DatasetError, layout_metadata
 from mpl.method.execution import Episode, Segment
 from mpl.method.interfaces import Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
 from mpl.records.recording import log_scalars
@@ -44,14 +44,14 @@ def drawer_dataset(n: int = 4) -> Dataset:
     layout = DrawerTask.observation_layout
     arrays = {"window": np.zeros((n, WINDOW, layout.dim)), "context": np.zeros((n, layout.context_dim)),
               "progress": np.full(n, 0.1), **{k: np.arange(n) for k in ("plan", "episode", "env_seed", "start", "length")}}
-    return Dataset(arrays, {"schema_version": 3, "n_samples": n, "layout": layout_metadata(layout)})
+    return Dataset(arrays, {"schema_version": SCHEMA_VERSION, "n_samples": n, "layout": layout_metadata(layout)})
 
 
 def test_a_dataset_takes_its_array_widths_from_the_task(tmp_path):
     path = drawer_dataset().save(tmp_path / "drawer.npz")
     loaded = Dataset.load(path, DrawerTask.observation_layout)
     assert loaded.arrays["window"].shape == (4, WINDOW, 18) and loaded.arrays["context"].shape == (4, 14)
-    assert loaded.metadata["layout"] == {"observation": {"ee_pose": 7, "joints": 9, "object_joints": 2}, "context": 14}
+    assert loaded.metadata["layout"] == {"observation": {"ee_pose": 7, "joints": 9, "object_joints": 2}, "context": 14, "image": None}
     cabinet = CabinetDoorTask.observation_layout
     with pytest.raises(DatasetError, match=r"collected with the observation layout .*'joints': 9.*the configured task's is .*'joints': 7"):
         Dataset.load(path, cabinet)

@@ -152,11 +152,13 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
 
 def train_job(cfg: DictConfig, out: Path) -> dict:
     from mpl.jobs.training import build_model, log_dataset, registered_name, train
+    from mpl.method.learning import featurize
 
     task = build_task(cfg)
     dataset = Dataset.load(cfg.train.dataset, task.observation_layout)  # a bad dataset fails here, before any run exists
     features = instantiate(cfg.features)
-    build_model(cfg, features)
+    featurize(dataset, features)  # a feature set the dataset cannot feed fails here too
+    build_model(cfg, features, dataset)
     label = f"best-{type(features).__name__}"
     key = job_key(cfg, "", {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
                         "model": OmegaConf.to_container(cfg.model, resolve=True)})

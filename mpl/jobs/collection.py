@@ -8,17 +8,20 @@ from omegaconf import DictConfig, OmegaConf
 from mpl.core.version import git_commit
 from mpl.jobs.components import Components, axis_values, build_components
 from mpl.jobs.evaluation import iter_episodes, split_root
-from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
+from mpl.method.dataset import IMAGE_DTYPE, SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
 from mpl.method.execution import Episode
 from mpl.method.features import trace_window
 from mpl.records.summary import EpisodeRecord
 
 
 def collect(cfg: DictConfig, desc: str = "collect", components: Components | None = None) -> tuple[Dataset, list[EpisodeRecord]]:
-    """Run ``eval.n_envs`` episodes of ``eval.split`` and turn each segment into a sample."""
-    columns: dict[str, list] = {k: [] for k in ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length")}
-    records = []
+    """Run ``eval.n_envs`` episodes of ``eval.split`` and turn each segment into a sample (with
+    the depth image at its choice where a camera is configured)."""
     components = components or build_components(cfg)
+    camera = components.simulator.camera
+    names = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length", *(("image",) if camera else ()))
+    columns: dict[str, list] = {k: [] for k in names}
+    records = []
     for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=desc, components=components):
         records.append(record)
         if not isinstance(episode, Episode):  # a failed episode leaves no triplets
@@ -32,13 +35,13 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
             columns["env_seed"].append(record.env_seed)
             columns["start"].append(segment.start)
             columns["length"].append(segment.end - segment.start)
-    arrays = {
-        k: np.asarray(v, dtype=np.float64 if k in ("window", "context", "progress") else np.int64)
-        for k, v in columns.items()
-    }
+            if camera:
+                columns["image"].append(segment.image)
+    dtypes = {"window": np.float64, "context": np.float64, "progress": np.float64, "image": IMAGE_DTYPE}
+    arrays = {k: np.asarray(v, dtype=dtypes.get(k, np.int64)) for k, v in columns.items()}
     metadata = {
         "schema_version": SCHEMA_VERSION,
-        "layout": layout_metadata(components.task.observation_layout),
+        "layout": layout_metadata(components.task.observation_layout, camera and (camera.height, camera.width)),
         "n_samples": len(arrays["progress"]),
         "n_episodes": len(records),
         "split": cfg.eval.split,

@@ -73,16 +73,32 @@ def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
     return instantiate(cfg.simulator, task=task, camera=instantiate(cfg.sensors, _convert_="all"), _convert_="all")
 
 
+def check_images(selector: Selector, simulator: Simulator) -> None:
+    """A selector that reads depth images (``selector.image_shape``) needs a camera of that size."""
+    shape = getattr(selector, "image_shape", None)
+    camera = simulator.camera
+    if shape is None or (camera is not None and (camera.height, camera.width) == tuple(shape)):
+        return
+    if camera is None:
+        can = [name for name, t in _options("simulator").items() if _renders(t)]
+        raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images and no camera is configured: "
+                          f"add sensors=depth (simulator={' or '.join(can)})")
+    raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images, the camera gives "
+                      f"{camera.height} x {camera.width}: set sensors.height={shape[0]} sensors.width={shape[1]}")
+
+
 def build_components(cfg: DictConfig) -> Components:
     """The task is built first and handed to the simulator and planner, which share it."""
     task = build_task(cfg)
     simulator = build_simulator(cfg, task)
     planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
+    selector = instantiate(cfg.selector, _convert_="all")
+    check_images(selector, simulator)
     return Components(
         task=task,
         simulator=simulator,
         planner=planner,
-        selector=instantiate(cfg.selector, _convert_="all"),
+        selector=selector,
         switching=instantiate(cfg.switching, _convert_="all"),
         plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg), plugin_packages(cfg)) if cfg.cache.plans else None,
     )

@@ -145,6 +145,7 @@ class Train:
 class Models:
     f1: str = MISSING
     f2: str = MISSING
+    f3: str = MISSING
 
 
 @dataclass

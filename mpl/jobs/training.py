@@ -25,10 +25,11 @@ from mpl.method.learning import (  # noqa: E402
 from mpl.records.tracking import JobRun  # noqa: E402
 
 
-def build_model(cfg: DictConfig, features) -> object:
-    """Instantiate ``cfg.model`` with its ``???`` input size filled from the feature set."""
-    model_cfg = OmegaConf.merge(cfg.model, {"input_dim": features.dim})
-    return instantiate(model_cfg, feature_set=type(features).__name__, history=features.history)
+def build_model(cfg: DictConfig, features, dataset: Dataset) -> object:
+    """Instantiate ``cfg.model`` with its ``???`` input size filled from the feature set, and its
+    image size from the dataset's images where the feature set reads them."""
+    filled = {"input_dim": features.dim, "image_shape": list(dataset.image_shape) if features.images else None}
+    return instantiate(OmegaConf.merge(cfg.model, filled), feature_set=type(features).__name__, history=features.history)
 
 
 def registered_name(features) -> str:
@@ -53,13 +54,13 @@ def plot_losses(result: TrainResult, path: Path, title: str) -> Path:
 
 
 def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[TrainResult, Path]:
-    x, y = featurize(dataset, features)
+    x, y, images = featurize(dataset, features)
     train_mask, _ = split_by_episode(dataset.arrays["episode"], float(cfg.train.val_fraction), int(cfg.seed))
     t = cfg.train
     torch.manual_seed(int(cfg.seed))  # the initial weights come from torch's global stream
-    result = train_regressor(x, y, train_mask, build_model(cfg, features), seed=int(cfg.seed), epochs=int(t.epochs),
-                             batch_size=int(t.batch_size), lr=float(t.lr), weight_decay=float(t.weight_decay),
-                             patience=int(t.patience))
+    result = train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=int(cfg.seed),
+                             epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
+                             weight_decay=float(t.weight_decay), patience=int(t.patience), images=images)
     model_path = result.model.save(out / MODEL_FILE)
     figure = plot_losses(result, out / "loss.png", f"best on {type(features).__name__}")
     if run:

@@ -1,6 +1,6 @@
 """The meta-policy's training data: (state, plan, progress) triplets, one file per collection.
 
-Schema (version 3), one row per segment of execution (a plan chosen, run until it lost control):
+Schema (version 4), one row per segment of execution (a plan chosen, run until it lost control):
 
 | array      | shape            | dtype   | meaning                                                        |
 | ---------- | ---------------- | ------- | -------------------------------------------------------------- |
@@ -12,11 +12,13 @@ Schema (version 3), one row per segment of execution (a plan chosen, run until i
 | `env_seed` | (M,)             | int64   | the environment's seed                                          |
 | `start`    | (M,)             | int64   | timestep at which the plan was chosen                           |
 | `length`   | (M,)             | int64   | timesteps it ran                                                |
+| `image`    | (M, H, W)        | float16 | the depth image (m) observed at the choice; only with a camera   |
 
 plus `metadata`, a JSON object: schema version, the observation layout (`layout`: the size of
-each part of an observation, whose sum is D, and the context's size C, as the collecting task
-stated them), the collection's config, seeds, code version, counts. Files are ``.npz``,
-written to a temporary name and renamed, so a file either is complete or does not exist;
+each part of an observation, whose sum is D, the context's size C, as the collecting task
+stated them, and the image's (H, W), null where no camera was configured), the collection's
+config, seeds, code version, counts. Files are ``.npz``, written to a temporary name and
+renamed, so a file either is complete or does not exist;
 ``load`` checks the schema (against the file's own layout, and against the configured task's
 when given one) and fails with :class:`DatasetError`.
 """
@@ -35,27 +37,33 @@ import numpy as np
 from mpl.core.atomic import atomic_path
 from mpl.method.interfaces import ObservationLayout
 
-#: 3: array widths from the task's observation layout, stored in the metadata (2 fixed them in
-#: the code); 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
-SCHEMA_VERSION = 3
+#: 4: the depth image at each choice (``image``) where a camera was configured; 3: array widths
+#: from the task's observation layout, stored in the metadata (2 fixed them in the code);
+#: 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
+SCHEMA_VERSION = 4
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
 FIELDS = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length")
+#: How images are stored: depth to about 1 mm at 2 m, half the size of float32.
+IMAGE_DTYPE = np.float16
 
 
-def layout_metadata(layout: ObservationLayout) -> dict:
-    """The metadata's ``layout``: what the arrays' widths are made of."""
-    return {"observation": layout.sizes, "context": layout.context_dim}
+def layout_metadata(layout: ObservationLayout, image: tuple[int, int] | None = None) -> dict:
+    """The metadata's ``layout``: what the arrays' widths are made of (``image``: the camera's (height, width))."""
+    return {"observation": layout.sizes, "context": layout.context_dim, "image": None if image is None else list(image)}
 
 
 def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]:
     """Each array's shape (None: the number of samples) and kind, for a metadata ``layout``."""
-    return {
+    shapes = {
         "window": ((None, WINDOW, sum(layout["observation"].values())), np.floating),
         "context": ((None, layout["context"]), np.floating),
         "progress": ((None,), np.floating),
         **{name: ((None,), np.integer) for name in ("plan", "episode", "env_seed", "start", "length")},
     }
+    if layout["image"] is not None:
+        shapes["image"] = ((None, *layout["image"]), np.floating)
+    return shapes
 
 
 class DatasetError(ValueError):
@@ -74,9 +82,15 @@ class Dataset:
     def n_episodes(self) -> int:
         return len(np.unique(self.arrays["episode"]))
 
+    @property
+    def image_shape(self) -> tuple[int, int] | None:
+        """(height, width) of the images at the choices; None when it holds none."""
+        image = self.metadata["layout"]["image"]
+        return None if image is None else tuple(image)
+
     def digest(self) -> str:
         h = hashlib.sha256()
-        for name in FIELDS:
+        for name in self.arrays:
             h.update(np.ascontiguousarray(self.arrays[name]).tobytes())
         return h.hexdigest()[:16]
 
@@ -109,10 +123,11 @@ class Dataset:
         except json.JSONDecodeError as err:
             raise DatasetError(f"dataset {path}: metadata is not JSON ({err})") from err
         _validate(contents, metadata, str(path))
-        if layout is not None and metadata["layout"] != layout_metadata(layout):
-            raise DatasetError(f"dataset {path}: collected with the observation layout {metadata['layout']}, "
-                               f"the configured task's is {layout_metadata(layout)}")
-        return cls({k: contents[k] for k in FIELDS}, metadata)
+        stated = {k: metadata["layout"][k] for k in ("observation", "context")}
+        if layout is not None and stated != (expected := {"observation": layout.sizes, "context": layout.context_dim}):
+            raise DatasetError(f"dataset {path}: collected with the observation layout {stated}, "
+                               f"the configured task's is {expected}")
+        return cls({k: contents[k] for k in field_shapes(metadata["layout"])}, metadata)
 
 
 def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None:
@@ -122,8 +137,9 @@ def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None
     layout = metadata.get("layout")
     if not _is_layout(layout):
         raise DatasetError(f"dataset {where}: metadata 'layout' is {layout!r}, expected "
-                           "{'observation': {part: size, ...}, 'context': size} with positive integer sizes")
-    missing = sorted(set(FIELDS) - set(arrays))
+                           "{'observation': {part: size, ...}, 'context': size, 'image': null or [height, width]} "
+                           "with positive integer sizes")
+    missing = sorted(set(field_shapes(layout)) - set(arrays))
     if missing:
         raise DatasetError(f"dataset {where}: missing arrays {missing}")
     n = len(arrays["progress"])
@@ -141,7 +157,11 @@ def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None
 
 
 def _is_layout(layout: object) -> bool:
-    if not (isinstance(layout, dict) and set(layout) == {"observation", "context"} and isinstance(layout["observation"], dict)):
+    if not (isinstance(layout, dict) and set(layout) == {"observation", "context", "image"}
+            and isinstance(layout["observation"], dict)):
         return False
-    sizes = [*layout["observation"].values(), layout["context"]]
-    return len(sizes) > 1 and all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in sizes)
+    image = layout["image"]
+    if image is not None and not (isinstance(image, list) and len(image) == 2):
+        return False
+    sizes = [*layout["observation"].values(), layout["context"], *(image or [])]
+    return len(layout["observation"]) > 0 and all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in sizes)

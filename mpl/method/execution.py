@@ -28,6 +28,7 @@ class Segment:
     progress: float  # distance to goal covered meanwhile: the label a learned ``best`` regresses
     score: float  # what the selector predicted for it
     context: np.ndarray  # plan_context() of the chosen plan when it was chosen
+    image: np.ndarray | None = None  # the observation's depth image when it was chosen (None: no camera)
 
 
 @dataclass
@@ -97,7 +98,7 @@ def run_episode(
             policy = ensemble[choice]
             policy.enter(obs)
         rule.reset(obs, policy, goal)
-        start, start_distance, context = t, goal.distance(obs), plan_context(obs, policy)
+        start, start_distance, context, image = t, goal.distance(obs), plan_context(obs, policy), obs.depth
         while t < max_steps:
             sim.execute(policy.act(obs))
             t += 1
@@ -111,7 +112,7 @@ def run_episode(
             if goal.reached(obs) or not rule.progress(obs, policy, goal):
                 break
         progress = start_distance - goal.distance(obs)
-        segments.append(Segment(choice, start, t, progress, float(scores[choice]), context))
+        segments.append(Segment(choice, start, t, progress, float(scores[choice]), context, image))
     return Episode(
         success=goal.reached(obs),
         steps=t,

@@ -9,8 +9,9 @@ Names follow Algorithm 1 of the paper: ``observe``, ``execute``, ``sample_world`
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -27,15 +28,21 @@ class Observation:
     ``ee_pose`` is the end-effector position and quaternion (w, x, y, z; of its two signs, the
     one the task's orientation rule picks, so that it moves continuously),
     ``joints`` the arm's joint positions, ``object_joints`` the articulated object's joint values.
-    ``depth`` is a camera's depth image where a sensor is configured (``sensors=...``; None
-    otherwise): float32 metres along the camera's optical axis, shape (height, width). The
-    :meth:`vector` (what features, datasets and caches hold) is the state part only.
+    :attr:`depth` is a camera's depth image where a sensor is configured (``sensors=...``; None
+    otherwise), rendered by ``render`` when first read: most observations are never looked at
+    (``best`` reads one per selection), and rendering costs more than the physics of a timestep.
+    The :meth:`vector` (what features, datasets and caches hold) is the state part only.
     """
 
     ee_pose: np.ndarray
     joints: np.ndarray
     object_joints: np.ndarray
-    depth: np.ndarray | None = None
+    render: Callable[[], np.ndarray] | None = field(default=None, repr=False, compare=False)
+
+    @cached_property
+    def depth(self) -> np.ndarray | None:
+        """float32 metres along the camera's optical axis, shape (height, width); None without a camera."""
+        return None if self.render is None else self.render()
 
     def vector(self) -> np.ndarray:
         return np.concatenate([self.ee_pose, self.joints, self.object_joints])
@@ -303,11 +310,14 @@ class FeatureSet(Protocol):
     """Turns the observation history and one plan into the input of a learned ``best``.
 
     ``history`` is how many observations it reads (the current one and those before it).
-    Inputs may carry leading batch dimensions.
+    Inputs may carry leading batch dimensions. ``images`` says whether ``best`` also reads the
+    depth image at the selection (:attr:`Observation.depth`); such a set has ``image(depth)``,
+    which turns depth images ((..., height, width) metres) into the model's image input.
     """
 
     dim: int
     history: int
+    images: bool
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's

@@ -3,6 +3,11 @@
 The paper's network: three fully connected layers with batch normalisation, 64 hidden units,
 trained on mean squared error. Inputs are normalised with the training split's mean and
 standard deviation, stored inside the model so a saved model is self-contained.
+
+A feature set that reads images (F3) adds a branch: a small CNN encodes the depth image at the
+selection into ``embedding`` numbers, which join the normalised features at the network's
+input; both are trained jointly on the same loss. The image is the same for every plan of a
+selection, so it is encoded once and broadcast to the plans.
 """
 
 from __future__ import annotations
@@ -10,7 +15,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,7 +28,8 @@ from mpl.core.checks import integer
 from mpl.method.dataset import WINDOW, Dataset
 from mpl.method.interfaces import FeatureSet
 
-MODEL_FORMAT = 1
+#: 2: the optional image branch (1 had none).
+MODEL_FORMAT = 2
 #: The model file (:meth:`ProgressRegressor.save`), and the run's artifact folder that holds it.
 MODEL_FILE = "model.pt"
 MODEL_ARTIFACT = "model"
@@ -33,17 +39,46 @@ class ModelError(ValueError):
     """A model file or URI is missing, unreadable, or does not fit the configured features."""
 
 
-class ProgressRegressor(nn.Module):
-    """``layers`` fully connected layers (the last one linear), batch norm and ReLU between."""
+class DepthEncoder(nn.Module):
+    """Three strided convolutions (ReLU), pooled to a 6 x 8 grid (which keeps where things are in
+    the image, unlike a global pool), then a linear layer to ``embedding`` numbers. Depth is
+    normalised by the training images' mean and standard deviation."""
 
-    def __init__(self, input_dim: int, hidden: int = 64, layers: int = 3, feature_set: str = "", history: int = 1):
+    GRID = (6, 8)
+
+    def __init__(self, channels: tuple[int, ...], embedding: int):
+        super().__init__()
+        convs: list[nn.Module] = []
+        width = 1
+        for i, c in enumerate(channels):
+            convs += [nn.Conv2d(width, c, 5 if i == 0 else 3, stride=2, padding=2 if i == 0 else 1), nn.ReLU()]
+            width = c
+        self.net = nn.Sequential(*convs, nn.AdaptiveAvgPool2d(self.GRID), nn.Flatten(),
+                                 nn.Linear(width * self.GRID[0] * self.GRID[1], embedding), nn.ReLU())
+        self.register_buffer("mean", torch.zeros(()))
+        self.register_buffer("std", torch.ones(()))
+
+    def forward(self, image: torch.Tensor) -> torch.Tensor:
+        return self.net(((image - self.mean) / self.std).unsqueeze(1))
+
+
+class ProgressRegressor(nn.Module):
+    """``layers`` fully connected layers (the last one linear), batch norm and ReLU between; with
+    ``image_shape`` (height, width), a :class:`DepthEncoder` of ``channels`` and ``embedding`` too."""
+
+    def __init__(self, input_dim: int, hidden: int = 64, layers: int = 3, feature_set: str = "", history: int = 1,
+                 image_shape: list[int] | None = None, channels: Sequence[int] = (8, 16, 16), embedding: int = 32):
         super().__init__()
         self.input_dim = integer("model.input_dim", input_dim, 1)
         self.hidden = integer("model.hidden", hidden, 1)
         self.layers = integer("model.layers", layers, 2)
         self.feature_set, self.history = feature_set, history
+        self.image_shape = None if image_shape is None else tuple(integer("model.image_shape", n, 1) for n in image_shape)
+        self.channels = tuple(integer("model.channels", c, 1) for c in channels)
+        self.embedding = integer("model.embedding", embedding, 1)
+        self.encoder = DepthEncoder(self.channels, self.embedding) if self.image_shape else None
         blocks: list[nn.Module] = []
-        width = input_dim
+        width = input_dim + (self.embedding if self.image_shape else 0)
         for _ in range(layers - 1):
             blocks += [nn.Linear(width, hidden), nn.BatchNorm1d(hidden), nn.ReLU()]
             width = hidden
@@ -52,13 +87,19 @@ class ProgressRegressor(nn.Module):
         self.register_buffer("mean", torch.zeros(input_dim))
         self.register_buffer("std", torch.ones(input_dim))
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.net((x - self.mean) / self.std).squeeze(-1)
+    def forward(self, x: torch.Tensor, image: torch.Tensor | None = None) -> torch.Tensor:
+        """Predicted progress of each row of ``x``; ``image``: one per row, or one for all rows."""
+        x = (x - self.mean) / self.std
+        if self.encoder is not None:
+            code = self.encoder(image)
+            x = torch.cat([x, code.expand(len(x), -1)], dim=-1)
+        return self.net(x).squeeze(-1)
 
     @torch.no_grad()
-    def predict(self, x: np.ndarray) -> np.ndarray:
+    def predict(self, x: np.ndarray, image: np.ndarray | None = None) -> np.ndarray:
         self.eval()
-        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32)).numpy()
+        image = None if image is None else torch.as_tensor(image, dtype=torch.float32)
+        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), image).numpy()
 
     def digest(self) -> str:
         """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
@@ -70,7 +111,9 @@ class ProgressRegressor(nn.Module):
 
     def spec(self) -> dict:
         return {"format": MODEL_FORMAT, "input_dim": self.input_dim, "hidden": self.hidden,
-                "layers": self.layers, "feature_set": self.feature_set, "history": self.history}
+                "layers": self.layers, "feature_set": self.feature_set, "history": self.history,
+                "image_shape": None if self.image_shape is None else list(self.image_shape),
+                "channels": list(self.channels), "embedding": self.embedding}
 
     def save(self, path: Path) -> Path:
         with atomic_path(path) as tmp:
@@ -86,7 +129,7 @@ def read_regressor(path: Path, source: str) -> ProgressRegressor:
         spec = payload["spec"]
         if spec.get("format") != MODEL_FORMAT:
             raise ModelError(f"selector.model: {source} has model format {spec.get('format')!r}, expected {MODEL_FORMAT}")
-        model = ProgressRegressor(spec["input_dim"], spec["hidden"], spec["layers"], spec["feature_set"], spec["history"])
+        model = ProgressRegressor(**{k: v for k, v in spec.items() if k != "format"})
         model.load_state_dict(payload["state_dict"])
     except ModelError:
         raise
@@ -97,10 +140,12 @@ def read_regressor(path: Path, source: str) -> ProgressRegressor:
 
 def check_compatible(model: ProgressRegressor, features: FeatureSet) -> None:
     name = type(features).__name__
-    if model.input_dim != features.dim or (model.feature_set and model.feature_set != name):
+    if (model.input_dim != features.dim or (model.feature_set and model.feature_set != name)
+            or (model.image_shape is not None) != features.images):
         raise ModelError(
-            f"selector.model was trained on {model.feature_set or '?'} ({model.input_dim} inputs) but "
-            f"features={name.lower()} gives {features.dim}: choose the matching features or model"
+            f"selector.model was trained on {model.feature_set or '?'} ({model.input_dim} inputs"
+            f"{', images' if model.image_shape else ''}) but features={name.lower()} gives {features.dim}"
+            f"{' and images' if features.images else ''}: choose the matching features or model"
         )
 
 
@@ -115,11 +160,16 @@ class TrainResult:
     n_val: int = 0
 
 
-def featurize(dataset: Dataset, features: FeatureSet) -> tuple[np.ndarray, np.ndarray]:
+def featurize(dataset: Dataset, features: FeatureSet) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """The inputs, labels and (for a feature set that reads them) images of ``dataset``'s samples."""
     if features.history > WINDOW:
         raise ValueError(f"features need {features.history} observations, the dataset keeps {WINDOW}")
+    if features.images and dataset.image_shape is None:
+        raise ValueError(f"features={type(features).__name__.lower()} reads depth images, and this dataset holds "
+                         "none: collect it with a camera (sensors=depth)")
     window = dataset.arrays["window"][:, WINDOW - features.history :]
-    return features(window, dataset.arrays["context"]), dataset.arrays["progress"]
+    images = features.image(dataset.arrays["image"]) if features.images else None
+    return features(window, dataset.arrays["context"]), dataset.arrays["progress"], images
 
 
 def split_by_episode(episodes: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -145,11 +195,18 @@ def train_regressor(
     weight_decay: float = 1e-4,
     patience: int = 30,
     on_epoch: Callable[[int, float, float], None] | None = None,
+    images: np.ndarray | None = None,
 ) -> TrainResult:
-    """Adam on MSE with early stopping on the validation loss; returns the best model."""
+    """Adam on MSE with early stopping on the validation loss; returns the best model.
+    ``images`` (one per sample) feed the model's image branch."""
     torch.manual_seed(seed)
     xt, yt = torch.as_tensor(x[train_mask], dtype=torch.float32), torch.as_tensor(y[train_mask], dtype=torch.float32)
     xv, yv = torch.as_tensor(x[~train_mask], dtype=torch.float32), torch.as_tensor(y[~train_mask], dtype=torch.float32)
+    it = iv = None
+    if model.encoder is not None:
+        it, iv = torch.as_tensor(images[train_mask]), torch.as_tensor(images[~train_mask])
+        model.encoder.mean.copy_(it.mean())
+        model.encoder.std.copy_(it.std().clamp_min(1e-6))
     model.mean.copy_(xt.mean(0))
     model.std.copy_(xt.std(0).clamp_min(1e-6))
     optimiser = torch.optim.Adam(model.parameters(), lr=lr, weight_decay=weight_decay)
@@ -164,14 +221,14 @@ def train_regressor(
             idx = order[i : i + batch_size]
             if len(idx) < 2:  # batch norm needs two samples
                 continue
-            loss = nn.functional.mse_loss(model(xt[idx]), yt[idx])
+            loss = nn.functional.mse_loss(model(xt[idx], None if it is None else it[idx]), yt[idx])
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
             total += loss.item() * len(idx)
         model.eval()
         with torch.no_grad():
-            val = float(nn.functional.mse_loss(model(xv), yv))
+            val = float(nn.functional.mse_loss(model(xv, iv), yv))
         result.train_loss.append(total / len(xt))
         result.val_loss.append(val)
         if on_epoch:

@@ -143,10 +143,15 @@ class MujocoWorld(ArticulatedObjectWorld):
     @staticmethod
     def _depth_renderer(model: mujoco.MjModel, camera: DepthCamera) -> mujoco.Renderer:
         """An offscreen depth renderer of ``model`` whose clipping planes are the camera's
-        (MuJoCo states them as fractions of the model's extent); its smallest font, as it draws no text."""
+        (MuJoCo states them as fractions of the model's extent). A depth image needs no shadows,
+        no multisampling, no text and no room for 10000 geoms (MuJoCo's defaults): without them a
+        new world's renderer is made in about 5 ms instead of 55."""
         model.vis.map.znear = camera.near / model.stat.extent
         model.vis.map.zfar = camera.far / model.stat.extent
-        renderer = mujoco.Renderer(model, camera.height, camera.width, font_scale=mujoco.mjtFontScale.mjFONTSCALE_50)
+        model.vis.quality.shadowsize = 0
+        model.vis.quality.offsamples = 0
+        renderer = mujoco.Renderer(model, camera.height, camera.width, max_geom=2 * model.ngeom + 10,
+                                   font_scale=mujoco.mjtFontScale.mjFONTSCALE_50)
         renderer.enable_depth_rendering()
         return renderer
 

@@ -9,6 +9,7 @@ class FirstPlan:
     history = 1
     predicts_progress = False
     fingerprint = ""
+    image_shape = None
 
     def best(self, history: Sequence, ensemble: Sequence, rng: np.random.Generator) -> np.ndarray:
         scores = np.zeros(len(ensemble))

@@ -1,0 +1,4 @@
+# F3: F2 (175 numbers) and the depth image observed at each selection, encoded by a small CNN
+# trained jointly with the best regressor (model.channels, model.embedding). Needs a camera:
+# sensors=depth, with simulator=mujoco or simulator=pybullet.
+_target_: plugins.features.F3
