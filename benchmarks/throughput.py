@@ -147,15 +147,18 @@ def timed_episodes(cfg, n: int) -> tuple[float, int]:
 
 def image_episodes(simulator: str, n: int, tmp: Path, overrides: list[str]) -> None:
     """LearnedF3 episodes (with the camera) against LearnedF2 episodes (without), plans cached."""
-    common = [f"simulator={simulator}", "cache.plans=true", f"cache.dir={tmp}/cache", "tracking.enabled=false", *overrides]
+    common = [f"simulator={simulator}", "cache.plans=true", f"cache.dir={tmp}/cache", "tracking.enabled=false",
+              *(o for o in overrides if not o.startswith("models."))]
     camera = config("sensors=depth", *common).sensors
     f2, f3 = F2(), F3()
-    models = {"f2": ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt"),
-              "f3": ProgressRegressor(f3.dim, feature_set="F3", history=f3.history,
-                                      image_shape=[camera.height, camera.width]).save(tmp / "f3.pt")}
+    untrained = {"f2": lambda: ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt"),
+                 "f3": lambda: ProgressRegressor(f3.dim, feature_set="F3", history=f3.history,
+                                                 image_shape=[camera.height, camera.width]).save(tmp / "f3.pt")}
+    given = {o.split("=", 1)[0].removeprefix("models."): o for o in overrides if o.startswith("models.")}
     times = {}
     for name, extra in (("f2", []), ("f3", ["sensors=depth"])):
-        wall, steps = timed_episodes(config(f"method=learned_{name}", f"models.{name}={models[name]}", *common, *extra), n)
+        model = given.get(name) or f"models.{name}={untrained[name]()}"
+        wall, steps = timed_episodes(config(f"method=learned_{name}", *common, model, *extra), n)
         times[name] = wall / n
         print(f"{simulator}, {n} x Learned{name.upper()} with 10 plans: {1e3 * wall / n:6.1f} ms per episode, "
               f"{1e3 * wall / steps:5.2f} ms per timestep ({steps / n:.0f} timesteps per episode)", flush=True)

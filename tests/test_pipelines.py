@@ -9,6 +9,7 @@ import re
 import pytest
 
 from tests.conftest import run_py
+from tests.test_sensors import needs_egl
 
 TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]']
 
@@ -55,3 +56,22 @@ def test_the_paper_pipeline_runs_every_step_on_the_chosen_skill(tmp_path):
     report = (root / "drawer_close" / "report.md").read_text()
     assert "Skill: Close a cabinet's drawer by pushing it shut" in report and "Distance to goal (m)" in report
     assert not (root / "cabinet_door").exists()
+
+
+@needs_egl
+def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
+    """``+experiment=images`` at a tiny size and one uncertainty: in MuJoCo and PyBullet a
+    collection with the camera, F1, F2 and F3 trained on it, and LearnedF3 beside the others."""
+    root = tmp_path / "paper"
+    tiny = ["paper.collect_envs=6", 'paper.overrides=["eval.n_envs=2","train.epochs=3","task.uncertainty=0.1"]']
+    proc, _, _ = run_py(tmp_path, "+experiment=images", f"paper.root={root}", *tiny)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}
+    assert sorted(commands) == sorted([f"{step}_{sim}" for sim in ("mujoco", "pybullet") for step in
+                                       ("collect", "train_f1", "train_f2", "train_f3", "meta_policy")])
+    assert all("sensors=depth" in commands[f"collect_{sim}"] for sim in ("mujoco", "pybullet"))
+    report = (root / "cabinet_door" / "images_report.md").read_text()
+    assert "## mujoco" in report and "## pybullet" in report and report.count("| F3 | 175 + image |") == 2
+    assert len(re.findall(r"^\| LearnedF3 \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 2
+    assert len(re.findall(r"^- ±10 cm: LearnedF3 [0-9.]+ vs LearnedF2 [0-9.]+ \([+-][0-9.]+\); goal 0.99: (met|not met)\.$",
+                          report, re.M)) == 2

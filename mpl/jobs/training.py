@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import torch  # noqa: E402
 from hydra.utils import instantiate  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
+from tqdm import tqdm  # noqa: E402
 
 from mpl.method.dataset import Dataset  # noqa: E402
 from mpl.method.learning import (  # noqa: E402
@@ -58,9 +59,15 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
     train_mask, _ = split_by_episode(dataset.arrays["episode"], float(cfg.train.val_fraction), int(cfg.seed))
     t = cfg.train
     torch.manual_seed(int(cfg.seed))  # the initial weights come from torch's global stream
-    result = train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=int(cfg.seed),
-                             epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
-                             weight_decay=float(t.weight_decay), patience=int(t.patience), images=images)
+    with tqdm(total=int(t.epochs), desc=f"train {type(features).__name__}", unit="epoch") as bar:
+        def on_epoch(epoch: int, train_loss: float, val_loss: float) -> None:
+            bar.update()
+            bar.set_postfix(train=f"{train_loss:.4f}", val=f"{val_loss:.4f}")
+
+        result = train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=int(cfg.seed),
+                                 epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
+                                 weight_decay=float(t.weight_decay), patience=int(t.patience), images=images,
+                                 on_epoch=on_epoch)
     model_path = result.model.save(out / MODEL_FILE)
     figure = plot_losses(result, out / "loss.png", f"best on {type(features).__name__}")
     if run:
