@@ -53,11 +53,14 @@ class ObjectPose(Protocol):
 
 
 class ObjectEnvironment(Protocol):
-    """One drawn environment as a simulator builds it: the object's URDF and its root pose."""
+    """One drawn environment as a simulator builds it: the object's URDF and its root pose;
+    ``objects`` is the object as it truly is, in the form of the task's ``estimate`` (what the
+    simulator's privileged ``truth()`` reports)."""
 
     seed: int
     object: ArticulatedObject
     object_pose: ObjectPose
+    objects: object
 
 
 class ArticulatedTask(Protocol):

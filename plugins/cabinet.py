@@ -123,6 +123,11 @@ class Environment:
         """Where the articulated object's root frame stands in the world."""
         return self.cabinet.pose
 
+    @property
+    def objects(self) -> Cabinet:
+        """The cabinet as it really is, in the form of the task's estimate and its hypotheses."""
+        return self.cabinet
+
 
 def _unit_quaternion(key: str, quat: Sequence[float]) -> np.ndarray:
     q = np.asarray(vector(key, quat, 4))

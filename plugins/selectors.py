@@ -1,14 +1,15 @@
-"""Selectors: the ``best`` scores of a plan ensemble, random or learned."""
+"""Selectors: the ``best`` scores of a plan ensemble, random or learned, and the oracle's ceiling."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import ClassVar
 
 import numpy as np
 
 from mpl.method.execution import plan_context
 from mpl.method.features import observation_window
-from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy
+from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy, WorldState
 
 
 class RandomSelector:
@@ -56,3 +57,41 @@ class LearnedSelector:
         windows = np.broadcast_to(window, (len(ensemble), *window.shape))
         image = self.features.image(history[-1].depth[None]) if self.image_shape else None
         return self.model.predict(self.features(windows, contexts), image)
+
+
+class OracleSelector:
+    """``selector=oracle``: a ceiling, not a method. Each plan scores minus the distance of the
+    world it was planned for (``path.info["hypothesis"]``) from the true world, so the plan whose
+    hypothesis lies nearest the truth is followed first; each re-selection (once the switching
+    rule sees no progress) passes to the nearest plan not yet chosen in the episode (the plans
+    chosen already score -inf), and once every plan has had its turn the order starts over.
+    Always re-choosing the nearest would leave a stalled plan in control for good.
+
+    The truth comes through the simulator's privileged channel, ``truth``
+    (:class:`mpl.method.interfaces.Privileged`), which ``build_components`` hands only to a selector
+    that declares ``privileged``; ``distance`` is the planner's (:meth:`mpl.method.interfaces.Planner.distance`),
+    since what a hypothesis holds is the planner's business. ``history`` is 2 so that an episode's
+    first choice, made from its first observation alone, is told from its re-selections.
+    """
+
+    privileged: ClassVar[bool] = True
+    history = 2
+    predicts_progress = False
+    fingerprint = ""
+    image_shape = None
+
+    def __init__(self, truth: Callable[[], WorldState], distance: Callable[[WorldState, WorldState], float]) -> None:
+        self.truth = truth
+        self.distance = distance
+        self._chosen: set[int] = set()
+
+    def best(
+        self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
+    ) -> np.ndarray:
+        if len(history) == 1 or len(self._chosen) >= len(ensemble):
+            self._chosen = set()
+        truth = self.truth()
+        scores = -np.array([self.distance(policy.path.info["hypothesis"], truth) for policy in ensemble])
+        scores[list(self._chosen)] = -np.inf
+        self._chosen.add(int(np.argmax(scores)))
+        return scores

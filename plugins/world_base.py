@@ -3,7 +3,8 @@
 The task itself (description, randomisations, success) is the configured task plugin; a world
 needs of it only :class:`plugins.articulated.ArticulatedTask`: the environments it draws (the
 object's URDF and root pose), the acted joint's initial value and the robot's estimate.
-Here: one fresh world per ``reset(seed)``, the robot's estimate, and the control period: one
+Here: one fresh world per ``reset(seed)``, the robot's estimate (and, apart, the privileged
+truth that only ceilings read), and the control period: one
 timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 ``round(control_dt / timestep)`` physics steps, across which the joint-drive targets move
 linearly from the last action to the new one.
@@ -111,6 +112,14 @@ class ArticulatedObjectWorld(ABC):
         """The robot's belief: its own state exactly, the object at the task's estimate (no image rendered)."""
         obs = self._observe()
         return WorldState(obs.joints, obs.object_joints, self.task.estimate)
+
+    def truth(self) -> WorldState:
+        """The privileged channel (:class:`mpl.method.interfaces.Privileged`, for ceilings only):
+        the estimate's state with the object as this environment truly holds it."""
+        if self.env is None:
+            raise RuntimeError("the world holds no environment yet: reset(seed) first")
+        obs = self._observe()
+        return WorldState(obs.joints, obs.object_joints, self.env.objects)
 
     def execute(self, action: np.ndarray) -> None:
         """One timestep: drive the arm towards the joint targets ``action``."""

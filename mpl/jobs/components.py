@@ -11,7 +11,7 @@ from omegaconf import DictConfig, OmegaConf
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
 from mpl.jobs.store import PlanCache, plan_key_base
-from mpl.method.interfaces import Planner, Selector, Simulator, SwitchingRule, Task
+from mpl.method.interfaces import Planner, Privileged, Selector, Simulator, SwitchingRule, Task
 
 
 @dataclass
@@ -87,12 +87,30 @@ def check_images(selector: Selector, simulator: Simulator) -> None:
                       f"{camera.height} x {camera.width}: set sensors.height={shape[0]} sensors.width={shape[1]}")
 
 
+def privileged(target: str) -> bool:
+    """Whether a selector class reads the true world: its class attribute ``privileged``."""
+    return bool(getattr(get_class(target), "privileged", False))
+
+
+def build_selector(cfg: DictConfig, simulator: Simulator, planner: Planner) -> Selector:
+    """The configured selector. One that declares ``privileged`` (a ceiling, ``selector=oracle``)
+    is handed the simulator's privileged channel (``truth``: that bound method alone) and the
+    planner's ``distance``; no other selector is handed anything of the simulator."""
+    target = str(cfg.selector._target_)
+    if not privileged(target):
+        return instantiate(cfg.selector, _convert_="all")
+    if not isinstance(simulator, Privileged):
+        raise ConfigError(f"selector={_option('selector', target)} reads the true world through the simulator's truth(), which "
+                          f"simulator={_option('simulator', str(cfg.simulator._target_))} does not offer")
+    return instantiate(cfg.selector, truth=simulator.truth, distance=planner.distance, _convert_="all")
+
+
 def build_components(cfg: DictConfig) -> Components:
     """The task is built first and handed to the simulator and planner, which share it."""
     task = build_task(cfg)
     simulator = build_simulator(cfg, task)
     planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
-    selector = instantiate(cfg.selector, _convert_="all")
+    selector = build_selector(cfg, simulator, planner)
     check_images(selector, simulator)
     return Components(
         task=task,

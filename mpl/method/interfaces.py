@@ -174,7 +174,8 @@ class Path:
     """A geometric path: waypoints of robot joints, object joints and end-effector pose.
 
     The first waypoint is the state the plan starts from; the last satisfies the goal in the
-    world the path was planned for. ``info`` holds planner metadata (hypothesis, contact).
+    world the path was planned for. ``info`` holds planner metadata: ``info["hypothesis"]`` is
+    that world (the :class:`WorldState` given to ``plan``), and a planner may add more (e.g. the contact).
     """
 
     joints: np.ndarray  # (N, n_joints)
@@ -250,7 +251,9 @@ class Simulator(Protocol):
 
     ``reset(seed)`` builds the environment drawn from ``seed`` (true object pose, dynamics);
     ``estimate()`` is what the robot believes about that world before acting. ``camera`` is the
-    configured sensor whose images ``observe()`` adds (None: observations hold no image).
+    configured sensor whose images ``observe()`` adds (None: observations hold no image). The
+    true world is not part of this interface: a simulator may offer it apart, through
+    :class:`Privileged`, to ceilings only.
     """
 
     control_dt: float
@@ -273,6 +276,21 @@ class Simulator(Protocol):
         """World pose (position, quaternion w-x-y-z) of every body named in ``shapes()``."""
 
 
+@runtime_checkable
+class Privileged(Protocol):
+    """A simulator's privileged channel: the true world, which the robot never sees.
+
+    Only a ceiling reads it (``selector=oracle``): a selector class that declares
+    ``privileged = True`` is handed :meth:`truth` (that bound method alone, not the simulator)
+    by ``mpl.jobs.components.build_components``; no other selector is.
+    """
+
+    def truth(self) -> WorldState:
+        """The current environment as it truly is, in the form of :meth:`Simulator.estimate`: the
+        robot's and the object joints' state now and the objects as they really are (what a
+        hypothesis' ``objects`` guess, so that :meth:`Planner.distance` can compare the two)."""
+
+
 class Planner(Protocol):
     """Builds plan policies: Algorithm 1, lines 3-5."""
 
@@ -286,6 +304,10 @@ class Planner(Protocol):
 
     def perturb(self, path: Path, noise: float, rng: np.random.Generator) -> Path:
         """The same plan with its end-effector waypoints shifted by a random offset in +-noise."""
+
+    def distance(self, hypothesis: WorldState, truth: WorldState) -> float:
+        """How far ``hypothesis`` (a ``sample_world`` draw) lies from ``truth``
+        (:meth:`Privileged.truth`), >= 0, 0 where they agree; only ``selector=oracle`` asks."""
 
 
 class PlanningError(RuntimeError):

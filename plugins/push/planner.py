@@ -185,6 +185,21 @@ class PushPlanner:
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
 
+    def distance(self, hypothesis: WorldState, truth: WorldState) -> float:
+        """The furthest (m) that a corner of the pushed face stands from where ``hypothesis`` put
+        it, in ``truth``, the acted joint at the hypothesis' value in both: a position error's
+        length, and yaw and width errors in the metres they move the face by."""
+        angle = float(hypothesis.object_joints[0])
+        believed, true = (self._face_corners(world.objects, angle) for world in (hypothesis, truth))
+        return float(np.max(np.linalg.norm(believed - true, axis=1)))
+
+    def _face_corners(self, cabinet: Cabinet, angle: float) -> np.ndarray:
+        """The four corners of the pushed face of ``cabinet`` in the world, (4, 3)."""
+        leaf = self.collision.model_of(cabinet).leaf
+        width, height = leaf.size
+        placement = self.collision.world_placements(cabinet, angle)[leaf.index]
+        return np.array([placement.act(leaf.point(d, h, self.face)) for d in (0.0, width) for h in (0.0, height)])
+
     def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact) -> list[pin.SE3]:
         """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
         any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
