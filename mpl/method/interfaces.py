@@ -355,7 +355,9 @@ class Selector(Protocol):
     ``predicts_progress`` says whether its scores are predicted progress (the distance to goal a
     plan will cover), which recordings then plot against the progress realised; ``fingerprint`` is a
     digest of whatever decides its scores beyond its config (a learned model's weights, ``""``
-    when the config decides everything), which the episode cache keys on.
+    when the config decides everything), which the episode cache keys on. A ceiling's class
+    declares ``privileged = True``: only such a selector is built with the simulator's
+    :meth:`Privileged.truth` and the planner's :meth:`Planner.distance` (``truth=``, ``distance=``).
     """
 
     history: int
