@@ -25,7 +25,9 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     for heading in ("## 1. Plan ensembles and the progress rule", "## 2. Learning a meta-policy"):
         assert heading in report
     assert "multi/progress/random" in report and "LearnedF2" in report and "RandNoProgress" in report
-    assert len(re.findall(r"\*\*(holds|does not hold)\*\*", report)) >= 5
+    claims = re.findall(r"^- .*: \*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)
+    assert len(claims) == 10  # 3 of the ablation, 7 of the meta-policy sweep
+    assert re.search(r"fixed [0-9.]+ -> [0-9.]+, [+-][0-9.]+ \[[+-][0-9.]+, [+-][0-9.]+\] \((holds|does not hold|a tie)\)", report)
     assert (shared / "paper" / "cabinet_door" / "ablation.png").stat().st_size > 1000
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]

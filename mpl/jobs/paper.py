@@ -34,6 +34,21 @@ from mpl.core.version import code_version
 from mpl.jobs.components import build_task
 from mpl.jobs.sweep import table
 from mpl.method.interfaces import Task
+from mpl.records.stats import (
+    BETTER,
+    LEVEL,
+    RESAMPLES,
+    Better,
+    Interval,
+    Sample,
+    Verdict,
+    average,
+    bootstrap_mean,
+    combine,
+    paired_bootstrap,
+    read_sample,
+    verdict,
+)
 
 DONE = "DONE"
 
@@ -179,7 +194,9 @@ def _steps_table(folders: dict[str, Path], reused: dict[str, bool]) -> list[str]
 # -- the report ---------------------------------------------------------------------------
 
 def _rows(folder: Path) -> list[dict]:
-    return json.loads((folder / "sweep_summary.json").read_text())["rows"]
+    """A sweep's rows, each with the path of its job's ``episodes.csv`` (``episodes``)."""
+    rows = json.loads((folder / "sweep_summary.json").read_text())["rows"]
+    return [r | {"episodes": str(folder / r["job"] / "episodes.csv")} for r in rows]
 
 
 def _find(rows: list[dict], method: str, uncertainty: float | None = None) -> dict | None:
@@ -189,8 +206,57 @@ def _find(rows: list[dict], method: str, uncertainty: float | None = None) -> di
     return None
 
 
-def _verdict(holds: bool) -> str:
-    return "**holds**" if holds else "**does not hold**"
+#: How the reports decide their claims (printed above each list of claims).
+VERDICTS = (f"Each comparison is over the same test environments: the difference of the means (claimed minus other; "
+            "a relative gain divides it by the other's mean, a goal compares one mean), with its paired bootstrap "
+            f"{LEVEL:.0%} interval over the environments ({RESAMPLES} resamples, seed 0); for steps and distance to goal "
+            "lower is better. A claim **holds** when the interval lies entirely on the claimed side "
+            "of 0 (or of the stated threshold), **does not hold** when it lies entirely on the other side, and is **a tie** "
+            "when it contains it. A claim of several parts holds only if every part holds, does not hold if any part does "
+            "not hold, and is a tie otherwise.")
+
+#: Per-episode metric -> its mean's key in a sweep row, and how the reports print it.
+SUMMARY_KEY = {"success": "success_rate", "steps": "mean_steps", "distance_to_goal": "mean_distance_to_goal"}
+FORMAT = {"success": ".2f", "steps": ".1f", "distance_to_goal": ".3f"}
+METRIC_NAME = {"success": "success", "steps": "steps", "distance_to_goal": "distance to goal"}
+
+
+@dataclass(frozen=True)
+class Part:
+    """One comparison of a claim: what it shows and its verdict."""
+
+    text: str
+    verdict: Verdict
+
+
+def _sample(row: dict, metric: str) -> Sample:
+    return read_sample(Path(row["episodes"]), metric, f"{row['method']} ({row['episodes']})")
+
+
+def _part(text: str, interval: Interval, spec: str, better: Better = "higher", boundary: float = 0.0) -> Part:
+    return Part(f"{text}{interval.format(spec)}", verdict(interval, better, boundary))
+
+
+def _compare(label: str, a: dict, b: dict, metric: str = "success") -> Part:
+    """The claim that row ``a`` is better than row ``b`` on ``metric``: ``label`` b's mean -> a's, the difference and its interval."""
+    key, spec = SUMMARY_KEY[metric], FORMAT[metric]
+    interval = paired_bootstrap(_sample(a, metric), _sample(b, metric))
+    return _part(f"{label + ' ' if label else ''}{b[key]:{spec}} -> {a[key]:{spec}}, ", interval, f"+{spec}", BETTER[metric])
+
+
+def _mean_success(rows: list[dict]) -> float:
+    return sum(r["success_rate"] for r in rows) / len(rows)
+
+
+def _claim(text: str, parts: list[Part]) -> list[str]:
+    """``- text: parts: **verdict**.``, the parts (each with its own verdict when there are several)
+    inline, or one per line below when there are more than two."""
+    overall = f"**{combine([p.verdict for p in parts])}**"
+    if len(parts) == 1:
+        return [f"- {text}: {parts[0].text}: {overall}."]
+    if len(parts) == 2:
+        return [f"- {text}: " + "; ".join(f"{p.text} ({p.verdict})" for p in parts) + f": {overall}."]
+    return [f"- {text}: {overall}.", *[f"  - {p.text} ({p.verdict})" for p in parts]]
 
 
 def ablation_claims(rows: list[dict]) -> list[str]:
@@ -199,20 +265,25 @@ def ablation_claims(rows: list[dict]) -> list[str]:
     if not all(n in get for n in names):
         return ["(ablation incomplete)"]
     sf, sp, mf, mp = (get[n] for n in names)
-    best_success = max(rows, key=lambda r: r["success_rate"])["method"]
-    best_distance = min(rows, key=lambda r: r["mean_distance_to_goal"])["method"]
-    fewest_steps = min(rows, key=lambda r: r["mean_steps"])["method"]
     return [
-        f"- Multi beats single (success): fixed {sf['success_rate']:.2f} -> {mf['success_rate']:.2f}, "
-        f"progress {sp['success_rate']:.2f} -> {mp['success_rate']:.2f}: "
-        f"{_verdict(mf['success_rate'] > sf['success_rate'] and mp['success_rate'] > sp['success_rate'])}.",
-        f"- Progress beats fixed (success): single {sf['success_rate']:.2f} -> {sp['success_rate']:.2f}, "
-        f"multi {mf['success_rate']:.2f} -> {mp['success_rate']:.2f}: "
-        f"{_verdict(sp['success_rate'] > sf['success_rate'] and mp['success_rate'] > mf['success_rate'])}.",
-        f"- Multi/progress has the best success ({best_success}), the best distance to goal ({best_distance}) "
-        f"and the fewest steps ({fewest_steps}): "
-        f"{_verdict(best_success == best_distance == fewest_steps == 'multi/progress/random')}.",
+        *_claim("Multi beats single (success)", [_compare("fixed", mf, sf), _compare("progress", mp, sp)]),
+        *_claim("Progress beats fixed (success)", [_compare("single", sp, sf), _compare("multi", mp, mf)]),
+        *_claim("Multi/progress has the best success, the best distance to goal and the fewest steps (against each other arm)",
+                [_compare(f"{METRIC_NAME[m]} against {r['method']}:", mp, r, m)
+                 for m in ("success", "distance_to_goal", "steps") for r in (sf, sp, mf)]),
     ]
+
+
+def _averaged(rows: list[dict], name: str) -> Sample:
+    """The rows' success averaged in each environment (the environments, not the rows, are resampled)."""
+    return average([_sample(r, "success") for r in rows], name)
+
+
+def _mean_gain(pairs: list[tuple[dict, dict]]) -> Part:
+    """The success of the first rows minus the second's, averaged over the pairs' uncertainties."""
+    a, b = ([pair[i] for pair in pairs] for i in (0, 1))
+    interval = paired_bootstrap(_averaged(a, f"{a[0]['method']} (mean)"), _averaged(b, f"{b[0]['method']} (mean)"))
+    return _part(f"mean gain over {len(pairs)} uncertainties ", interval, "+.3f")
 
 
 def meta_claims(rows: list[dict]) -> list[str]:
@@ -226,31 +297,25 @@ def meta_claims(rows: list[dict]) -> list[str]:
                 continue
             at = {round(b["uncertainty"], 3): (a, b) for a, b in pairs}
             a10, b10 = at.get(0.1, pairs[-1])
-            rel = (a10["success_rate"] - b10["success_rate"]) / max(b10["success_rate"], 1e-9)
-            mean_gain = sum(a["success_rate"] - b["success_rate"] for a, b in pairs) / len(pairs)
-            lines.append(
-                f"- {learned} vs {baseline}: success at ±{b10['uncertainty'] * 100:.0f} cm "
-                f"{b10['success_rate']:.2f} -> {a10['success_rate']:.2f} ({rel:+.0%} relative); mean gain over "
-                f"{len(pairs)} uncertainties {mean_gain:+.3f}."
-            )
-    best10 = max((r for r in rows if abs(r["uncertainty"] - 0.1) < 1e-9), key=lambda r: r["success_rate"], default=None)
+            lines += _claim(f"{learned} beats {baseline} (success)",
+                            [_compare(f"at ±{b10['uncertainty'] * 100:.0f} cm", a10, b10), _mean_gain(pairs)])
     rand10 = _find(rows, "RandProgress", 0.1)
     learned10 = [r for r in (_find(rows, "LearnedF1", 0.1), _find(rows, "LearnedF2", 0.1)) if r]
     top = max(learned10, key=lambda r: r["success_rate"], default=None)
     if rand10 and top:
-        lines.append(
-            f"- Learned selection beats RandProgress at ±10 cm: {top['method']} {top['success_rate']:.2f} vs "
-            f"{rand10['success_rate']:.2f}: {_verdict(top['success_rate'] > rand10['success_rate'])}."
-        )
+        lines += _claim(f"Learned selection beats RandProgress at ±10 cm (the better learned one, {top['method']})",
+                        [_compare("", top, rand10)])
     base = _find(rows, "RandNoProgress", 0.1)
     if base and top:
-        rel = (top["success_rate"] - base["success_rate"]) / max(base["success_rate"], 1e-9)
-        lines.append(
-            f"- The paper's \"about 40% higher success than the non-learning baseline\": {top['method']} vs "
-            f"RandNoProgress at ±10 cm is {rel:+.0%} relative: {_verdict(rel >= 0.3)} (measured against 30% or more)."
-        )
-    if best10:
-        lines.append(f"- Best method at ±10 cm: {best10['method']} ({best10['success_rate']:.2f}).")
+        relative = paired_bootstrap(_sample(top, "success"), _sample(base, "success"), relative=True)
+        lines += _claim(f"The paper's \"about 40% higher success than the non-learning baseline\" ({top['method']} against "
+                        "RandNoProgress at ±10 cm, the relative gain against 30%)",
+                        [_part(f"{base['success_rate']:.2f} -> {top['success_rate']:.2f}, ", relative, "+.0%", boundary=0.3)])
+    at10 = [r for r in rows if abs(r["uncertainty"] - 0.1) < 1e-9]
+    best10 = max(at10, key=lambda r: r["success_rate"], default=None)
+    if best10 and len(at10) > 1:
+        lines += _claim(f"Best method at ±10 cm: {best10['method']} ({best10['success_rate']:.2f}), against each other method",
+                        [_compare(f"{r['method']}:", best10, r) for r in at10 if r is not best10])
     return lines
 
 
@@ -301,7 +366,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "",
         "```", table(ablation, task), "```",
         "",
-        "Against the paper:", "", *ablation_claims(ablation),
+        "Against the paper:", "", VERDICTS, "", *ablation_claims(ablation),
         "",
         "## 2. Learning a meta-policy",
         "",
@@ -319,7 +384,7 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f"),
         "", f"Distance to goal ({task.progress.unit}):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f"),
         "",
-        "Against the paper:", "", *meta_claims(meta),
+        "Against the paper (decided as in section 1):", "", *meta_claims(meta),
         "",
     ]
     path = out / "report.md"
@@ -328,6 +393,25 @@ def write_report(folders: dict[str, Path], reused: dict[str, bool], wall: float,
 
 
 TRANSFER_FIGURES = {f"eval_trained_in_{sim}": "transfer.png" for sim in TRANSFER_SIMULATORS}
+
+
+def transfer_claims(cell: dict[tuple[str, str], dict]) -> tuple[list[str], list[str], list[str]]:
+    """From the rows by (policy, tested in): the same simulator against another on average; each
+    gap (trained there against trained elsewhere); each LearnedF2 against RandProgress."""
+    sims = TRANSFER_SIMULATORS
+    diagonal = [cell[f"LearnedF2-{s}", s] for s in sims]
+    across = [cell[f"LearnedF2-{a}", s] for a in sims for s in sims if a != s]
+    summary = _claim(f"Trained and tested in the same simulator, F2 succeeds {_mean_success(diagonal):.2f} on average; tested in another, "
+                     f"{_mean_success(across):.2f}; the same simulator is better",
+                     [_part("", paired_bootstrap(_averaged(diagonal, "the diagonal"), _averaged(across, "off the diagonal")),
+                            "+.2f")])
+    gaps = [line for target in sims for s in sims if s != target for line in _claim(
+        f"In {target}, trained there beats trained in {s}", [_compare("gap", cell[f"LearnedF2-{target}", target],
+                                                                    cell[f"LearnedF2-{s}", target])])]
+    against = [line for target in sims for line in _claim(
+        f"In {target}, each LearnedF2 beats RandProgress",
+        [_compare(f"trained in {a}:", cell[f"LearnedF2-{a}", target], cell["RandProgress", target]) for a in sims])]
+    return summary, gaps, against
 
 
 def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
@@ -342,26 +426,17 @@ def write_transfer_report(folders: dict[str, Path], reused: dict[str, bool], wal
         table.append(f"| {m} | " + " | ".join(
             f"{cell[m, s]['success_rate']:.2f} ± {cell[m, s]['success_std']:.2f} / {cell[m, s]['mean_steps']:.1f} / "
             f"{cell[m, s]['mean_distance_to_goal']:.3f}" for s in sims) + " |")
-    gaps = []
-    for target in sims:
-        native, base = cell[f"LearnedF2-{target}", target], cell["RandProgress", target]
-        gaps += [f"- In {target}: trained there {native['success_rate']:.2f}, trained in {s} "
-                 f"{cell[f'LearnedF2-{s}', target]['success_rate']:.2f} "
-                 f"(gap {native['success_rate'] - cell[f'LearnedF2-{s}', target]['success_rate']:+.2f}); "
-                 f"RandProgress {base['success_rate']:.2f}." for s in sims if s != target]
     matrix = ["| policy (trained in) | " + " | ".join(sims) + " |", "|" + " --- |" * (len(sims) + 1),
               *[f"| {m} | " + " | ".join(f"{cell[m, s]['success_rate']:.2f}" for s in sims) + " |" for m in methods]]
-    diagonal = [cell[f"LearnedF2-{s}", s]["success_rate"] for s in sims]
-    across = [cell[f"LearnedF2-{a}", s]["success_rate"] for a in sims for s in sims if a != s]
-    summary = (f"Trained and tested in the same simulator, F2 succeeds {sum(diagonal) / len(diagonal):.2f} on average; "
-               f"tested in another, {sum(across) / len(across):.2f}.")
+    summary, gaps, against = transfer_claims(cell)
     lines = [
         "# Cross-simulator transfer of the learned best (F2, ±10 cm, 100 test environments each)",
         "", f"Skill: {_describe(task)} (`{' '.join(skill_args(simulator=''))}`).",
         "", f"Generated by `python run.py +experiment=transfer` in {wall:.0f} s.", "", *_steps_table(folders, reused),
-        "", "Success rate, trained in (rows) and tested in (columns):", "", *matrix, "", summary,
+        "", "Success rate, trained in (rows) and tested in (columns):", "", *matrix, "", VERDICTS, "", *summary,
         "", "Success, steps and distance to goal:", "", *table,
-        "", "Gaps (success rate, in-simulator minus transferred):", "", *gaps, "",
+        "", "Gaps (success rate, in-simulator minus transferred, in the tested simulator's environments):", "", *gaps,
+        "", "Against RandProgress in the same simulator:", "", *against, "",
         *[f"![{step}]({step}.png)" for step in TRANSFER_FIGURES], "",
     ]
     path = out / "transfer_report.md"
@@ -380,11 +455,10 @@ def image_claims(rows: list[dict]) -> list[str]:
         f2, f3 = _find(rows, "LearnedF2", u), _find(rows, "LearnedF3", u)
         if not (f2 and f3):
             continue
-        diff = f3["success_rate"] - f2["success_rate"]
-        goal = goals.get(round(u, 3))
-        lines.append(f"- ±{u * 100:.0f} cm: LearnedF3 {f3['success_rate']:.2f} vs LearnedF2 {f2['success_rate']:.2f} "
-                     f"({diff:+.2f})" + (f"; goal {goal:.2f}: {'met' if f3['success_rate'] >= goal else 'not met'}" if goal else "")
-                     + ".")
+        lines += _claim(f"LearnedF3 beats LearnedF2 at ±{u * 100:.0f} cm", [_compare("", f3, f2)])
+        if goal := goals.get(round(u, 3)):
+            lines += _claim(f"LearnedF3 reaches the goal {goal:.2f} at ±{u * 100:.0f} cm",
+                            [_part("", bootstrap_mean(_sample(f3, "success")), ".2f", boundary=goal)])
     return lines
 
 
@@ -396,7 +470,7 @@ def write_image_report(folders: dict[str, Path], reused: dict[str, bool], wall: 
         "", f"Generated by `python run.py +experiment=images` in {wall:.0f} s. In each simulator that renders, one",
         "collection of train-split episodes at ±10 cm with the depth camera (`sensors=depth`); F1, F2 and F3 are",
         "trained on the same samples; every method then runs on the same 100 test environments per point.",
-        "", *_steps_table(folders, reused), "",
+        "", *_steps_table(folders, reused), "", VERDICTS, "",
     ]
     for sim in IMAGE_SIMULATORS:
         rows = _rows(folders[f"meta_policy_{sim}"])
