@@ -75,5 +75,6 @@ def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
     report = (root / "cabinet_door" / "images_report.md").read_text()
     assert "## mujoco" in report and "## pybullet" in report and report.count("| F3 | 175 + image |") == 2
     assert len(re.findall(r"^\| LearnedF3 \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 2
-    assert len(re.findall(r"^- ±10 cm: LearnedF3 [0-9.]+ vs LearnedF2 [0-9.]+ \([+-][0-9.]+\); goal 0.99: (met|not met)\.$",
-                          report, re.M)) == 2
+    verdict = r"\*\*(holds|does not hold|a tie)\*\*\.$"
+    assert len(re.findall(r"^- LearnedF3 beats LearnedF2 at ±10 cm: [0-9.]+ -> [0-9.]+, .*: " + verdict, report, re.M)) == 2
+    assert len(re.findall(r"^- LearnedF3 reaches the goal 0.99 at ±10 cm: .*: " + verdict, report, re.M)) == 2
