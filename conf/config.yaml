@@ -5,7 +5,8 @@ defaults:
   - mpl_schema        # types and ranges of every key (mpl/jobs/schema.py), checked before a run starts
   - _self_            # then these values; the groups below (and +experiment) override them
   # What this run does (conf/job/): evaluate (run episodes and summarise them), collect (training
-  # data for the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators).
+  # data for the learned best), train (fit it), paper (the whole reproduction), transfer (across simulators),
+  # images (F3 on depth), data_efficiency (LearnedF2 against the number of training episodes).
   - job: evaluate
   - task: cabinet_door
   - simulator: sapien
@@ -84,6 +85,7 @@ models:
 # Training of the learned best (job=train).
 train:
   dataset: ???          # a dataset.npz written by job=collect
+  episodes: null        # null: all its episodes; N (>= 2): only the samples of its first N episodes (0..N-1)
   val_fraction: 0.2     # share of episodes held out for validation and early stopping
   epochs: 300
   batch_size: 256

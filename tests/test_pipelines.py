@@ -1,4 +1,5 @@
-"""The pipelines end to end at tiny sizes: the reproduction (the README's main job) and transfer.
+"""The pipelines end to end at tiny sizes: the reproduction (the README's main job), transfer and
+data efficiency.
 
 Both share one folder, so the transfer pipeline reuses the SAPIEN collection and F2 training
 that the reproduction made, as it would after ``+experiment=paper``."""
@@ -6,8 +7,10 @@ that the reproduction made, as it would after ``+experiment=paper``."""
 import json
 import re
 
+import numpy as np
 import pytest
 
+from mpl.method.dataset import Dataset
 from tests.conftest import run_py
 
 TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]']
@@ -55,3 +58,32 @@ def test_the_paper_pipeline_runs_every_step_on_the_chosen_skill(tmp_path):
     report = (root / "drawer_close" / "report.md").read_text()
     assert "Skill: Close a cabinet's drawer by pushing it shut" in report and "Distance to goal (m)" in report
     assert not (root / "cabinet_door").exists()
+
+
+def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_success(tmp_path):
+    """Sizes 3 and 4 of a 4-episode collection: each model is trained on its first episodes' samples
+    only, kept out of the registry, evaluated, and in the report; a second run reuses every step."""
+    args = ("+experiment=data_efficiency", f"paper.root={tmp_path / 'paper'}", "paper.collect_envs=4", "paper.episodes=[3,4]",
+            'paper.overrides=["eval.n_envs=4","train.epochs=5"]')
+    proc, _, db = run_py(tmp_path, *args)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    root = tmp_path / "paper" / "cabinet_door"
+    report = (root / "data_efficiency_report.md").read_text()
+    (data,) = root.glob("collect-*/dataset.npz")
+    episodes = Dataset.load(data).arrays["episode"]
+    for n in (3, 4):
+        (train,) = root.glob(f"train_f2_{n}ep-*")
+        summary = json.loads((train / "summary.json").read_text())
+        samples = int(np.isin(episodes, range(n)).sum())
+        assert summary["n_episodes"] == n and summary["n_train"] + summary["n_val"] == samples
+        (evaluation,) = root.glob(f"eval_f2_{n}ep-*")
+        assert f"models.f2={train / 'model.pt'}" in json.loads((evaluation / "DONE").read_text())["cmd"]
+        assert re.search(rf"^\| {n} \| {samples} \(\d+ / \d+\) \| [0-9.]+ \([0-9.]+\) \| [0-9.]+ ± [0-9.]+ \|", report, re.M)
+    assert "| 0 (RandProgress, no learning) | - | - |" in report
+    assert re.search(r"with 250 training episodes or fewer: \*\*(met|not met)\*\*", report)
+    assert (root / "data_efficiency.png").stat().st_size > 1000
+    from mlflow import MlflowClient
+    assert MlflowClient(f"sqlite:///{db}").search_registered_models() == []  # the subsets' models are not mpl-best-f2
+    again, _, _ = run_py(tmp_path, *args)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert again.stdout.count("reusing") == 6

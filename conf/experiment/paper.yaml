@@ -13,3 +13,4 @@ paper:
   root: ${mpl_root:}/outputs/paper   # step folders in <root>/<task>/ (cached by command, configs and code version)
   collect_envs: 1000                 # training episodes to collect
   overrides: []                      # extra overrides for every step
+  episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)

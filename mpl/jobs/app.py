@@ -16,9 +16,8 @@ from mpl.jobs.collection import collect
 from mpl.jobs.components import axis_values, build_components, build_task
 from mpl.jobs.evaluation import iter_episodes
 from mpl.jobs.faults import fail_job
-from mpl.jobs.schema import validate
+from mpl.jobs.schema import training_data, validate
 from mpl.jobs.store import job_key
-from mpl.method.dataset import Dataset
 from mpl.method.execution import Episode
 from mpl.method.interfaces import Task
 from mpl.records.plots import plot_progress
@@ -155,7 +154,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     from mpl.method.learning import featurize
 
     task = build_task(cfg)
-    dataset = Dataset.load(cfg.train.dataset, task.observation_layout)  # a bad dataset fails here, before any run exists
+    dataset = training_data(cfg, task)  # a bad dataset (or train.episodes) fails here, before any run exists
     features = instantiate(cfg.features)
     featurize(dataset, features)  # a feature set the dataset cannot feed fails here too
     build_model(cfg, features, dataset)
@@ -170,7 +169,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     summary = {"model": str(model_path), "features": type(features).__name__, "input_dim": features.dim,
                "best_val_loss": min(result.val_loss), "baseline_val_loss": result.baseline_val_loss,
                "first_val_loss": result.val_loss[0], "best_epoch": result.best_epoch, "epochs": len(result.val_loss),
-               "n_train": result.n_train, "n_val": result.n_val,
+               "n_train": result.n_train, "n_val": result.n_val, "n_episodes": dataset.n_episodes,
                "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}
     write_summary(out / "summary.json", summary, {}, {})
     print(f"\ntrained {label} on {result.n_train} samples: validation MSE {summary['best_val_loss']:.4f} "

@@ -32,6 +32,7 @@ from omegaconf import DictConfig
 from mpl import PROJECT_ROOT
 from mpl.core.version import code_version
 from mpl.jobs.components import build_task
+from mpl.jobs.efficiency import EFFICIENCY
 from mpl.jobs.sweep import table
 from mpl.method.interfaces import Task
 
@@ -91,8 +92,9 @@ def _collect(name: str, cfg: DictConfig, simulator: str | None = None, extra: tu
                        *_common(cfg)])
 
 
-def _train(name: str, cfg: DictConfig, features: str, data: Path) -> Step:
-    return Step(name, ["+experiment=train", *skill_args(simulator=""), f"features={features}", f"train.dataset={data}", *_common(cfg)])
+def _train(name: str, cfg: DictConfig, features: str, data: Path, extra: tuple[str, ...] = ()) -> Step:
+    return Step(name, ["+experiment=train", *skill_args(simulator=""), f"features={features}", f"train.dataset={data}", *extra,
+                       *_common(cfg)])
 
 
 def paper_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
@@ -150,7 +152,8 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
 
 
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
-    """Run ``cfg.job``'s pipeline (``job=paper``, ``job=transfer`` or ``job=images``) and write its report."""
+    """Run ``cfg.job``'s pipeline (:data:`PIPELINES`: ``job=paper``, ``transfer``, ``images`` or
+    ``data_efficiency``, the last in :mod:`mpl.jobs.efficiency`) and write its report."""
     steps, write, figures = PIPELINES[cfg.job.name]
     root = Path(str(cfg.paper.root)) / HydraConfig.get().runtime.choices["task"]  # one folder per skill
     root.mkdir(parents=True, exist_ok=True)
@@ -165,7 +168,7 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[step] / name, out / f"{step}.png")
     report = write(folders, reused, wall, out, build_task(cfg))
-    for path in (report, *(out / f"{step}.png" for step in figures)):
+    for path in (report, *out.glob("*.png")):  # the sweeps' figures and any the report drew
         shutil.copy(path, root / path.name)
     print(f"\n[{cfg.job.name}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
     return {"report": str(report), "wall_time": wall}
@@ -422,4 +425,5 @@ PIPELINES = {
     "paper": (paper_steps, write_report, FIGURES),
     "transfer": (transfer_steps, write_transfer_report, TRANSFER_FIGURES),
     "images": (image_steps, write_image_report, IMAGE_FIGURES),
+    "data_efficiency": EFFICIENCY,
 }

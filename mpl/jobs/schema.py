@@ -26,6 +26,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import MISSING, DictConfig, OmegaConf
 
 from mpl.core.checks import ConfigError, indices, integer, number
+from mpl.method.dataset import Dataset
 from mpl.method.ensemble import check_planning
 from mpl.method.interfaces import Task
 from mpl.records.tracking import sqlite_path
@@ -125,6 +126,7 @@ class Faults:
 @dataclass
 class Train:
     dataset: str = MISSING
+    episodes: Optional[int] = MISSING
     val_fraction: float = MISSING
     epochs: int = MISSING
     batch_size: int = MISSING
@@ -134,6 +136,7 @@ class Train:
     register: bool = MISSING
 
     def __post_init__(self) -> None:
+        integer("train.episodes", self.episodes, 2, optional=True)  # the split needs a train and a validation episode
         number("train.val_fraction", self.val_fraction, 0, 1, "()")
         for key in ("epochs", "batch_size", "patience"):
             integer(f"train.{key}", getattr(self, key), 1)
@@ -153,9 +156,15 @@ class Paper:
     root: str = MISSING
     collect_envs: int = MISSING
     overrides: list[str] = MISSING
+    episodes: Optional[list[int]] = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
+        if self.episodes is not None:
+            sizes = list(self.episodes)
+            if not sizes or sizes != sorted(set(sizes)) or not all(2 <= n <= self.collect_envs for n in sizes):
+                raise ConfigError(f"paper.episodes must be an increasing list of training-set sizes from 2 to "
+                                  f"paper.collect_envs ({self.collect_envs}) episodes, or null; got {sizes}")
 
 
 @dataclass
@@ -248,9 +257,22 @@ def validate(cfg: DictConfig) -> None:
     if cfg.record.dir:
         _writable("record.dir", cfg.record.dir)
     if cfg.job.name == "train":
-        from mpl.method.dataset import Dataset
+        training_data(cfg, task)
+    if cfg.job.name == "data_efficiency" and cfg.paper.episodes is None:
+        raise ConfigError("paper.episodes: the data-efficiency pipeline needs its training-set sizes, e.g. [50, 100, 250]")
 
-        Dataset.load(cfg.train.dataset, task.observation_layout)
+
+def training_data(cfg: DictConfig, task: Task) -> Dataset:
+    """``train.dataset`` (collected with ``task``'s layout), cut to its first ``train.episodes``
+    episodes where that is set (:meth:`Dataset.first_episodes`)."""
+    dataset = Dataset.load(cfg.train.dataset, task.observation_layout)
+    n = cfg.train.episodes
+    if n is None:
+        return dataset
+    if n > dataset.n_episodes:
+        raise ConfigError(f"train.episodes: {n}, but {cfg.train.dataset} holds {dataset.n_episodes} episodes; "
+                          f"expected 2 to {dataset.n_episodes}, or null for all")
+    return dataset.first_episodes(n)
 
 
 def check_everything(cfg: DictConfig) -> None:

@@ -88,6 +88,17 @@ class Dataset:
         image = self.metadata["layout"]["image"]
         return None if image is None else tuple(image)
 
+    def first_episodes(self, n: int) -> Dataset:
+        """The samples of the ``n`` lowest episode indices that hold any, whole episodes only: of a
+        collection, its episodes 0..n-1 (bar any that failed with an error), the same environments
+        a collection of ``n`` episodes would run. Raises ValueError where it holds fewer."""
+        ids = np.unique(self.arrays["episode"])
+        if not 1 <= n <= len(ids):
+            raise ValueError(f"asked for the first {n} episodes of a dataset that holds {len(ids)}")
+        keep = np.isin(self.arrays["episode"], ids[:n])
+        return Dataset({k: v[keep] for k, v in self.arrays.items()},
+                       {**self.metadata, "n_samples": int(keep.sum()), "n_episodes": n})
+
     def digest(self) -> str:
         h = hashlib.sha256()
         for name in self.arrays:

@@ -53,8 +53,10 @@ def plot_methods(rows: Sequence[Mapping], path: Path, unit: str, title: str = ""
     return _save(fig, path)
 
 
-def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, unit: str, title: str = "") -> Path:
-    """One line per method over ``row[x_key]``, one panel per metric."""
+def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, unit: str, title: str = "",
+                 log_x: bool = False, baselines: Sequence[Mapping] = ()) -> Path:
+    """One line per method over ``row[x_key]``, one panel per metric; ``log_x``: a log axis ticked at
+    the rows' values; each of ``baselines`` (a row without ``x_key``) a dashed horizontal line."""
     by_method: dict[str, list[Mapping]] = defaultdict(list)
     for row in rows:
         by_method[str(row["method"])].append(row)
@@ -65,7 +67,14 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
         for ax, (mean, std, _) in zip(axes, panels(unit)):
             ax.errorbar(xs, [p[mean] for p in points], yerr=[ERROR_BAR_STD * p[std] for p in points],
                         marker="o", capsize=4, label=method)
-    for ax, (_, _, name) in zip(axes, panels(unit)):
+    ticks = sorted({float(r[x_key]) for r in rows})
+    for ax, (mean, _, name) in zip(axes, panels(unit)):
+        for i, baseline in enumerate(baselines):
+            ax.axhline(baseline[mean], ls="--", color=f"C{len(by_method) + i}", label=str(baseline["method"]))
+        if log_x:
+            ax.set_xscale("log")
+            ax.set_xticks(ticks, [f"{x:g}" for x in ticks])
+            ax.minorticks_off()
         ax.set_title(name)
         ax.set_xlabel(x_label)
         ax.grid(alpha=0.3)

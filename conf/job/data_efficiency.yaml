@@ -1,0 +1,3 @@
+# The data-efficiency pipeline (mpl/jobs/efficiency.py: LearnedF2 against the number of training episodes), then its report.
+_target_: mpl.jobs.paper.run_pipeline
+name: data_efficiency

@@ -1,0 +1,129 @@
+"""``+experiment=data_efficiency``: the learned ``best`` (F2) against the number of training episodes.
+
+Steps: the paper's collection (the same step as ``+experiment=paper``'s, so one folder serves
+both), F2 trained on the first N of its episodes for each N in ``paper.episodes``
+(``train.episodes=N``, kept out of the model registry so that ``models:/mpl-best-f2/latest``
+stays a model of all the data), each model run as LearnedF2 at ±10 cm on the test environments
+(``+experiment=data_efficiency_eval``), and RandProgress there as the reference without learning.
+The report has a table and a figure of success (and steps, distance to goal) against episodes.
+:mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its steps are made with;
+they are imported where used, since that module imports this one.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+from mpl.method.interfaces import Task
+from mpl.records.plots import plot_against
+
+#: The goal: LearnedF2's success at ±10 cm reaches GOAL_SUCCESS with GOAL_EPISODES training episodes or fewer.
+GOAL_SUCCESS, GOAL_EPISODES = 0.95, 250
+FIGURE = "data_efficiency.png"
+BASELINE = "eval_rand_progress"
+
+
+def train_step(n: int) -> str:
+    return f"train_f2_{n}ep"
+
+
+def eval_step(n: int) -> str:
+    return f"eval_f2_{n}ep"
+
+
+def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
+    """Collect (the paper's step), train on each size once that exists, evaluate each model once trained."""
+    from mpl.jobs.paper import Step, _collect, _common, _train, skill_args
+
+    evaluate = ["+experiment=data_efficiency_eval", *skill_args(), *_common(cfg)]
+    pipeline = [_collect("collect", cfg), Step(BASELINE, ["method=rand_progress", *evaluate])]
+    for n in cfg.paper.episodes:
+        if "collect" in folders:
+            pipeline.append(_train(train_step(n), cfg, "f2", folders["collect"] / "dataset.npz",
+                                   (f"train.episodes={n}", "train.register=false")))
+        if train_step(n) in folders:
+            pipeline.append(Step(eval_step(n), ["method=learned_f2", f"label=LearnedF2-{n}ep",
+                                                f"models.f2={folders[train_step(n)] / 'model.pt'}", *evaluate]))
+    return pipeline
+
+
+def _summary(folder: Path) -> dict:
+    return json.loads((folder / "summary.json").read_text())
+
+
+def efficiency_rows(folders: dict[str, Path]) -> list[dict]:
+    """One row per training-set size, in the pipeline's order: the evaluation's summary (as
+    method LearnedF2), with ``episodes`` and the training's summary under ``train``."""
+    rows = []
+    for name, folder in folders.items():
+        if name.startswith("train_f2_"):
+            train = _summary(folder)
+            evaluation = _summary(folders[eval_step(train["n_episodes"])])
+            rows.append({**evaluation, "method": "LearnedF2", "episodes": train["n_episodes"], "train": train})
+    return rows
+
+
+def goal_line(rows: list[dict]) -> str:
+    """Whether some size of at most GOAL_EPISODES episodes reached GOAL_SUCCESS, and which."""
+    small = [r for r in rows if r["episodes"] <= GOAL_EPISODES]
+    reached = [r for r in small if r["success_rate"] >= GOAL_SUCCESS]
+    goal = f"LearnedF2 at {GOAL_SUCCESS:.2f} or more at ±10 cm with {GOAL_EPISODES} training episodes or fewer"
+    if reached:
+        return f"- {goal}: **met** ({reached[0]['success_rate']:.2f} with {reached[0]['episodes']} episodes)."
+    if not small:
+        return f"- {goal}: not measured (no size of {GOAL_EPISODES} episodes or fewer)."
+    top = max(small, key=lambda r: r["success_rate"])
+    return f"- {goal}: **not met** (at most {top['success_rate']:.2f}, with {top['episodes']} episodes)."
+
+
+def _row(label: str, samples: str, mse: str, r: dict) -> str:
+    return (f"| {label} | {samples} | {mse} | {r['success_rate']:.2f} ± {r['success_std']:.2f} | "
+            f"{r['mean_steps']:.1f} ± {r['std_steps']:.1f} | {r['mean_distance_to_goal']:.3f} ± {r['std_distance_to_goal']:.3f} |")
+
+
+def efficiency_table(rows: list[dict], baseline: dict, unit: str) -> list[str]:
+    return [
+        f"| training episodes | samples (train / val) | validation MSE (predicting the mean) | success | steps | "
+        f"distance to goal ({unit}) |",
+        "| --- | --- | --- | --- | --- | --- |",
+        _row("0 (RandProgress, no learning)", "-", "-", baseline),
+        *[_row(str(r["episodes"]), f"{r['train']['n_train'] + r['train']['n_val']} ({r['train']['n_train']} / "
+               f"{r['train']['n_val']})", f"{r['train']['best_val_loss']:.4f} ({r['train']['baseline_val_loss']:.4f})", r)
+          for r in rows],
+    ]
+
+
+def write_efficiency_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
+    """``out/data_efficiency_report.md`` and its figure ``out/data_efficiency.png``."""
+    from mpl.jobs.paper import _describe, _steps_table, skill_args
+
+    rows, baseline = efficiency_rows(folders), {**_summary(folders[BASELINE]), "method": "RandProgress"}
+    collect = _summary(folders["collect"])
+    plot_against(rows, "episodes", out / FIGURE, "training episodes", task.progress.unit,
+                 f"LearnedF2 at ±10 cm against training episodes ({rows[0]['n_episodes']} test environments)",
+                 log_x=True, baselines=[baseline])
+    lines = [
+        "# Data efficiency of the learned best (F2, ±10 cm)",
+        "", f"Skill: {_describe(task)} (`{' '.join(skill_args())}`).",
+        "", f"Generated by `python run.py +experiment=data_efficiency` in {wall:.0f} s (steps reused from earlier runs "
+        "take no time).",
+        f"Training data: the first N of the {collect['n_episodes']} train-split episodes at ±10 cm that `+experiment=paper`",
+        f"collects ({collect['n_samples']} samples in all), whole episodes only (`train.episodes=N`); 20% of each subset's",
+        "episodes are held out for validation and early stopping, so each validation MSE is on its own subset. Every model",
+        f"then runs as LearnedF2 on the same {rows[0]['n_episodes']} test environments at ±10 cm, as does RandProgress.",
+        "", *_steps_table(folders, reused),
+        "", *efficiency_table(rows, baseline, task.progress.unit),
+        "", "(mean ± standard deviation over the test environments; the figure's error bars are 0.25 of it)",
+        "", f"![data efficiency]({FIGURE})",
+        "", "Against the goal:", "", goal_line(rows), "",
+    ]
+    path = out / "data_efficiency_report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+#: What :data:`mpl.jobs.paper.PIPELINES` holds for ``job=data_efficiency``: steps, report, sweep figures (none).
+EFFICIENCY = (efficiency_steps, write_efficiency_report, {})
