@@ -168,3 +168,17 @@ def test_an_image_is_rendered_when_read_and_only_of_the_state_it_observes():
         late.depth  # noqa: B018 - reading it renders it
     sim.reset(0)
     assert np.array_equal(sim.observe().depth, image)
+
+
+def test_a_model_file_from_before_the_image_branch_still_reads(tmp_path):
+    torch.manual_seed(0)
+    model = ProgressRegressor(29, feature_set="F1").eval()
+    spec = {"format": 1, "input_dim": 29, "hidden": 64, "layers": 3, "feature_set": "F1", "history": 1}
+    torch.save({"spec": spec, "state_dict": model.state_dict()}, tmp_path / "old.pt")
+    old = read_regressor(tmp_path / "old.pt", "old.pt")
+    assert old.image_shape is None and old.encoder is None
+    x = np.random.default_rng(0).normal(size=(3, 29))
+    assert np.array_equal(old.predict(x), model.predict(x))
+    torch.save({"spec": {**spec, "format": 99}, "state_dict": model.state_dict()}, tmp_path / "new.pt")
+    with pytest.raises(ModelError, match="has model format 99, this code reads 1 or 2"):
+        read_regressor(tmp_path / "new.pt", "new.pt")

@@ -28,8 +28,9 @@ from mpl.core.checks import integer
 from mpl.method.dataset import WINDOW, Dataset
 from mpl.method.interfaces import FeatureSet
 
-#: 2: the optional image branch (1 had none).
+#: 2: the optional image branch (1 had none, and reads as a model without one).
 MODEL_FORMAT = 2
+READABLE_FORMATS = (1, 2)
 #: The model file (:meth:`ProgressRegressor.save`), and the run's artifact folder that holds it.
 MODEL_FILE = "model.pt"
 MODEL_ARTIFACT = "model"
@@ -127,8 +128,9 @@ def read_regressor(path: Path, source: str) -> ProgressRegressor:
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
         spec = payload["spec"]
-        if spec.get("format") != MODEL_FORMAT:
-            raise ModelError(f"selector.model: {source} has model format {spec.get('format')!r}, expected {MODEL_FORMAT}")
+        if spec.get("format") not in READABLE_FORMATS:
+            raise ModelError(f"selector.model: {source} has model format {spec.get('format')!r}, this code reads "
+                             f"{' or '.join(map(str, READABLE_FORMATS))}")
         model = ProgressRegressor(**{k: v for k, v in spec.items() if k != "format"})
         model.load_state_dict(payload["state_dict"])
     except ModelError:
