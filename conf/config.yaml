@@ -92,6 +92,18 @@ train:
   patience: 30          # epochs without a better validation loss before stopping
   register: true        # register the model in MLflow's registry as mpl-best-<features>
 
+# The Gymnasium environments (mpl.gym: `gymnasium.make("mpl/DoorClose-v0", overrides=[...])`, see README).
+# An action is 7 numbers in [-1, 1], one per arm joint (components outside are clipped to it; a
+# non-finite one is an error): `delta` moves each joint's target from its position by up to
+# max_delta rad per timestep; `absolute` maps [-1, 1] onto the joint's range. Targets are then
+# clipped to the joint limits of `robot`.
+gym:
+  action: delta         # delta | absolute
+  max_delta: 0.1        # rad per timestep (0.05 s): 2 rad/s, about the Panda's velocity limits (2.175-2.61 rad/s)
+  robot:                # whose `lower` and `upper` are the arm's joint limits (rad)
+    _target_: plugins.panda.PandaModel
+    collision: false
+
 # The paper and transfer pipelines' settings (set by +experiment=paper).
 paper: null
 

@@ -1,7 +1,8 @@
 """mpl: meta-policy learning over plan ensembles (Chamzas et al.).
 
-Four layers, each importing only those below it (``lint-imports`` checks it, see pyproject.toml):
+Five layers, each importing only those below it (``lint-imports`` checks it, see pyproject.toml):
 
+- :mod:`mpl.gym`: the skills as Gymnasium environments;
 - :mod:`mpl.jobs`: what ``run.py`` runs: the config schema, evaluation, collection, training,
   executors, caches, sweeps and the paper's pipelines;
 - :mod:`mpl.records`: what a run leaves: MLflow tracking and its model registry, rerun

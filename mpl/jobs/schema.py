@@ -42,6 +42,13 @@ class Split(StrEnum):
 SPLITS = tuple(Split)
 
 
+class ActionMode(StrEnum):
+    """``gym.action``: how the Gymnasium environments' actions set joint targets (:mod:`mpl.gym.env`)."""
+
+    delta = "delta"
+    absolute = "absolute"
+
+
 @dataclass
 class Job:
     """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs."""
@@ -159,6 +166,16 @@ class Paper:
 
 
 @dataclass
+class Gym:
+    action: ActionMode = MISSING
+    max_delta: float = MISSING
+    robot: Any = MISSING  # a _target_ whose lower and upper are the arm's joint limits
+
+    def __post_init__(self) -> None:
+        number("gym.max_delta", self.max_delta, 0, ends="(]")
+
+
+@dataclass
 class MplConfig:
     job: Job = MISSING
     label: Optional[str] = MISSING
@@ -174,6 +191,7 @@ class MplConfig:
     models: Models = MISSING
     train: Train = MISSING
     paper: Optional[Paper] = MISSING
+    gym: Gym = MISSING
     sweep_plot: str = MISSING  # checked against the configured task's axes by validate()
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.
