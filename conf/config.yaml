@@ -104,6 +104,9 @@ gym:
     _target_: plugins.panda.PandaModel
     collision: false
 
+# The RL baselines' settings (set by +experiment=rl_baseline, documented there).
+rl: null
+
 # The paper and transfer pipelines' settings (set by +experiment=paper).
 paper: null
 

@@ -170,7 +170,7 @@ def test_terminated_at_success_and_rewards_sum_to_progress():
         targets = policy.act(unwrapped.simulator.observe())
         _, reward, terminated, truncated, info = env.step(2 * (targets - lower) / (upper - lower) - 1)
         rewards.append(reward)
-    assert terminated and not truncated and info["success"] and len(rewards) < 200
+    assert terminated and not truncated and info["is_success"] and len(rewards) < 200
     assert sum(rewards) == pytest.approx(start - info["distance_to_goal"])
     env.close()
 

@@ -152,7 +152,7 @@ class MplEnv(gym.Env):
         return state if self.simulator.camera is None else {"state": state, "depth": obs.depth.astype(np.float32)}
 
     def _info(self, obs: Observation) -> dict[str, Any]:
-        return {"distance_to_goal": self.task.goal.distance(obs), "success": self.task.goal.reached(obs), "steps": self._steps}
+        return {"distance_to_goal": self.task.goal.distance(obs), "is_success": self.task.goal.reached(obs), "steps": self._steps}
 
     def close(self) -> None:
         self.simulator.close()

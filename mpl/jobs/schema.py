@@ -51,10 +51,12 @@ class ActionMode(StrEnum):
 
 @dataclass
 class Job:
-    """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs."""
+    """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs;
+    ``check(cfg)``, if named, checks the job's own settings before anything is written (raising ValueError)."""
 
     _target_: str = MISSING
     name: str = MISSING
+    check: Optional[str] = None
 
 
 @dataclass
@@ -175,6 +177,28 @@ class Gym:
         number("gym.max_delta", self.max_delta, 0, ends="(]")
 
 
+class Algorithm(StrEnum):
+    """``rl.algorithm``: the stable-baselines3 algorithms of the RL baselines (:mod:`mpl.gym.baseline`)."""
+
+    sac = "sac"
+    ppo = "ppo"
+
+
+@dataclass
+class RL:
+    algorithm: Algorithm = MISSING
+    timesteps: int = MISSING
+    train_uncertainty: float = MISSING
+    train_envs: int = MISSING
+    hyperparameters: Any = MISSING  # passed to the algorithm, which checks them
+    progress_bar: bool = MISSING
+
+    def __post_init__(self) -> None:
+        integer("rl.timesteps", self.timesteps, 1)
+        number("rl.train_uncertainty", self.train_uncertainty, 0)
+        integer("rl.train_envs", self.train_envs, 1)
+
+
 @dataclass
 class MplConfig:
     job: Job = MISSING
@@ -192,6 +216,7 @@ class MplConfig:
     train: Train = MISSING
     paper: Optional[Paper] = MISSING
     gym: Gym = MISSING
+    rl: Optional[RL] = MISSING
     sweep_plot: str = MISSING  # checked against the configured task's axes by validate()
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.
@@ -281,6 +306,10 @@ def check_everything(cfg: DictConfig) -> None:
 
         build_components(cfg)
         instantiate(cfg.executor)
+    if cfg.job.check:
+        from hydra.utils import get_method
+
+        get_method(cfg.job.check)(cfg)
 
 
 def _report(check, config: DictConfig) -> None:
