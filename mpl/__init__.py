@@ -2,7 +2,7 @@
 
 Five layers, each importing only those below it (``lint-imports`` checks it, see pyproject.toml):
 
-- :mod:`mpl.gym`: the skills as Gymnasium environments;
+- :mod:`mpl.gym`: the skills as Gymnasium environments, and the RL baselines trained on them;
 - :mod:`mpl.jobs`: what ``run.py`` runs: the config schema, evaluation, collection, training,
   executors, caches, sweeps and the paper's pipelines;
 - :mod:`mpl.records`: what a run leaves: MLflow tracking and its model registry, rerun
