@@ -43,12 +43,21 @@ class Split(StrEnum):
 SPLITS = tuple(Split)
 
 
+class ActionMode(StrEnum):
+    """``gym.action``: how the Gymnasium environments' actions set joint targets (:mod:`mpl.gym.env`)."""
+
+    delta = "delta"
+    absolute = "absolute"
+
+
 @dataclass
 class Job:
-    """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs."""
+    """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs;
+    ``check(cfg)``, if named, checks the job's own settings before anything is written (raising ValueError)."""
 
     _target_: str = MISSING
     name: str = MISSING
+    check: Optional[str] = None
 
 
 @dataclass
@@ -168,6 +177,38 @@ class Paper:
 
 
 @dataclass
+class Gym:
+    action: ActionMode = MISSING
+    max_delta: float = MISSING
+    robot: Any = MISSING  # a _target_ whose lower and upper are the arm's joint limits
+
+    def __post_init__(self) -> None:
+        number("gym.max_delta", self.max_delta, 0, ends="(]")
+
+
+class Algorithm(StrEnum):
+    """``rl.algorithm``: the stable-baselines3 algorithms of the RL baselines (:mod:`mpl.gym.baseline`)."""
+
+    sac = "sac"
+    ppo = "ppo"
+
+
+@dataclass
+class RL:
+    algorithm: Algorithm = MISSING
+    timesteps: int = MISSING
+    train_uncertainty: float = MISSING
+    train_envs: int = MISSING
+    hyperparameters: Any = MISSING  # passed to the algorithm, which checks them
+    progress_bar: bool = MISSING
+
+    def __post_init__(self) -> None:
+        integer("rl.timesteps", self.timesteps, 1)
+        number("rl.train_uncertainty", self.train_uncertainty, 0)
+        integer("rl.train_envs", self.train_envs, 1)
+
+
+@dataclass
 class MplConfig:
     job: Job = MISSING
     label: Optional[str] = MISSING
@@ -183,6 +224,8 @@ class MplConfig:
     models: Models = MISSING
     train: Train = MISSING
     paper: Optional[Paper] = MISSING
+    gym: Gym = MISSING
+    rl: Optional[RL] = MISSING
     sweep_plot: str = MISSING  # checked against the configured task's axes by validate()
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.
@@ -285,6 +328,10 @@ def check_everything(cfg: DictConfig) -> None:
 
         build_components(cfg)
         instantiate(cfg.executor)
+    if cfg.job.check:
+        from hydra.utils import get_method
+
+        get_method(cfg.job.check)(cfg)
 
 
 def _report(check, config: DictConfig) -> None:
