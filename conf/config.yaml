@@ -108,6 +108,8 @@ gym:
 
 # The RL baselines' settings (set by +experiment=rl_baseline, documented there).
 rl: null
+# The behaviour-cloning baseline's settings (set by +experiment=bc_baseline, documented there).
+bc: null
 
 # The paper and transfer pipelines' settings (set by +experiment=paper).
 paper: null

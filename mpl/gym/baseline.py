@@ -16,7 +16,7 @@ does (``summary.json``, ``episodes.csv``), so the rows join the other methods' t
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -148,30 +148,38 @@ def rl_params(cfg: DictConfig) -> dict[str, object]:
 
 def rl_job(cfg: DictConfig, out: Path) -> Mapping[str, Any]:
     """Train (or load) the agent, run it on the evaluation environments, write and log the summary."""
-    torch.set_num_threads(1)  # small networks: a second thread does not help, and on shared cores it costs much
     check(cfg)  # a bad setting fails here, before any run exists (run.py has checked already)
+    extra = {"rl": OmegaConf.to_container(cfg.rl, resolve=True), "gym": OmegaConf.to_container(cfg.gym, resolve=True)}
+    return baseline_job(cfg, out, label(cfg), rl_params(cfg), extra, trained_agent)
+
+
+def baseline_job(cfg: DictConfig, out: Path, name: str, params: Mapping[str, object], extra: Any,
+                 trained: Callable[[DictConfig, Path, JobRun | None], tuple[Any, dict[str, Any]]]) -> Mapping[str, Any]:
+    """A policy learnt end to end (``trained`` gives it, with ``predict(obs, deterministic)`` and its
+    training stats) run on the evaluation environments; the summary written and logged as
+    :func:`mpl.jobs.app.evaluate_job` does. ``params`` and ``extra`` (the job key's) are its own settings."""
+    torch.set_num_threads(1)  # small networks: a second thread does not help, and on shared cores it costs much
     env = MplEnv(cfg)
-    name, task = label(cfg), env.task
-    key = job_key(cfg, "", {"rl": OmegaConf.to_container(cfg.rl, resolve=True), "gym": OmegaConf.to_container(cfg.gym, resolve=True)})
-    with job_run(cfg, f"{cfg.name} {name} {task_point(cfg, task)}", out, key) as run:
+    task = env.task
+    with job_run(cfg, f"{cfg.name} {name} {task_point(cfg, task)}", out, job_key(cfg, "", extra)) as run:
         if run:
-            run.log_params({**job_params(cfg, name, task), **rl_params(cfg)})
+            run.log_params({**job_params(cfg, name, task), **params})
             log_config(run, cfg, out)
-        agent, stats = trained_agent(cfg, out, run)
+        agent, stats = trained(cfg, out, run)
         start = time.perf_counter()
         records = [run_episode(agent, env, str(cfg.eval.split), i) for i in range(int(cfg.eval.n_envs))]
         summary = summarize(records)
-        extra = {"method": name, **axis_values(cfg, task), "simulator": choices(cfg)["simulator"], "split": cfg.eval.split,
-                 "seed": int(cfg.seed), "wall_time": time.perf_counter() - start, **stats}
+        info = {"method": name, **axis_values(cfg, task), "simulator": choices(cfg)["simulator"], "split": cfg.eval.split,
+                "seed": int(cfg.seed), "wall_time": time.perf_counter() - start, **stats}
         write_episodes(out / "episodes.csv", records)
-        write_summary(out / "summary.json", summary, {name: summary}, extra)
+        write_summary(out / "summary.json", summary, {name: summary}, info)
         if run:
-            run.log_metrics({**summary, "wall_time": extra["wall_time"], "train_wall_time": stats["train_wall_time"]})
+            run.log_metrics({**summary, "wall_time": info["wall_time"], "train_wall_time": stats["train_wall_time"]})
             for path in (out / "episodes.csv", out / "summary.json", *(out / "training").glob("*.csv")):
                 run.log_artifact(path)
     env.close()
-    trained = "trained" if stats["trained_now"] else "loaded from the cache, trained"
-    print(f"\n{cfg.name}: {name} {trained} on {stats['train_timesteps']} timesteps ({stats['train_episodes']} episodes, "
+    trained_now = "trained" if stats["trained_now"] else "loaded from the cache, trained"
+    print(f"\n{cfg.name}: {name} {trained_now} on {stats['train_timesteps']} timesteps ({stats['train_episodes']} episodes, "
           f"{stats['train_wall_time']:.0f} s); {task_point(cfg, task)}, {cfg.eval.split} split -> {out}")
     print(format_table({name: summary}))
     return summary

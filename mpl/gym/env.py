@@ -69,6 +69,15 @@ class JointActions:
             targets = self.lower + (action + 1.0) / 2.0 * (self.upper - self.lower)
         return np.clip(targets, self.lower, self.upper)
 
+    def actions(self, targets: np.ndarray, joints: np.ndarray) -> np.ndarray:
+        """The actions (in [-1, 1]) nearest to reaching ``targets`` from ``joints``: :meth:`targets`'
+        inverse where the targets are within reach, clipped where they are not (rows may be batched)."""
+        if self.mode == ActionMode.delta:
+            action = (targets - joints) / self.max_delta
+        else:
+            action = 2.0 * (targets - self.lower) / (self.upper - self.lower) - 1.0
+        return np.clip(action, -1.0, 1.0)
+
 
 def joint_actions(cfg: DictConfig) -> JointActions:
     """The configured action mapping (``gym``): the robot's joint limits from ``gym.robot``."""

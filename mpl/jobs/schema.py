@@ -209,6 +209,29 @@ class RL:
 
 
 @dataclass
+class BC:
+    episodes: int = MISSING
+    train_uncertainty: float = MISSING
+    hidden: list[int] = MISSING
+    epochs: int = MISSING
+    patience: int = MISSING
+    batch_size: int = MISSING
+    lr: float = MISSING
+    val_fraction: float = MISSING
+
+    def __post_init__(self) -> None:
+        integer("bc.episodes", self.episodes, 2)
+        number("bc.train_uncertainty", self.train_uncertainty, 0)
+        for units in self.hidden:
+            integer("bc.hidden", units, 1)
+        integer("bc.epochs", self.epochs, 1)
+        integer("bc.patience", self.patience, 1)
+        integer("bc.batch_size", self.batch_size, 2)
+        number("bc.lr", self.lr, 0, ends="()")
+        number("bc.val_fraction", self.val_fraction, 0, 1, "()")
+
+
+@dataclass
 class MplConfig:
     job: Job = MISSING
     label: Optional[str] = MISSING
@@ -226,6 +249,7 @@ class MplConfig:
     paper: Optional[Paper] = MISSING
     gym: Gym = MISSING
     rl: Optional[RL] = MISSING
+    bc: Optional[BC] = MISSING
     sweep_plot: str = MISSING  # checked against the configured task's axes by validate()
     model: Any = MISSING
     # The plugin groups: free-form here, checked by the plugins when instantiated.

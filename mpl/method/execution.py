@@ -33,7 +33,9 @@ class Segment:
 
 @dataclass
 class Episode:
-    """What happened in one episode; ``observations`` has one row per timestep (an observation vector each)."""
+    """What happened in one episode; ``observations`` has one row per timestep (an observation
+    vector each), ``actions`` one per step (the arm's joint targets executed after the observation
+    of the same row)."""
 
     success: bool
     steps: int
@@ -41,6 +43,7 @@ class Episode:
     segments: list[Segment]
     observations: np.ndarray
     info: dict = field(default_factory=dict)
+    actions: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def choices(self) -> list[int]:
@@ -84,7 +87,7 @@ def run_episode(
     obs = sim.observe()
     if observer:
         observer(0, obs)
-    trace = [obs.vector()]
+    trace, actions = [obs.vector()], []
     history: deque[Observation] = deque([obs], maxlen=max(1, selector.history))
     segments: list[Segment] = []
     policy: PlanPolicy | None = None
@@ -100,7 +103,8 @@ def run_episode(
         rule.reset(obs, policy, goal)
         start, start_distance, context, image = t, goal.distance(obs), plan_context(obs, policy), obs.depth
         while t < max_steps:
-            sim.execute(policy.act(obs))
+            actions.append(policy.act(obs))
+            sim.execute(actions[-1])
             t += 1
             obs = sim.observe()
             if not np.all(np.isfinite(obs.vector())):
@@ -119,4 +123,5 @@ def run_episode(
         distance_to_goal=goal.distance(obs),
         segments=segments,
         observations=np.array(trace),
+        actions=np.array(actions),
     )
