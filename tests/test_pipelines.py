@@ -110,3 +110,20 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
     again, _, _ = run_py(tmp_path, *args)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 6
+
+
+def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
+    """``+experiment=baselines`` at a tiny size: the paper's collection and trainings, the ensemble
+    methods (the oracle marked a ceiling), SAC, PPO and BC on the same test environments at ±0 and ±10 cm."""
+    root = tmp_path / "paper"
+    rl = '+paper.step_overrides.rl=["rl.timesteps=128","+rl.hyperparameters.ppo.n_steps=64","+rl.hyperparameters.ppo.batch_size=32"]'
+    bc = '+paper.step_overrides.bc=["bc.episodes=6","bc.epochs=3"]'
+    proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", *TINY, rl, bc)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}
+    assert sorted(commands) == ["bc", "collect", "methods", "rl", "train_f1", "train_f2"]
+    assert "rl.timesteps=128" in commands["rl"] and "rl.timesteps=128" not in commands["bc"]
+    report = (root / "cabinet_door" / "baselines_report.md").read_text()
+    for method in ("Oracle \\(ceiling\\)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
+        assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method
+    assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 6

@@ -14,3 +14,4 @@ paper:
   collect_envs: 1000                 # training episodes to collect
   overrides: []                      # extra overrides for every step
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
+  step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

@@ -31,6 +31,7 @@ from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
 from mpl.core.version import code_version
+from mpl.jobs.baselines import BASELINES
 from mpl.jobs.components import build_task
 from mpl.jobs.efficiency import EFFICIENCY
 from mpl.jobs.sweep import table
@@ -500,4 +501,5 @@ PIPELINES = {
     "transfer": (transfer_steps, write_transfer_report, TRANSFER_FIGURES),
     "images": (image_steps, write_image_report, IMAGE_FIGURES),
     "data_efficiency": EFFICIENCY,
+    "baselines": BASELINES,
 }

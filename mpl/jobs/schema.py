@@ -166,6 +166,7 @@ class Paper:
     collect_envs: int = MISSING
     overrides: list[str] = MISSING
     episodes: Optional[list[int]] = MISSING
+    step_overrides: Optional[dict[str, list[str]]] = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
