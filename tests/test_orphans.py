@@ -19,18 +19,20 @@ def stored_episodes(cache: Path) -> int:
     return len(list((cache / "episodes").rglob("*.pkl"))) if cache.exists() else 0
 
 
-def kill_midway(cmd: list[str], tmp_path: Path, started: int = 2) -> tuple[int, list[psutil.Process]]:
-    """Start ``cmd``; once ``started`` episodes are stored, SIGKILL its main process. Returns its pid and
-    every process it had started by then (taken before the kill)."""
+def kill_midway(cmd: list[str], tmp_path: Path, started: int = 2) -> tuple[list[psutil.Process], list[str]]:
+    """Start ``cmd``; once ``started`` episodes are stored, SIGKILL its main process. Returns every
+    process it had started by then and their command lines, both taken before the kill (after it,
+    the workers end, as they should, and their command lines can no longer be read)."""
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 180
     while stored_episodes(tmp_path / "cache") < started and time.time() < deadline and proc.poll() is None:
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it could be killed"
     children = psutil.Process(proc.pid).children(recursive=True)
+    lines = [command_line(p) for p in children]
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    return proc.pid, children
+    return children, lines
 
 
 def command_line(process: psutil.Process) -> str:
@@ -55,9 +57,9 @@ def survivors(children: list[psutil.Process], marker: str | None = None) -> list
 
 def test_local_workers_end_with_a_killed_job(tmp_path):
     cmd, _, _ = run_command(tmp_path, "eval.n_envs=60", "eval.workers=2", "tracking.enabled=false")
-    _, children = kill_midway(cmd, tmp_path)
-    workers = [p for p in children if "multiprocessing" in command_line(p)]
-    assert len(workers) >= 2, [command_line(p) for p in children]
+    children, lines = kill_midway(cmd, tmp_path)
+    workers = [p for p, line in zip(children, lines) if "multiprocessing" in line]
+    assert len(workers) >= 2, lines
     left = survivors(children)
     for pid in left:  # do not leave them to the next test
         psutil.Process(int(pid.split()[0])).kill()
@@ -68,7 +70,7 @@ def test_a_killed_job_takes_its_ray_instance_with_it(tmp_path, netns):  # noqa: 
     ray_tmp = tempfile.mkdtemp(prefix="mplray-", dir="/tmp")  # Ray's socket paths must stay short
     cmd, _, _ = run_command(tmp_path, "eval.n_envs=60", "eval.workers=2", "tracking.enabled=false", "executor=ray",
                             "executor.num_cpus=0.5", f"executor.temp_dir={ray_tmp}")
-    _, children = kill_midway(["ip", "netns", "exec", netns, *cmd], tmp_path)
+    children, _ = kill_midway(["ip", "netns", "exec", netns, *cmd], tmp_path)
     names = [p.name() for p in children]
     assert "raylet" in names and any(n.startswith("ray::EpisodeActor") for n in names), names
     left = survivors(children, marker=ray_tmp)

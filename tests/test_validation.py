@@ -95,9 +95,13 @@ PLUGIN_GROUPS = ("task", "simulator", "planner", "switching", "executor")
 PLUGIN_OPTIONS = [f"{g.name}={f.stem}" for g in sorted(CONF.iterdir()) if g.name in PLUGIN_GROUPS for f in sorted(g.glob("*.yaml"))]
 
 
+#: Schema sections that are null unless an experiment sets them: their keys are checked there.
+SECTION_EXPERIMENTS = {"rl": "+experiment=rl_baseline", "bc": "+experiment=bc_baseline"}
+
+
 def _float_cases() -> list[tuple[str, str]]:
     """(option, key) for every float key of the schema and of every option of the plugin groups."""
-    cases = {("", key) for key, _, hint in _schema_fields() if hint is float}
+    cases = {(SECTION_EXPERIMENTS.get(key.split(".")[0], ""), key) for key, _, hint in _schema_fields() if hint is float}
     for option in PLUGIN_OPTIONS:
         group = option.split("=")[0]
         leaves = _float_leaves(OmegaConf.to_container(compose_config(option), resolve=True, throw_on_missing=False))

@@ -57,7 +57,7 @@ class Job:
 
     _target_: str = MISSING
     name: str = MISSING
-    check: Optional[str] = None
+    check: Optional[str] = MISSING
 
 
 @dataclass
