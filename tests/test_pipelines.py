@@ -118,12 +118,16 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     root = tmp_path / "paper"
     rl = '+paper.step_overrides.rl=["rl.timesteps=128","+rl.hyperparameters.ppo.n_steps=64","+rl.hyperparameters.ppo.batch_size=32"]'
     bc = '+paper.step_overrides.bc=["bc.episodes=6","bc.epochs=3"]'
-    proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", *TINY, rl, bc)
+    sizes = ["paper.collect_envs=4", "paper.episodes=[3,4]", 'paper.overrides=["eval.n_envs=4","train.epochs=3"]']
+    proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", *sizes, rl, bc)
     assert proc.returncode == 0, proc.stderr[-3000:]
     commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}
-    assert sorted(commands) == ["bc", "collect", "methods", "rl", "train_f1", "train_f2"]
+    assert sorted(commands) == ["bc", "collect", "eval_f2_3ep", "eval_f2_4ep", "eval_rand_progress", "methods", "rl",
+                                "train_f1", "train_f2", "train_f2_3ep", "train_f2_4ep"]
     assert "rl.timesteps=128" in commands["rl"] and "rl.timesteps=128" not in commands["bc"]
     report = (root / "cabinet_door" / "baselines_report.md").read_text()
     for method in ("Oracle \\(ceiling\\)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
         assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method
     assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 6
+    assert "## Data efficiency" in report and re.search(r"^\| 3 \| \d+ \(\d+ / \d+\) \|", report, re.M)
+    assert (root / "cabinet_door" / "data_efficiency.png").stat().st_size > 1000

@@ -8,3 +8,5 @@ defaults:
   - paper
   - override /job: baselines
 name: baselines
+paper:
+  episodes: [50, 100, 250, 500, 1000]   # the data-efficiency sizes (training episodes)

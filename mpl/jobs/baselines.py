@@ -1,18 +1,21 @@
 """``+experiment=baselines``: what a researcher would pick instead of a learned ``best``, beside it,
 on the same test environments at ±0 and ±10 cm: the oracle's ceiling, LearnedF2, LearnedF1 and
 RandProgress (plan ensembles), and policies learnt end to end from the same experience: SAC and
-PPO (``+experiment=rl_baseline``) and behaviour cloning (``+experiment=bc_baseline``).
+PPO (``+experiment=rl_baseline``) and behaviour cloning (``+experiment=bc_baseline``); and how
+LearnedF2 grows with its data (the steps of ``+experiment=data_efficiency``).
 
 Steps: the paper's collection and F1/F2 trainings (the same steps as ``+experiment=paper``'s, so
-their folders serve both), one sweep of the ensemble methods with those models, the RL sweep and
-the BC sweep. ``paper.step_overrides.<step>`` adds overrides to one step only (e.g. a tiny
-``rl.timesteps`` for ``rl``). The report has one table and each method against LearnedF2 at ±10 cm
-with its paired interval. :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its
+their folders serve both), one sweep of the ensemble methods with those models, the RL sweep, the
+BC sweep, and the data-efficiency steps (:mod:`mpl.jobs.efficiency`) for ``paper.episodes``.
+``paper.step_overrides.<step>`` adds overrides to one step only (e.g. a tiny ``rl.timesteps`` for
+``rl``). The report has one table, each method against LearnedF2 at ±10 cm with its paired
+interval, and the data-efficiency table and figure. :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its
 steps are made with; they are imported where used, since that module imports this one.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -27,6 +30,7 @@ SWEEPS = ("methods", "rl", "bc")
 
 def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
     """Collect and train as the paper does, then the three sweeps."""
+    from mpl.jobs.efficiency import efficiency_steps
     from mpl.jobs.paper import Step, _collect, _common, _train, skill_args
 
     def own(step: str) -> list[str]:
@@ -40,7 +44,8 @@ def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
         pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *own("methods")], multirun=True))
     pipeline += [Step("rl", ["+experiment=rl_baseline", *own("rl")], multirun=True),
                  Step("bc", ["+experiment=bc_baseline", *own("bc")], multirun=True)]
-    return pipeline
+    names = {step.name for step in pipeline}
+    return pipeline + [step for step in efficiency_steps(cfg, folders) if step.name not in names]  # "collect" is shared
 
 
 def baseline_table(rows: list[dict]) -> list[str]:
@@ -67,6 +72,7 @@ def baseline_claims(rows: list[dict]) -> list[str]:
 
 def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
     """``out/baselines_report.md``: the table, the comparisons, and the end-to-end policies' training."""
+    from mpl.jobs.efficiency import BASELINE, efficiency_section, training_lines
     from mpl.jobs.paper import _describe, _rows, _steps_table, skill_args
 
     rows = [r for step in SWEEPS for r in _rows(folders[step])]
@@ -84,7 +90,10 @@ def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wal
         "| policy learnt end to end | training timesteps | training episodes | training wall time (s) |",
         "| --- | --- | --- | --- |",
         *[f"| {m} | {r['train_timesteps']} | {r['train_episodes']} | {r['train_wall_time']:.0f} |" for m, r in trained.items()],
-        "",
+        "", "## Data efficiency (LearnedF2, ±10 cm)", "",
+        *training_lines(json.loads((folders["collect"] / "summary.json").read_text()),
+                        json.loads((folders[BASELINE] / "summary.json").read_text())["n_episodes"]),
+        "", *efficiency_section(folders, out, task),
     ]
     path = out / "baselines_report.md"
     path.write_text("\n".join(lines))
