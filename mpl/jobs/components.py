@@ -58,6 +58,11 @@ def _renders(target: str) -> bool:
         return False
 
 
+def _renderers() -> list[str]:
+    """The ``simulator`` options whose world renders sensors."""
+    return [name for name, t in _options("simulator").items() if _renders(t)]
+
+
 def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
     """The configured simulator for ``task``; with a sensor configured (``sensors``), the sensor
     built and handed to it as ``camera``. A simulator that cannot render (no class attribute
@@ -67,7 +72,7 @@ def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
     target = str(cfg.simulator._target_)
     if not _renders(target):
         reason = getattr(get_class(target), "no_render_reason", "")
-        can = [name for name, t in _options("simulator").items() if _renders(t)]
+        can = _renderers()
         raise ConfigError(f"simulator={_option('simulator', target)} cannot render{f' ({reason})' if reason else ''}: "
                           f"sensors={_option('sensors', str(cfg.sensors._target_))} needs simulator={' or '.join(can)}")
     return instantiate(cfg.simulator, task=task, camera=instantiate(cfg.sensors, _convert_="all"), _convert_="all")
@@ -80,7 +85,7 @@ def check_images(selector: Selector, simulator: Simulator) -> None:
     if shape is None or (camera is not None and (camera.height, camera.width) == tuple(shape)):
         return
     if camera is None:
-        can = [name for name, t in _options("simulator").items() if _renders(t)]
+        can = _renderers()
         raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images and no camera is configured: "
                           f"add sensors=depth (simulator={' or '.join(can)})")
     raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images, the camera gives "
