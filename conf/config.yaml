@@ -92,6 +92,7 @@ train:
   lr: 0.001
   weight_decay: 0.0001
   patience: 30          # epochs without a better validation loss before stopping
+  members: 1            # networks trained (member k from seed + k, on its own split) and averaged; 1: the paper's one
   register: true        # register the model in MLflow's registry as mpl-best-<features>
 
 # The Gymnasium environments (mpl.gym: `gymnasium.make("mpl/DoorClose-v0", overrides=[...])`, see README).

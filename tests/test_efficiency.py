@@ -69,6 +69,9 @@ def test_a_bad_train_episodes_is_one_clear_error_and_writes_nothing(tmp_path, ep
     ("paper.episodes=[1,10]", "got [1, 10]"),
     ("paper.episodes=[50,2000]", "got [50, 2000]"),
     ("paper.episodes=null", "paper.episodes: the data-efficiency pipeline needs its training-set sizes"),
+    ("paper.members=[5,1]", "paper.members must be an increasing list of train.members values (1 or more); got [5, 1]"),
+    ("paper.members=[0,5]", "got [0, 5]"),
+    ("paper.members=[]", "got []"),
 ])
 def test_bad_pipeline_sizes_are_refused(override, message):
     cfg = compose_config("+experiment=data_efficiency", override)
@@ -79,6 +82,7 @@ def test_bad_pipeline_sizes_are_refused(override, message):
 
 def test_the_pipeline_sizes_are_the_issues_and_other_pipelines_need_none():
     assert list(compose_config("+experiment=data_efficiency").paper.episodes) == [50, 100, 250, 500, 1000]
+    assert list(compose_config("+experiment=data_efficiency").paper.members) == [1, 5]
     paper = compose_config("+experiment=paper", "paper.collect_envs=8")  # a quick pass of the paper, no sizes checked
     assert paper.paper.episodes is None
     validate(paper)

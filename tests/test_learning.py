@@ -10,7 +10,7 @@ from mpl.core.rng import stream
 from mpl.jobs.collection import collect
 from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, DatasetError
 from mpl.method.ensemble import create_ensemble
-from mpl.method.learning import ModelError, ProgressRegressor, featurize, split_by_episode, train_regressor
+from mpl.method.learning import AveragedRegressor, ModelError, ProgressRegressor, featurize, split_by_episode, train_regressor
 from mpl.records.registry import load_regressor
 from plugins.features import F1, F2
 from plugins.selectors import LearnedSelector
@@ -222,7 +222,38 @@ def test_training_is_deterministic(small_dataset, tmp_path):
     runs = []
     for name in ("a", "b"):
         (tmp_path / name).mkdir()
-        result, _ = train(cfg, dataset, F2(), tmp_path / name, None)
+        (result,), _ = train(cfg, dataset, F2(), tmp_path / name, None)
         runs.append((result.val_loss, result.model.state_dict()))
     assert runs[0][0] == runs[1][0]
     assert all(np.array_equal(runs[0][1][k], runs[1][1][k]) for k in runs[0][1])
+
+
+def test_members_are_trained_from_consecutive_seeds_and_averaged(small_dataset, tmp_path):
+    """``train.members=3``: member k is exactly the model ``train.members=1 seed=k`` trains (its own
+    split and initial weights); the saved file reads back as their average, and scores as it."""
+    from mpl.jobs.training import train
+
+    dataset, _, _ = small_dataset
+    alone = []
+    for seed in (0, 1, 2):
+        (tmp_path / f"s{seed}").mkdir()
+        cfg = compose_config("+experiment=train", "train.epochs=8", "tracking.enabled=false", f"seed={seed}")
+        alone.append(train(cfg, dataset, F2(), tmp_path / f"s{seed}", None)[0][0].model)
+    (tmp_path / "avg").mkdir()
+    cfg = compose_config("+experiment=train", "train.epochs=8", "tracking.enabled=false", "train.members=3")
+    results, path = train(cfg, dataset, F2(), tmp_path / "avg", None)
+    assert len(results) == 3 and len({r.n_val for r in results} | {tuple(r.val_loss) for r in results}) > 1
+    model = load_regressor(str(path))
+    assert isinstance(model, AveragedRegressor) and model.spec()["members"] == 3 and model.input_dim == F2.dim
+    assert [m.digest() for m in model.members] == [m.digest() for m in alone]
+    x, _, _ = featurize(dataset, F2())
+    expected = np.mean([m.predict(x[:7]) for m in alone], axis=0)
+    assert np.allclose(model.predict(x[:7]), expected, atol=1e-6)
+    assert not np.allclose(model.predict(x[:7]), alone[0].predict(x[:7]))
+
+
+def test_an_average_needs_members_of_one_spec():
+    with pytest.raises(ValueError, match="two or more members of one spec"):
+        AveragedRegressor([ProgressRegressor(29), ProgressRegressor(175)])
+    with pytest.raises(ValueError, match="two or more members"):
+        AveragedRegressor([ProgressRegressor(29)])

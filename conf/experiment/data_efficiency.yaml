@@ -11,3 +11,4 @@ defaults:
 name: data_efficiency
 paper:
   episodes: [50, 100, 250, 500, 1000]
+  members: [1, 5]                      # one network (the paper's), and the average of 5 (train.members=5)

@@ -14,4 +14,5 @@ paper:
   collect_envs: 1000                 # training episodes to collect
   overrides: []                      # extra overrides for every step
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
+  members: [1]                       # the data-efficiency models' train.members: one model of each size for each
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

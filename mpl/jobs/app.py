@@ -165,15 +165,18 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
         _start(cfg, out, label, task, run)
         if run:
             log_dataset(run, dataset, Path(cfg.train.dataset))
-        result, model_path = train(cfg, dataset, features, out, run)
+        results, model_path = train(cfg, dataset, features, out, run)
+    first, best = results[0], [min(r.val_loss) for r in results]
     summary = {"model": str(model_path), "features": type(features).__name__, "input_dim": features.dim,
-               "best_val_loss": min(result.val_loss), "baseline_val_loss": result.baseline_val_loss,
-               "first_val_loss": result.val_loss[0], "best_epoch": result.best_epoch, "epochs": len(result.val_loss),
-               "n_train": result.n_train, "n_val": result.n_val, "n_episodes": dataset.n_episodes,
+               "best_val_loss": sum(best) / len(best), "baseline_val_loss": first.baseline_val_loss,
+               "first_val_loss": first.val_loss[0], "best_epoch": first.best_epoch, "epochs": len(first.val_loss),
+               "n_train": first.n_train, "n_val": first.n_val, "n_episodes": dataset.n_episodes,
+               "members": len(results), "member_val_losses": best,
                "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}
     write_summary(out / "summary.json", summary, {}, {})
-    print(f"\ntrained {label} on {result.n_train} samples: validation MSE {summary['best_val_loss']:.4f} "
-          f"(predicting the mean: {result.baseline_val_loss:.4f}), best epoch {result.best_epoch} -> {model_path}")
+    average = f"the mean of {len(results)} members' " if len(results) > 1 else ""
+    print(f"\ntrained {label} on {first.n_train} samples: {average}validation MSE {summary['best_val_loss']:.4f} "
+          f"(predicting the mean: {first.baseline_val_loss:.4f}), best epoch {first.best_epoch} -> {model_path}")
     return summary
 
 

@@ -1,9 +1,10 @@
 """``+experiment=data_efficiency``: the learned ``best`` (F2) against the number of training episodes.
 
 Steps: the paper's collection (the same step as ``+experiment=paper``'s, so one folder serves
-both), F2 trained on the first N of its episodes for each N in ``paper.episodes``
-(``train.episodes=N``, kept out of the model registry so that ``models:/mpl-best-f2/latest``
-stays a model of all the data), each model run as LearnedF2 at ±10 cm on the test environments
+both), F2 trained on the first N of its episodes for each N in ``paper.episodes`` and each K in
+``paper.members`` (``train.episodes=N train.members=K``: one network, the paper's, or the average
+of K; kept out of the model registry so that ``models:/mpl-best-f2/latest`` stays a model of all
+the data), each model run as LearnedF2 (or LearnedF2 xK) at ±10 cm on the test environments
 (``+experiment=data_efficiency_eval``), and RandProgress there as the reference without learning.
 The report has a table and a figure of success (and steps, distance to goal) against episodes.
 :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its steps are made with;
@@ -26,12 +27,21 @@ FIGURE = "data_efficiency.png"
 BASELINE = "eval_rand_progress"
 
 
-def train_step(n: int) -> str:
-    return f"train_f2_{n}ep"
+def _size(n: int, members: int) -> str:
+    return f"{n}ep" if members == 1 else f"{n}ep_x{members}"
 
 
-def eval_step(n: int) -> str:
-    return f"eval_f2_{n}ep"
+def train_step(n: int, members: int) -> str:
+    return f"train_f2_{_size(n, members)}"
+
+
+def eval_step(n: int, members: int) -> str:
+    return f"eval_f2_{_size(n, members)}"
+
+
+def method_name(members: int) -> str:
+    """LearnedF2, or LearnedF2 x5 for the average of 5 networks."""
+    return "LearnedF2" if members == 1 else f"LearnedF2 x{members}"
 
 
 def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
@@ -40,13 +50,16 @@ def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
 
     evaluate = ["+experiment=data_efficiency_eval", *skill_args(), *_common(cfg)]
     pipeline = [_collect("collect", cfg), Step(BASELINE, ["method=rand_progress", *evaluate])]
-    for n in cfg.paper.episodes:
-        if "collect" in folders:
-            pipeline.append(_train(train_step(n), cfg, "f2", folders["collect"] / "dataset.npz",
-                                   (f"train.episodes={n}", "train.register=false")))
-        if train_step(n) in folders:
-            pipeline.append(Step(eval_step(n), ["method=learned_f2", f"label=LearnedF2-{n}ep",
-                                                f"models.f2={folders[train_step(n)] / 'model.pt'}", *evaluate]))
+    for members in cfg.paper.members:
+        for n in cfg.paper.episodes:
+            train = train_step(n, members)
+            if "collect" in folders:
+                pipeline.append(_train(train, cfg, "f2", folders["collect"] / "dataset.npz",
+                                       (f"train.episodes={n}", f"train.members={members}", "train.register=false")))
+            if train in folders:
+                pipeline.append(Step(eval_step(n, members), [
+                    "method=learned_f2", f"label={method_name(members).replace(' ', '-')}-{n}ep",
+                    f"models.f2={folders[train] / 'model.pt'}", *evaluate]))
     return pipeline
 
 
@@ -55,14 +68,15 @@ def _summary(folder: Path) -> dict:
 
 
 def efficiency_rows(folders: dict[str, Path]) -> list[dict]:
-    """One row per training-set size, in the pipeline's order: the evaluation's summary (as
-    method LearnedF2), with ``episodes`` and the training's summary under ``train``."""
+    """One row per model (training-set size and members), in the pipeline's order: the evaluation's
+    summary (as method LearnedF2 or LearnedF2 xK), with ``episodes``, ``members`` and the
+    training's summary under ``train``."""
     rows = []
     for name, folder in folders.items():
-        if name.startswith("train_f2_"):
-            train = _summary(folder)
-            evaluation = _summary(folders[eval_step(train["n_episodes"])])
-            rows.append({**evaluation, "method": "LearnedF2", "episodes": train["n_episodes"], "train": train})
+        if name.startswith("eval_f2_"):  # its model's folder is train_f2_...
+            train, evaluation = _summary(folders["train" + name.removeprefix("eval")]), _summary(folder)
+            rows.append({**evaluation, "method": method_name(train["members"]), "episodes": train["n_episodes"],
+                         "members": train["members"], "train": train})
     return rows
 
 
@@ -72,27 +86,31 @@ def goal_line(rows: list[dict]) -> str:
     reached = [r for r in small if r["success_rate"] >= GOAL_SUCCESS]
     goal = f"LearnedF2 at {GOAL_SUCCESS:.2f} or more at ±10 cm with {GOAL_EPISODES} training episodes or fewer"
     if reached:
-        return f"- {goal}: **met** ({reached[0]['success_rate']:.2f} with {reached[0]['episodes']} episodes)."
+        return f"- {goal}: **met** ({reached[0]['success_rate']:.2f}, {reached[0]['method']} with {reached[0]['episodes']} episodes)."
     if not small:
         return f"- {goal}: not measured (no size of {GOAL_EPISODES} episodes or fewer)."
     top = max(small, key=lambda r: r["success_rate"])
-    return f"- {goal}: **not met** (at most {top['success_rate']:.2f}, with {top['episodes']} episodes)."
+    return f"- {goal}: **not met** (at most {top['success_rate']:.2f}, {top['method']} with {top['episodes']} episodes)."
 
 
-def _row(label: str, samples: str, mse: str, r: dict) -> str:
-    return (f"| {label} | {samples} | {mse} | {r['success_rate']:.2f} ± {r['success_std']:.2f} | "
+def _row(cells: tuple[str, ...], r: dict) -> str:
+    return (f"| {' | '.join(cells)} | {r['success_rate']:.2f} ± {r['success_std']:.2f} | "
             f"{r['mean_steps']:.1f} ± {r['std_steps']:.1f} | {r['mean_distance_to_goal']:.3f} ± {r['std_distance_to_goal']:.3f} |")
 
 
 def efficiency_table(rows: list[dict], baseline: dict, unit: str) -> list[str]:
+    """A row per model; the validation MSE of an average is its members' mean (each on its own split)."""
+    def cells(r: dict) -> tuple[str, ...]:
+        t = r["train"]
+        return (r["method"], str(r["episodes"]), f"{t['n_train'] + t['n_val']} ({t['n_train']} / {t['n_val']})",
+                f"{t['best_val_loss']:.4f} ({t['baseline_val_loss']:.4f})")
+
     return [
-        f"| training episodes | samples (train / val) | validation MSE (predicting the mean) | success | steps | "
+        f"| model | training episodes | samples (train / val) | validation MSE (predicting the mean) | success | steps | "
         f"distance to goal ({unit}) |",
-        "| --- | --- | --- | --- | --- | --- |",
-        _row("0 (RandProgress, no learning)", "-", "-", baseline),
-        *[_row(str(r["episodes"]), f"{r['train']['n_train'] + r['train']['n_val']} ({r['train']['n_train']} / "
-               f"{r['train']['n_val']})", f"{r['train']['best_val_loss']:.4f} ({r['train']['baseline_val_loss']:.4f})", r)
-          for r in rows],
+        "| --- | --- | --- | --- | --- | --- | --- |",
+        _row(("RandProgress (no learning)", "0", "-", "-"), baseline),
+        *[_row(cells(r), r) for r in rows],
     ]
 
 
@@ -100,7 +118,7 @@ def efficiency_section(folders: dict[str, Path], out: Path, task: Task) -> list[
     """The table, the figure (drawn to ``out/data_efficiency.png``) and the goal, as report lines."""
     rows, baseline = efficiency_rows(folders), {**_summary(folders[BASELINE]), "method": "RandProgress"}
     plot_against(rows, "episodes", out / FIGURE, "training episodes", task.progress.unit,
-                 f"LearnedF2 at ±10 cm against training episodes ({rows[0]['n_episodes']} test environments)",
+                 f"the learned best (F2) at ±10 cm against training episodes ({rows[0]['n_episodes']} test environments)",
                  log_x=True, baselines=[baseline])
     return [*efficiency_table(rows, baseline, task.progress.unit),
             "", "(mean ± standard deviation over the test environments; the figure's error bars are 0.25 of it)",
@@ -132,7 +150,9 @@ def training_lines(collect: dict, n_test: int) -> list[str]:
         f"Training data: the first N of the {collect['n_episodes']} train-split episodes at ±10 cm that `+experiment=paper`",
         f"collects ({collect['n_samples']} samples in all), whole episodes only (`train.episodes=N`); 20% of each subset's",
         "episodes are held out for validation and early stopping, so each validation MSE is on its own subset. Every model",
-        f"then runs as LearnedF2 on the same {n_test} test environments at ±10 cm, as does RandProgress.",
+        f"then runs as LearnedF2 on the same {n_test} test environments at ±10 cm, as does RandProgress. LearnedF2 xK",
+        "is the average of K networks, network k trained from seed k on its own split (`train.members=K`): a small",
+        "training set gives networks that choose differently from seed to seed, and their average varies less.",
     ]
 
 

@@ -142,12 +142,13 @@ class Train:
     lr: float = MISSING
     weight_decay: float = MISSING
     patience: int = MISSING
+    members: int = MISSING
     register: bool = MISSING
 
     def __post_init__(self) -> None:
         integer("train.episodes", self.episodes, 2, optional=True)  # the split needs a train and a validation episode
         number("train.val_fraction", self.val_fraction, 0, 1, "()")
-        for key in ("epochs", "batch_size", "patience"):
+        for key in ("epochs", "batch_size", "patience", "members"):
             integer(f"train.{key}", getattr(self, key), 1)
         number("train.lr", self.lr, 0, ends="(]")
         number("train.weight_decay", self.weight_decay, 0)
@@ -166,10 +167,14 @@ class Paper:
     collect_envs: int = MISSING
     overrides: list[str] = MISSING
     episodes: Optional[list[int]] = MISSING
+    members: list[int] = MISSING
     step_overrides: Optional[dict[str, list[str]]] = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
+        counts = list(self.members)
+        if not counts or counts != sorted(set(counts)) or counts[0] < 1:
+            raise ConfigError(f"paper.members must be an increasing list of train.members values (1 or more); got {counts}")
         if self.episodes is not None:
             sizes = list(self.episodes)
             if not sizes or sizes != sorted(set(sizes)) or not all(2 <= n <= self.collect_envs for n in sizes):

@@ -18,6 +18,7 @@ from mpl.method.dataset import Dataset  # noqa: E402
 from mpl.method.learning import (  # noqa: E402
     MODEL_ARTIFACT,
     MODEL_FILE,
+    AveragedRegressor,
     TrainResult,
     featurize,
     split_by_episode,
@@ -37,16 +38,19 @@ def registered_name(features) -> str:
     return f"mpl-best-{type(features).__name__.lower()}"
 
 
-def plot_losses(result: TrainResult, path: Path, title: str) -> Path:
+def plot_losses(results: list[TrainResult], path: Path, title: str) -> Path:
+    """Each member's training and validation loss, and its best epoch."""
     fig, ax = plt.subplots(figsize=(6, 3.8))
-    ax.plot(result.train_loss, label="train")
-    ax.plot(result.val_loss, label="validation")
-    ax.axhline(result.baseline_val_loss, color="grey", ls="--", label="predict the mean")
-    ax.axvline(result.best_epoch, color="k", lw=0.8)
+    for k, result in enumerate(results):
+        member = f" ({k})" if len(results) > 1 else ""
+        ax.plot(result.train_loss, color="C0", alpha=0.8, label=f"train{member}")
+        ax.plot(result.val_loss, color="C1", alpha=0.8, label=f"validation{member}")
+        ax.axvline(result.best_epoch, color="k", lw=0.8)
+    ax.axhline(results[0].baseline_val_loss, color="grey", ls="--", label="predict the mean")
     ax.set_xlabel("epoch")
     ax.set_ylabel("MSE (rad^2)")
     ax.set_yscale("log")
-    ax.legend()
+    ax.legend(fontsize="small", ncol=2 if len(results) > 1 else 1)
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -54,36 +58,52 @@ def plot_losses(result: TrainResult, path: Path, title: str) -> Path:
     return path
 
 
-def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[TrainResult, Path]:
+def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[list[TrainResult], Path]:
+    """Train ``train.members`` networks, member k from seed ``seed + k`` (its split of episodes and
+    its initial weights), and save the one network, or their :class:`AveragedRegressor`."""
     x, y, images = featurize(dataset, features)
-    train_mask, _ = split_by_episode(dataset.arrays["episode"], float(cfg.train.val_fraction), int(cfg.seed))
-    t = cfg.train
-    torch.manual_seed(int(cfg.seed))  # the initial weights come from torch's global stream
-    with tqdm(total=int(t.epochs), desc=f"train {type(features).__name__}", unit="epoch") as bar:
+    t, members = cfg.train, int(cfg.train.members)
+    results = []
+    with tqdm(total=int(t.epochs) * members, desc=f"train {type(features).__name__}", unit="epoch") as bar:
         def on_epoch(epoch: int, train_loss: float, val_loss: float) -> None:
             bar.update()
             bar.set_postfix(train=f"{train_loss:.4f}", val=f"{val_loss:.4f}")
 
-        result = train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=int(cfg.seed),
-                                 epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
-                                 weight_decay=float(t.weight_decay), patience=int(t.patience), images=images,
-                                 on_epoch=on_epoch)
-    model_path = result.model.save(out / MODEL_FILE)
-    figure = plot_losses(result, out / "loss.png", f"best on {type(features).__name__}")
+        for seed in range(int(cfg.seed), int(cfg.seed) + members):
+            train_mask, _ = split_by_episode(dataset.arrays["episode"], float(t.val_fraction), seed)
+            torch.manual_seed(seed)  # the initial weights come from torch's global stream
+            results.append(train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=seed,
+                                           epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
+                                           weight_decay=float(t.weight_decay), patience=int(t.patience), images=images,
+                                           on_epoch=on_epoch))
+            bar.total -= int(t.epochs) - len(results[-1].val_loss)  # early stopping left those epochs out
+    model = results[0].model if members == 1 else AveragedRegressor([r.model for r in results])
+    model_path = model.save(out / MODEL_FILE)
+    figure = plot_losses(results, out / "loss.png", f"best on {type(features).__name__}")
     if run:
-        from mlflow.entities import Metric
-
-        metrics = [Metric("train_loss", v, 0, i) for i, v in enumerate(result.train_loss)]
-        metrics += [Metric("val_loss", v, 0, i) for i, v in enumerate(result.val_loss)]
-        for i in range(0, len(metrics), 900):  # MLflow takes at most 1000 metrics per batch
-            run.client.log_batch(run.run_id, metrics=metrics[i : i + 900])
-        run.log_metrics({"best_val_loss": min(result.val_loss), "best_epoch": result.best_epoch,
-                         "baseline_val_loss": result.baseline_val_loss, "n_train": result.n_train, "n_val": result.n_val})
-        run.log_artifact(figure)
-        run.log_artifact(model_path, MODEL_ARTIFACT)
+        log_training(run, results, figure, model_path)
         if cfg.train.register:
             register(run, registered_name(features))
-    return result, model_path
+    return results, model_path
+
+
+def log_training(run: JobRun, results: list[TrainResult], figure: Path, model_path: Path) -> None:
+    """The loss curves (member k's as ``train_loss_k``/``val_loss_k`` beyond the first), the
+    first member's numbers, the figure and the model."""
+    from mlflow.entities import Metric
+
+    metrics = []
+    for k, result in enumerate(results):
+        suffix = f"_{k}" if k else ""
+        metrics += [Metric(f"train_loss{suffix}", v, 0, i) for i, v in enumerate(result.train_loss)]
+        metrics += [Metric(f"val_loss{suffix}", v, 0, i) for i, v in enumerate(result.val_loss)]
+    for i in range(0, len(metrics), 900):  # MLflow takes at most 1000 metrics per batch
+        run.client.log_batch(run.run_id, metrics=metrics[i : i + 900])
+    first = results[0]
+    run.log_metrics({"best_val_loss": min(first.val_loss), "best_epoch": first.best_epoch,
+                     "baseline_val_loss": first.baseline_val_loss, "n_train": first.n_train, "n_val": first.n_val})
+    run.log_artifact(figure)
+    run.log_artifact(model_path, MODEL_ARTIFACT)
 
 
 def dataset_input(dataset: Dataset, path: Path):

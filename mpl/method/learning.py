@@ -28,9 +28,10 @@ from mpl.core.checks import integer
 from mpl.method.dataset import WINDOW, Dataset
 from mpl.method.interfaces import FeatureSet
 
-#: 2: the optional image branch (1 had none, and reads as a model without one).
-MODEL_FORMAT = 2
-READABLE_FORMATS = (1, 2)
+#: 2: the optional image branch (1 had none, and reads as a model without one). 3: an
+#: :class:`AveragedRegressor`, ``members`` networks of one format-2 spec.
+MODEL_FORMAT, AVERAGED_FORMAT = 2, 3
+READABLE_FORMATS = (1, 2, 3)
 #: The model file (:meth:`ProgressRegressor.save`), and the run's artifact folder that holds it.
 MODEL_FILE = "model.pt"
 MODEL_ARTIFACT = "model"
@@ -63,7 +64,39 @@ class DepthEncoder(nn.Module):
         return self.net(((image - self.mean) / self.std).unsqueeze(1))
 
 
-class ProgressRegressor(nn.Module):
+class Regressor(nn.Module):
+    """What every learned ``best`` model offers: predictions from numpy, a digest of its weights
+    and a file that :func:`read_regressor` reads back (its ``spec`` and ``state_dict``)."""
+
+    input_dim: int
+    feature_set: str
+    history: int
+    image_shape: tuple[int, ...] | None
+
+    def spec(self) -> dict:
+        raise NotImplementedError
+
+    @torch.no_grad()
+    def predict(self, x: np.ndarray, image: np.ndarray | None = None) -> np.ndarray:
+        self.eval()
+        image = None if image is None else torch.as_tensor(image, dtype=torch.float32)
+        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), image).numpy()
+
+    def digest(self) -> str:
+        """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
+        h = hashlib.sha256(json.dumps(self.spec(), sort_keys=True).encode())
+        for name, tensor in self.state_dict().items():
+            h.update(name.encode())
+            h.update(tensor.detach().cpu().numpy().tobytes())
+        return h.hexdigest()[:20]
+
+    def save(self, path: Path) -> Path:
+        with atomic_path(path) as tmp:
+            torch.save({"spec": self.spec(), "state_dict": self.state_dict()}, tmp)
+        return Path(path)
+
+
+class ProgressRegressor(Regressor):
     """``layers`` fully connected layers (the last one linear), batch norm and ReLU between; with
     ``image_shape`` (height, width), a :class:`DepthEncoder` of ``channels`` and ``embedding`` too."""
 
@@ -96,33 +129,35 @@ class ProgressRegressor(nn.Module):
             x = torch.cat([x, code.expand(len(x), -1)], dim=-1)
         return self.net(x).squeeze(-1)
 
-    @torch.no_grad()
-    def predict(self, x: np.ndarray, image: np.ndarray | None = None) -> np.ndarray:
-        self.eval()
-        image = None if image is None else torch.as_tensor(image, dtype=torch.float32)
-        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), image).numpy()
-
-    def digest(self) -> str:
-        """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
-        h = hashlib.sha256(json.dumps(self.spec(), sort_keys=True).encode())
-        for name, tensor in self.state_dict().items():
-            h.update(name.encode())
-            h.update(tensor.detach().cpu().numpy().tobytes())
-        return h.hexdigest()[:20]
-
     def spec(self) -> dict:
         return {"format": MODEL_FORMAT, "input_dim": self.input_dim, "hidden": self.hidden,
                 "layers": self.layers, "feature_set": self.feature_set, "history": self.history,
                 "image_shape": None if self.image_shape is None else list(self.image_shape),
                 "channels": list(self.channels), "embedding": self.embedding}
 
-    def save(self, path: Path) -> Path:
-        with atomic_path(path) as tmp:
-            torch.save({"spec": self.spec(), "state_dict": self.state_dict()}, tmp)
-        return Path(path)
+
+class AveragedRegressor(Regressor):
+    """The mean prediction of ``members``, networks of one spec trained from different seeds, each
+    on its own split of episodes (``train.members``). On a small training set single networks
+    choose differently from seed to seed; their average varies less than any one of them."""
+
+    def __init__(self, members: Sequence[ProgressRegressor]):
+        super().__init__()
+        if len(members) < 2 or len({json.dumps(m.spec(), sort_keys=True) for m in members}) != 1:
+            raise ValueError("an AveragedRegressor needs two or more members of one spec")
+        self.members = nn.ModuleList(members)
+        first = members[0]
+        self.input_dim, self.feature_set, self.history, self.image_shape = (first.input_dim, first.feature_set,
+                                                                             first.history, first.image_shape)
+
+    def forward(self, x: torch.Tensor, image: torch.Tensor | None = None) -> torch.Tensor:
+        return torch.stack([member(x, image) for member in self.members]).mean(0)
+
+    def spec(self) -> dict:
+        return {**self.members[0].spec(), "format": AVERAGED_FORMAT, "members": len(self.members)}
 
 
-def read_regressor(path: Path, source: str) -> ProgressRegressor:
+def read_regressor(path: Path, source: str) -> Regressor:
     """The model in the ``model.pt`` file at ``path`` (named ``source`` in errors), read with
     ``weights_only``: reading it runs no code."""
     try:
@@ -131,7 +166,9 @@ def read_regressor(path: Path, source: str) -> ProgressRegressor:
         if spec.get("format") not in READABLE_FORMATS:
             raise ModelError(f"selector.model: {source} has model format {spec.get('format')!r}, this code reads "
                              f"{' or '.join(map(str, READABLE_FORMATS))}")
-        model = ProgressRegressor(**{k: v for k, v in spec.items() if k != "format"})
+        member = {k: v for k, v in spec.items() if k not in ("format", "members")}
+        model = (ProgressRegressor(**member) if spec["format"] < AVERAGED_FORMAT
+                 else AveragedRegressor([ProgressRegressor(**member) for _ in range(spec["members"])]))
         model.load_state_dict(payload["state_dict"])
     except ModelError:
         raise
@@ -140,7 +177,7 @@ def read_regressor(path: Path, source: str) -> ProgressRegressor:
     return model.eval()
 
 
-def check_compatible(model: ProgressRegressor, features: FeatureSet) -> None:
+def check_compatible(model: Regressor, features: FeatureSet) -> None:
     name = type(features).__name__
     if (model.input_dim != features.dim or (model.feature_set and model.feature_set != name)
             or (model.image_shape is not None) != features.images):

@@ -10,11 +10,11 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from mpl.method.learning import MODEL_FILE, ModelError, ProgressRegressor, read_regressor
+from mpl.method.learning import MODEL_FILE, ModelError, Regressor, read_regressor
 from mpl.records.tracking import client_for
 
 
-def load_regressor(source: str, tracking_uri: str | None = None) -> ProgressRegressor:
+def load_regressor(source: str, tracking_uri: str | None = None) -> Regressor:
     """A model from a file path or an MLflow model URI (``models:/NAME/VERSION``, ``models:/NAME/latest``,
     ``runs:/ID/model``). Either way only a ``model.pt`` is read, with ``weights_only``: loading runs no code."""
     if source is None or str(source) in ("", "???"):
