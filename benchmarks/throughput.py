@@ -3,8 +3,9 @@
     .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [KEY=VALUE ...]
     .venv/bin/python benchmarks/throughput.py --images SIMULATOR [--episodes N] [KEY=VALUE ...]
 
-The trailing Hydra overrides apply to every measurement, e.g. ``skill=drawer_close``; none: the
-door. The physics is timed on SAPIEN's steps, so the simulator stays SAPIEN. Prints, on this machine:
+The trailing Hydra overrides apply to every measurement, e.g. ``skill=drawer_close`` or
+``simulator=mujoco``; none: the door in SAPIEN. The physics is timed on the configured engine's
+own steps (SAPIEN's PhysX system, MuJoCo's ``mj_step``, PyBullet's ``stepSimulation``). Prints, on this machine:
 1. raw physics steps per second: the same scene stepped with no controller at all;
 2. full episode timesteps per second, planning, control, features (the learned F2 selector)
    and MLflow logging included, and the share of that time the physics itself takes (timed
@@ -21,11 +22,13 @@ Not a test: the numbers depend on the machine and what else runs on it.
 from __future__ import annotations
 
 import argparse
+import functools
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from common import ROOT, config
@@ -38,14 +41,27 @@ from mpl.method.learning import ProgressRegressor
 from plugins.features import F2, F3
 
 
+def bare_step(sim) -> Callable[[], None]:
+    """One physics step of ``sim``'s engine, nothing else (the engines the project has)."""
+    if hasattr(sim, "scene"):  # SAPIEN
+        return sim.scene.physx_system.step
+    if hasattr(sim, "data"):  # MuJoCo
+        import mujoco
+
+        return functools.partial(mujoco.mj_step, sim.model, sim.data)
+    import pybullet
+
+    return functools.partial(pybullet.stepSimulation, physicsClientId=sim._client)
+
+
 def raw_physics(cfg, seconds: float = 3.0) -> float:
     """Steps per second of the scene stepped bare: no controller, nothing moving."""
     sim = build_components(cfg).simulator
     sim.reset(environment_seed(cfg.seeds.val, 0))
-    scene, steps, start = sim.scene, 0, time.perf_counter()
+    step, steps, start = bare_step(sim), 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
         for _ in range(240):
-            scene.step()
+            step()
         steps += 240
     return steps / (time.perf_counter() - start)
 
@@ -76,18 +92,33 @@ class Clock:
         self.seconds, self.calls = 0.0, 0
 
 
-def clocks() -> tuple[Clock, Clock]:
-    """The physics (every ``sapien.Scene.step``) and the planning: ``plan``, ``make_policy``, the
-    time-parameterisation (done when a plan is first entered) and loading plans from the cache."""
-    import sapien
+def physics_step(cfg) -> tuple[object, str]:
+    """Where the configured simulator's engine steps its physics (patched by the clock)."""
+    target = cfg.simulator._target_
+    if "sapien" in target:
+        import sapien
 
+        return sapien.physx.PhysxCpuSystem, "step"
+    if "mujoco" in target:
+        import mujoco
+
+        return mujoco, "mj_step"
+    import pybullet
+
+    return pybullet, "stepSimulation"
+
+
+def clocks(cfg) -> tuple[Clock, Clock]:
+    """The physics (every step of the configured engine: SAPIEN's PhysX system, MuJoCo's
+    ``mj_step``, PyBullet's ``stepSimulation``) and the planning: ``plan``, ``make_policy``, the
+    time-parameterisation (done when a plan is first entered) and loading plans from the cache."""
     from mpl.jobs.store import PlanCache
     from plugins.push.planner import PushPlanner
     from plugins.push.policy import TimeParameterisation
 
     planning = Clock((PushPlanner, "plan"), (PushPlanner, "make_policy"),
                      (TimeParameterisation, "__call__"), (PlanCache, "get"))
-    return Clock((sapien.Scene, "step")), planning
+    return Clock(physics_step(cfg)), planning
 
 
 def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label: str) -> None:
@@ -110,7 +141,7 @@ def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label
           f"inside them the physics alone runs at {physics.calls / physics.seconds:5.0f} steps/s. Time: physics "
           f"{100 * physics.seconds / wall:3.0f}%, planning {100 * planning.seconds / wall:3.0f}%, the rest (control, "
           f"features, selection, logging) {100 * rest / wall:3.0f}%; physics share of what is not planning "
-          f"{100 * physics.seconds / (wall - planning.seconds):3.0f}%   [target: physics >= 70%]")
+          f"{100 * physics.seconds / (wall - planning.seconds):3.0f}%   [target: physics >= 85%]")
 
 
 def ensemble_time(cfg, n: int) -> None:
@@ -123,7 +154,7 @@ def ensemble_time(cfg, n: int) -> None:
         times.append(time.perf_counter() - start)
     times = times[1:]
     print(f"3. 10-plan ensemble: median {1e3 * statistics.median(times):.0f} ms, "
-          f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: < 250 ms]")
+          f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: median <= 35 ms, p90 <= 60 ms]")
 
 
 def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> float:
@@ -177,8 +208,6 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp_name:
             image_episodes(args.images, args.episodes, Path(tmp_name), args.overrides)
         return
-    if "sapien" not in config(*args.overrides).simulator._target_:
-        parser.error("the physics is timed on SAPIEN's steps: leave simulator= out")
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         f2 = F2()
@@ -186,7 +215,7 @@ def main() -> None:
         cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db", *args.overrides)
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")
-        physics, planning = clocks()
+        physics, planning = clocks(cfg)
         label = f"{args.episodes} x LearnedF2 with 10 plans"
         full_episodes(cfg, args.episodes, physics, planning, tmp, f"{label}, plans made fresh")
         cached = ["cache.plans=true", f"cache.dir={tmp}/cache"]
@@ -197,7 +226,7 @@ def main() -> None:
         if not args.no_sweep:
             one, two = (sweep_time(w, args.sweep_envs, tmp, args.overrides) for w in (1, 2))
             print(f"4. ablation sweep ({args.sweep_envs} envs per point): 1 worker {one:.0f} s, 2 workers {two:.0f} s, "
-                  f"speed-up {one / two:.2f}x   [target: >= 1.6x]")
+                  f"speed-up {one / two:.2f}x   [target: >= 1.85x]")
 
 
 if __name__ == "__main__":

@@ -58,6 +58,16 @@ def _use_convex_hulls(geom: pin.GeometryModel) -> None:
             obj.geometry = mesh.convex
 
 
+def solve_damped(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve(a, b)`` for one damped, so never singular, system: the same LAPACK kernel
+    (gesv) that it calls, called directly; its per-call checks cost five times the 6 x 6 solve."""
+    return _GESV(a, b, signature="dd->d")
+
+
+#: The gufunc behind ``np.linalg.solve`` for a vector right-hand side.
+_GESV = np.linalg._umath_linalg.solve1
+
+
 @dataclass(frozen=True)
 class IKResult:
     q: np.ndarray
@@ -91,6 +101,9 @@ class PandaModel:
         self.data = self.model.createData()
         self.lower = self.model.lowerPositionLimit.copy()
         self.upper = self.model.upperPositionLimit.copy()
+        # What ik() holds constant: where a joint counts as on its limit, and the 6 x 6 identity.
+        self._at_lower, self._at_upper = self.lower + 1e-9, self.upper - 1e-9
+        self._identity6 = np.eye(6)
         self.velocity_limit = self.model.velocityLimit.copy()
         self.ee_frame = self.model.getFrameId(EE_FRAME)
         self.hand_frame = self.model.getFrameId(HAND_FRAME)
@@ -120,9 +133,10 @@ class PandaModel:
         that iteration (a small active set): plain clipping stalls there.
         """
         frame = self.ee_frame if frame is None else frame
-        q = np.clip(np.asarray(q0, dtype=float), self.lower, self.upper)
+        lower, upper = self.lower, self.upper
+        q = np.clip(np.asarray(q0, dtype=float), lower, upper)
         model, data = self.model, self.data
-        regulariser = damping * np.eye(6)
+        regulariser = damping * self._identity6
         err_norm = np.inf
         for it in range(1, max_iters + 1):
             pin.framesForwardKinematics(model, data, q)
@@ -132,12 +146,12 @@ class PandaModel:
             if err_norm < tol:
                 return IKResult(q, True, err_norm, it)
             jac = pin.Jlog6(i_m_d.inverse()) @ pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + regulariser, err)
-            blocked = ((q <= self.lower + 1e-9) & (dq < 0)) | ((q >= self.upper - 1e-9) & (dq > 0))
+            dq = jac.T @ solve_damped(jac @ jac.T + regulariser, err)
+            blocked = ((q <= self._at_lower) & (dq < 0)) | ((q >= self._at_upper) & (dq > 0))
             if blocked.any():
                 free = ~blocked
                 jf = jac[:, free]
                 dq = np.zeros(self.nq)
                 dq[free] = jf.T @ np.linalg.solve(jf @ jf.T + regulariser, err)
-            q = np.clip(q + step * dq, self.lower, self.upper)
+            q = np.minimum(np.maximum(q + step * dq, lower), upper)  # np.clip's values, at a third of its cost
         return IKResult(q, False, err_norm, max_iters)

@@ -8,6 +8,7 @@ import pytest
 
 from mpl.core.rng import stream
 from mpl.method.interfaces import PlanningError
+from plugins.panda import solve_damped
 from plugins.push.planner import Contact
 
 
@@ -191,3 +192,25 @@ def test_hypotheses_carry_yaw_and_width_errors_when_on(components):
     finally:
         planner.task = planner.collision.task = saved
         planner.collision.set_cabinet(task.estimate)
+
+
+def test_damped_solve_is_numpys_solve():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        jac = rng.normal(size=(6, 7))
+        system, rhs = jac @ jac.T + 1e-4 * np.eye(6), rng.normal(size=6)
+        assert np.array_equal(solve_damped(system, rhs), np.linalg.solve(system, rhs))
+
+
+def test_world_placements_follow_the_placed_cabinet(components, planned):
+    collision = components.planner.collision
+    cabinet = planned[0].objects
+    offset = np.array([0.05, -0.02, 0.01])
+    collision.set_cabinet(cabinet)
+    before = [m.translation.copy() for m in collision.world_placements(cabinet, 0.7)]
+    moved = cabinet.translated(offset)
+    collision.set_cabinet(moved)
+    after = [m.translation for m in collision.world_placements(moved, 0.7)]
+    assert all(np.allclose(b + offset, a) for b, a in zip(before, after))
+    twin = moved.translated(np.zeros(3))  # equal to the placed cabinet but not it: placed afresh, the same
+    assert all(np.allclose(m.translation, a) for m, a in zip(collision.world_placements(twin, 0.7), after))

@@ -107,11 +107,12 @@ def run_episode(
             sim.execute(actions[-1])
             t += 1
             obs = sim.observe()
-            if not np.all(np.isfinite(obs.vector())):
+            vector = obs.vector()
+            if not np.isfinite(vector).all():
                 raise SimulationError(f"the simulator returned a non-finite observation at timestep {t}")
             if observer:
                 observer(t, obs)
-            trace.append(obs.vector())
+            trace.append(vector)
             history.append(obs)
             if goal.reached(obs) or not rule.progress(obs, policy, goal):
                 break

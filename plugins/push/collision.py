@@ -112,11 +112,21 @@ class Leaf:
         return self.signs * local
 
     def outward(self, face: int = 1) -> np.ndarray:
-        return face * self.signs[self.normal] * np.eye(3)[self.normal]
+        return face * self._outer
+
+    @functools.cached_property
+    def _outer(self) -> np.ndarray:
+        """The outer face's normal, made once (asked for at every hand target)."""
+        return self.signs[self.normal] * np.eye(3)[self.normal]
+
+    @functools.cached_property
+    def _along(self) -> np.ndarray:
+        """:meth:`along`, made once."""
+        return self.signs[self.width] * np.eye(3)[self.width]
 
     def along(self) -> np.ndarray:
         """The leaf's direction away from the hinge (the slide's origin edge)."""
-        return self.signs[self.width] * np.eye(3)[self.width]
+        return self._along
 
 
 @functools.lru_cache(maxsize=64)
@@ -129,6 +139,12 @@ def load_object(obj: ArticulatedObject) -> ObjectModel:
     subtree = set(model.subtrees[joint])
     moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
     return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic")
+
+
+def _root(cabinet: Cabinet) -> pin.SE3:
+    """Where ``cabinet``'s root frame stands in the world."""
+    pose = cabinet.pose
+    return pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
 
 
 class CabinetCollisionModel:
@@ -162,6 +178,8 @@ class CabinetCollisionModel:
         self.geom = geom
         self.data = geom.createData()
         self._cabinet: Cabinet | None = None
+        self._root: pin.SE3 | None = None  # the placed cabinet's (_root)
+        self._placed: dict[float, list[pin.SE3]] = {}
 
     def set_cabinet(self, cabinet: Cabinet) -> None:
         """Place the hypothesised object; reload its shapes if its geometry gives another URDF."""
@@ -171,21 +189,31 @@ class CabinetCollisionModel:
                 self.geom.geometryObjects[oid].geometry = g.geometry
             self.object = obj
             self.data = self.geom.createData()  # collision objects are made from the geometries
-        self._cabinet = cabinet
+        self._cabinet, self._root = cabinet, _root(cabinet)
+        self._placed = {}
 
     def model_of(self, cabinet: Cabinet) -> ObjectModel:
         """The object model of ``cabinet``'s geometry. The last one is kept: a plan asks for it at
         every waypoint, and writing and hashing its URDF each time doubled the planning time."""
         geometry, model = self._model_of
-        if cabinet.geometry != geometry:
+        if cabinet.geometry is not geometry and cabinet.geometry != geometry:
             model = load_object(self.task.articulated_object(cabinet.geometry))
             self._model_of = (cabinet.geometry, model)
         return model
 
     def world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
-        """The collision objects of ``cabinet`` (a hypothesis) in the world, the acted joint at ``angle``."""
-        pose = cabinet.pose
-        root = pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
+        """The collision objects of ``cabinet`` (a hypothesis) in the world, the acted joint at
+        ``angle`` (not to be changed in place). Those of the placed cabinet (:meth:`set_cabinet`) are
+        kept by angle: a plan asks at each waypoint's angle twice, for the hand's target and for
+        the collision check."""
+        if cabinet is not self._cabinet:
+            return self._world_placements(cabinet, angle)
+        if angle not in self._placed:
+            self._placed[angle] = self._world_placements(cabinet, angle)
+        return self._placed[angle]
+
+    def _world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
+        root = self._root if cabinet is self._cabinet else _root(cabinet)
         return [root * m for m in self.model_of(cabinet).placements(angle)]
 
     def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float,

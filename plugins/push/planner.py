@@ -181,7 +181,7 @@ class PushPlanner:
         return Path(
             joints=joints_arr,
             object_joints=np.array(angles)[:, None],
-            ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
+            ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
 
@@ -227,9 +227,12 @@ class PushPlanner:
         return [{"center": m.translation, "half_size": np.asarray(g.geometry.halfSide), "quaternion": quat_from_matrix(m.rotation)}
                 for g, m in zip(shapes, self.collision.world_placements(cabinet, angle))]
 
-    def _ee_pose(self, q: np.ndarray) -> np.ndarray:
-        pose = self.robot.frame_pose(q)
-        return np.concatenate([pose.translation, hemisphere(quat_from_matrix(pose.rotation), self.task.reference_orientation)])
+    def _ee_poses(self, joints: np.ndarray) -> np.ndarray:
+        """The end-effector pose of each row of ``joints``, (N, 7), quaternions in the task's hemisphere."""
+        poses = [self.robot.frame_pose(q) for q in joints]
+        quats = np.array([quat_from_matrix(pose.rotation) for pose in poses])
+        positions = np.array([pose.translation for pose in poses])
+        return np.hstack([positions, hemisphere(quats, self.task.reference_orientation)])
 
     # -- Algorithm 1, line 6 ------------------------------------------------------------
     def make_policy(self, path: Path) -> TrackingPolicy:

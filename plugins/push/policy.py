@@ -39,6 +39,12 @@ class TrackingGains:
         integer("planner.controller.window", self.window, 1)
 
 
+def _clip(values: np.ndarray, low: np.ndarray | float, high: np.ndarray | float) -> np.ndarray:
+    """``np.clip``'s values (for finite bounds, low <= high), at a third of its cost on small arrays:
+    the controller clips three times a timestep."""
+    return np.minimum(np.maximum(values, low), high)
+
+
 class TimeParameterisation:
     """Samples the time-optimal trajectory along a path every ``dt`` seconds (toppra).
 
@@ -117,7 +123,8 @@ class TrackingPolicy:
         self._integral = np.zeros(path.joints.shape[1])
 
     def _distance(self, obs: Observation, joints: np.ndarray, objects: np.ndarray) -> np.ndarray:
-        return np.linalg.norm(joints - obs.joints, axis=1) + self._gains.object_weight * np.abs(
+        offset = joints - obs.joints  # its norm per row as np.linalg.norm computes it, without its dispatch
+        return np.sqrt(np.add.reduce(offset * offset, axis=1)) + self._gains.object_weight * np.abs(
             objects - obs.object_joints
         ).sum(axis=1)
 
@@ -149,10 +156,10 @@ class TrackingPolicy:
         self._k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
         ref = ref_q[self._k]
         error = ref - obs.joints
-        self._integral = np.clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
+        self._integral = _clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
         target = ref + g.kp * error + g.ki * self._integral
-        target = obs.joints + np.clip(target - obs.joints, -g.max_step, g.max_step)
-        return np.clip(target, self._lower, self._upper)
+        target = obs.joints + _clip(target - obs.joints, -g.max_step, g.max_step)
+        return _clip(target, self._lower, self._upper)
 
     @property
     def phase(self) -> float:

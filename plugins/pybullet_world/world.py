@@ -94,6 +94,12 @@ class PybulletWorld(ArticulatedObjectWorld):
             p.computeViewMatrix(list(camera.position), list(camera.look_at), list(camera.up)),
             p.computeProjectionMatrixFOV(camera.fov_y, camera.aspect, camera.near, camera.far))
         self._client = p.connect(p.DIRECT)
+        # What the drive law (_substep) holds constant, made once: the implicit step's diagonal
+        # dt (damping + dt stiffness) I, and the zero velocities and accelerations of the gravity torques.
+        stiffness, damping, _ = self.drive
+        drives = len(panda.ARM_JOINTS) + len(panda.FINGER_JOINTS)
+        self._implicit_drive = self.timestep * (damping + self.timestep * stiffness) * np.eye(drives)
+        self._no_motion = [0.0] * drives
         weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
 
     def _call(self, function, *args, **kwargs):
@@ -211,15 +217,14 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     def _substep(self, targets: list[float]) -> None:
         states = self._call(p.getJointStates, self._robot, self._drive_index)
-        q = np.array([s[0] for s in states])
+        q = [s[0] for s in states]
         v = np.array([s[1] for s in states])
-        zeros = [0.0] * len(q)
-        mass = np.array(self._call(p.calculateMassMatrix, self._robot, q.tolist()))
-        gravity = np.array(self._call(p.calculateInverseDynamics, self._robot, q.tolist(), zeros, zeros))
+        mass = np.array(self._call(p.calculateMassMatrix, self._robot, q))
+        gravity = np.array(self._call(p.calculateInverseDynamics, self._robot, q, self._no_motion, self._no_motion))
         stiffness, damping, force_limit = self.drive
         error = np.array([*targets, *self._fingers]) - q
         dt = self.timestep
-        v_next = np.linalg.solve(mass + dt * (damping + dt * stiffness) * np.eye(len(q)), mass @ v + dt * stiffness * error)
+        v_next = np.linalg.solve(mass + self._implicit_drive, mass @ v + dt * stiffness * error)
         torque = np.clip(stiffness * (error - dt * v_next) - damping * v_next, -force_limit, force_limit) + gravity
         self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.TORQUE_CONTROL, forces=torque.tolist())
         self._call(p.stepSimulation)

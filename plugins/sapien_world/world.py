@@ -56,6 +56,7 @@ class SapienWorld(ArticulatedObjectWorld):
         scene.set_timestep(self.timestep)
         scene.add_ground(0.0, render=False)
         self._scene = scene
+        self._step = scene.physx_system.step  # what Scene.step calls, without its Python wrapper
         self._build_robot(scene)
         self._build_object(scene, env)
 
@@ -162,4 +163,4 @@ class SapienWorld(ArticulatedObjectWorld):
     def _substep(self, targets: list[float]) -> None:
         for set_target, value in zip(self._drive_setters, targets):  # Python floats: cheapest for SAPIEN
             set_target(value)
-        self._scene.step()
+        self._step()
