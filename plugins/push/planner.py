@@ -30,6 +30,7 @@ sample and another is drawn, up to ``max_attempts``.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
@@ -168,9 +169,10 @@ class PushPlanner:
         goal_angle = float(goal.object_joints[0])
         end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
-        targets += [self._hand_target(cabinet, a, contact, 0.0) for a in push_angles]
+        # The push's targets are made as the IK reaches them: a sample rejected early makes no more.
+        pushes = (self._hand_target(cabinet, a, contact, 0.0) for a in push_angles)
         angles += list(push_angles)
-        for target in targets:
+        for target in itertools.chain(targets, pushes):
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
             if not solved.success or np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
                 return None
