@@ -157,12 +157,16 @@ def ensemble_time(cfg, n: int) -> None:
           f"p90 {1e3 * statistics.quantiles(times, n=10)[-1]:.0f} ms over {n} environments   [target: median <= 35 ms, p90 <= 60 ms]")
 
 
-def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str]) -> float:
+def sweep_time(workers: int, n_envs: int, tmp: Path, overrides: list[str], label: str = "") -> float:
+    """Wall seconds of the ablation sweep (``n_envs`` per point, caches off) into ``tmp/sweep<workers><label>``
+    (its MLflow store ``tmp/s<label>.db``: a run of the same points on another executor is another run)."""
     cmd = [sys.executable, str(ROOT / "run.py"), "-m", "+experiment=ablation", f"eval.workers={workers}",
-           f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s.db",
-           f"hydra.sweep.dir={tmp}/sweep{workers}", *overrides]
+           f"eval.n_envs={n_envs}", "cache.episodes=false", "cache.plans=false", f"tracking.uri=sqlite:///{tmp}/s{label}.db",
+           f"hydra.sweep.dir={tmp}/sweep{workers}{label}", *overrides]
     start = time.perf_counter()
-    subprocess.run(cmd, check=True, capture_output=True)
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode:
+        raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stdout[-1500:]}{done.stderr[-1500:]}")
     return time.perf_counter() - start
 
 
