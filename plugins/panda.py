@@ -59,8 +59,9 @@ def _use_convex_hulls(geom: pin.GeometryModel) -> None:
 
 
 def solve_damped(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``np.linalg.solve(a, b)`` for one damped, so never singular, system: the same LAPACK kernel
-    (gesv) that it calls, called directly; its per-call checks cost five times the 6 x 6 solve."""
+    """``np.linalg.solve(a, b)`` for one damped, so never singular, system (the IK's, PyBullet's
+    drive law's): the same LAPACK kernel (gesv) that it calls, called directly, without its
+    per-call checks, which cost four times a 6 x 6 solve."""
     return _GESV(a, b, signature="dd->d")
 
 
