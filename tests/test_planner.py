@@ -107,19 +107,21 @@ def test_toppra_trajectory_respects_velocity_limits(components, planned):
     assert np.allclose(reference[-1], path.joints[-1], atol=1e-6)
 
 
-def test_policy_time_parameterises_when_entered_and_keeps_it_when_pickled(components, planned):
+def test_policy_time_parameterises_when_entered_not_when_pickled(components, planned):
     sim, planner = components.simulator, components.planner
     _, path = planned
     policy = planner.make_policy(path)
     assert policy._reference is None  # scoring a plan must not pay for toppra
     loaded = pickle.loads(pickle.dumps(policy))
-    assert loaded._reference is not None
+    assert policy._reference is None and loaded._reference is None  # nor saving it to the plan cache
     sim.reset(21)
     obs = sim.observe()
     policy.enter(obs)
     loaded.enter(obs)
     assert np.array_equal(policy.act(obs), loaded.act(obs))
-    assert np.array_equal(policy.reference[0], loaded.reference[0])
+    assert all(np.array_equal(a, b) for a, b in zip(policy.reference, loaded.reference))
+    entered = pickle.loads(pickle.dumps(policy))  # an entered plan keeps its reference
+    assert entered._reference is not None and np.array_equal(entered.reference[0], policy.reference[0])
 
 
 def test_infeasible_hypothesis_raises(components):

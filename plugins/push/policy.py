@@ -88,9 +88,11 @@ class TimeParameterisation:
 class TrackingPolicy:
     """A plan: a sampled reference trajectory and a controller that gives an action for any state.
 
-    The reference is computed when the plan is first entered (or pickled): an ensemble's plans
-    are all scored, on their waypoints, but most are never executed, and toppra is the dearest
-    step of making a plan.
+    The reference is computed when the plan is first entered: an ensemble's plans are all
+    scored, on their waypoints, but most are never executed, and toppra is the dearest step of
+    making a plan. So a plan is pickled (the plan cache) as it is: saved before it was entered, it
+    computes its reference when entered after loading, the same one (computing it for every plan
+    saved doubled the time to build an ensemble with the plan cache on).
 
     Localisation. The robot is located on the reference by the nearest sample under
     ``|q - q_ref| + object_weight * |door - door_ref|``: over the whole reference when the plan
@@ -134,11 +136,6 @@ class TrackingPolicy:
         if self._reference is None:
             self._reference = self._parameterise(self.path)
         return self._reference
-
-    def __getstate__(self) -> dict:
-        """A pickled plan (the plan cache) carries its reference: a loaded plan never recomputes it."""
-        self.reference  # noqa: B018 - computes and keeps it
-        return self.__dict__
 
     def locate(self, obs: Observation) -> int:
         return int(np.argmin(self._distance(obs, self.path.joints, self.path.object_joints)))
