@@ -8,6 +8,7 @@ import pytest
 
 from mpl.core.rng import stream
 from mpl.method.interfaces import PlanningError
+from plugins.panda import solve_damped
 from plugins.push.planner import Contact
 
 
@@ -106,19 +107,21 @@ def test_toppra_trajectory_respects_velocity_limits(components, planned):
     assert np.allclose(reference[-1], path.joints[-1], atol=1e-6)
 
 
-def test_policy_time_parameterises_when_entered_and_keeps_it_when_pickled(components, planned):
+def test_policy_time_parameterises_when_entered_not_when_pickled(components, planned):
     sim, planner = components.simulator, components.planner
     _, path = planned
     policy = planner.make_policy(path)
     assert policy._reference is None  # scoring a plan must not pay for toppra
     loaded = pickle.loads(pickle.dumps(policy))
-    assert loaded._reference is not None
+    assert policy._reference is None and loaded._reference is None  # nor saving it to the plan cache
     sim.reset(21)
     obs = sim.observe()
     policy.enter(obs)
     loaded.enter(obs)
     assert np.array_equal(policy.act(obs), loaded.act(obs))
-    assert np.array_equal(policy.reference[0], loaded.reference[0])
+    assert all(np.array_equal(a, b) for a, b in zip(policy.reference, loaded.reference))
+    entered = pickle.loads(pickle.dumps(policy))  # an entered plan keeps its reference
+    assert entered._reference is not None and np.array_equal(entered.reference[0], policy.reference[0])
 
 
 def test_infeasible_hypothesis_raises(components):
@@ -191,3 +194,25 @@ def test_hypotheses_carry_yaw_and_width_errors_when_on(components):
     finally:
         planner.task = planner.collision.task = saved
         planner.collision.set_cabinet(task.estimate)
+
+
+def test_damped_solve_is_numpys_solve():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        jac = rng.normal(size=(6, 7))
+        system, rhs = jac @ jac.T + 1e-4 * np.eye(6), rng.normal(size=6)
+        assert np.array_equal(solve_damped(system, rhs), np.linalg.solve(system, rhs))
+
+
+def test_world_placements_follow_the_placed_cabinet(components, planned):
+    collision = components.planner.collision
+    cabinet = planned[0].objects
+    offset = np.array([0.05, -0.02, 0.01])
+    collision.set_cabinet(cabinet)
+    before = [m.translation.copy() for m in collision.world_placements(cabinet, 0.7)]
+    moved = cabinet.translated(offset)
+    collision.set_cabinet(moved)
+    after = [m.translation for m in collision.world_placements(moved, 0.7)]
+    assert all(np.allclose(b + offset, a) for b, a in zip(before, after))
+    twin = moved.translated(np.zeros(3))  # equal to the placed cabinet but not it: placed afresh, the same
+    assert all(np.allclose(m.translation, a) for m, a in zip(collision.world_placements(twin, 0.7), after))

@@ -30,6 +30,7 @@ sample and another is drawn, up to ``max_attempts``.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
@@ -168,9 +169,10 @@ class PushPlanner:
         goal_angle = float(goal.object_joints[0])
         end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
-        targets += [self._hand_target(cabinet, a, contact, 0.0) for a in push_angles]
+        # The push's targets are made as the IK reaches them: a sample rejected early makes no more.
+        pushes = (self._hand_target(cabinet, a, contact, 0.0) for a in push_angles)
         angles += list(push_angles)
-        for target in targets:
+        for target in itertools.chain(targets, pushes):
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
             if not solved.success or np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
                 return None
@@ -181,7 +183,7 @@ class PushPlanner:
         return Path(
             joints=joints_arr,
             object_joints=np.array(angles)[:, None],
-            ee_poses=np.array([self._ee_pose(q) for q in joints_arr]),
+            ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
 
@@ -227,9 +229,12 @@ class PushPlanner:
         return [{"center": m.translation, "half_size": np.asarray(g.geometry.halfSide), "quaternion": quat_from_matrix(m.rotation)}
                 for g, m in zip(shapes, self.collision.world_placements(cabinet, angle))]
 
-    def _ee_pose(self, q: np.ndarray) -> np.ndarray:
-        pose = self.robot.frame_pose(q)
-        return np.concatenate([pose.translation, hemisphere(quat_from_matrix(pose.rotation), self.task.reference_orientation)])
+    def _ee_poses(self, joints: np.ndarray) -> np.ndarray:
+        """The end-effector pose of each row of ``joints``, (N, 7), quaternions in the task's hemisphere."""
+        poses = [self.robot.frame_pose(q) for q in joints]
+        quats = np.array([quat_from_matrix(pose.rotation) for pose in poses])
+        positions = np.array([pose.translation for pose in poses])
+        return np.hstack([positions, hemisphere(quats, self.task.reference_orientation)])
 
     # -- Algorithm 1, line 6 ------------------------------------------------------------
     def make_policy(self, path: Path) -> TrackingPolicy:
