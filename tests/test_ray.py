@@ -71,6 +71,25 @@ def test_ray_launcher_and_ray_episodes_match_the_local_run(tmp_path, netns):
     assert leftover == [], "Ray processes outlived the sweep"
 
 
+def test_a_sweeps_jobs_share_one_ray_instance_and_it_ends_with_them(tmp_path, netns):
+    """``-m ... executor=ray``: Hydra runs the jobs one after another in one process, and all use
+    the Ray instance (and the actors) the first one started, which ends with the process. Starting
+    Ray for each job cost each job seconds."""
+    sweep = ("ensemble.size=1,2,3", "eval.n_envs=3", "tracking.enabled=false", "eval.workers=2")
+    ray_tmp = Path(tempfile.mkdtemp(prefix="mplray-", dir="/tmp"))  # Ray's socket paths must stay short
+    cmd, ray_out, _ = run_command(tmp_path / "on_ray", *sweep, "executor=ray", "executor.num_cpus=0.5",
+                                  f"executor.temp_dir={ray_tmp}", multirun=True)
+    on_ray = subprocess.run(["ip", "netns", "exec", netns, *cmd], capture_output=True, text=True, timeout=600)
+    assert on_ray.returncode == 0, on_ray.stderr[-3000:]
+    leftover = subprocess.run(["pgrep", "-f", str(ray_tmp)], capture_output=True, text=True).stdout.split()
+    shutil.rmtree(ray_tmp, ignore_errors=True)
+    assert on_ray.stderr.count("Started a local Ray instance") == 1, on_ray.stderr[-3000:]
+    assert leftover == [], "Ray processes outlived the sweep"
+    local, local_out, _ = run_py(tmp_path / "local", *sweep, multirun=True)
+    assert local.returncode == 0, local.stderr
+    assert summaries(ray_out) == summaries(local_out)
+
+
 RAY = str(Path(sys.executable).with_name("ray"))
 HEAD_PORT = 6379  # the namespace's own loopback: no other cluster can hold it
 

@@ -12,12 +12,14 @@ one loop both executors use). Workers end with the process that started them, ho
 local workers watch their parent; a local Ray instance that a job started is reaped with it
 (:mod:`mpl.jobs.reaper`).
 
-Local worker processes outlive a job: Hydra runs a sweep's jobs one after another in one process,
-and they all use the same workers, which rebuild their plugins when the configuration changes.
+Workers outlive a job: Hydra runs a sweep's jobs one after another in one process, and they all
+use the same local worker processes, or the same Ray instance and actors, which rebuild their
+plugins when the configuration changes.
 """
 
 from __future__ import annotations
 
+import atexit
 import logging
 import multiprocessing as mp
 import os
@@ -73,8 +75,8 @@ class _Backend(Protocol):
         """Abandon the tasks in flight."""
 
     def release_idle(self) -> None:
-        """No task waits to be handed out: let idle workers go if they hold resources that a
-        replacement worker may be waiting for."""
+        """No task waits to be handed out: let idle workers go if they hold resources that another
+        job's replacement worker may be waiting for."""
 
 
 def _with_restarts(backend: _Backend, indices: Sequence[int], max_restarts: int,
@@ -186,7 +188,7 @@ class _PoolBackend:
         _pool(self.job.workers, fresh=True)
 
     def release_idle(self) -> None:
-        pass  # the pool's workers are kept for the next job
+        pass  # the pool's workers are this machine's, kept for the next job
 
 
 class LocalExecutor:
@@ -206,29 +208,73 @@ class LocalExecutor:
 
 
 class EpisodeActor:
-    """A Ray actor that builds the plugins once and runs episodes on request."""
+    """A Ray actor that runs episodes of any job, building each job's plugins once, as a local
+    worker does (:func:`_run_in_worker`)."""
 
-    def __init__(self, cfg_dict: dict, build: Callable, work: Work) -> None:
-        self.cfg = OmegaConf.create(cfg_dict)
-        self.components = build(self.cfg)
-        self.work = work
+    def run(self, key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
+        return _run_in_worker(key, cfg_dict, build, work, index, attempt)
 
-    def run(self, index: int, attempt: int) -> Result:
-        return self.work(self.components, self.cfg, index, attempt, True)
+
+@dataclass
+class _RaySession:
+    """The Ray instance this process connected to, and its idle episode actors, kept between the
+    jobs of a sweep that Hydra runs in one process (as :data:`_POOL` keeps local workers): starting
+    Ray and an actor (a Python process that imports the simulators) took seconds per job."""
+
+    options: tuple  # (address, temp_dir) it was started with
+    started: bool  # this process called ray.init (else it runs inside a Ray job of the Hydra Ray launcher)
+    actors: dict[float, list[Any]]  # idle actors by their num_cpus
+    reaper: subprocess.Popen | None = None
+
+    def release(self) -> None:
+        """Kill the idle actors, whose CPUs the sweep's other jobs (on the launcher's cluster) may wait for."""
+        import ray
+
+        for idle in self.actors.values():
+            while idle:
+                ray.kill(idle.pop())
+
+    def close(self) -> None:
+        import ray
+
+        if self.started:
+            ray.shutdown()
+        if self.reaper:
+            self.reaper.stdin.close()  # the reaper ends whatever the shutdown left
+            self.reaper.wait()
+
+
+_SESSION: _RaySession | None = None
+
+
+def _end_session() -> None:
+    global _SESSION
+    if _SESSION is not None:
+        _SESSION, session = None, _SESSION
+        session.close()
+
+
+atexit.register(_end_session)
 
 
 class _ActorBackend:
-    """Tasks on Ray actors, one task at a time each; an actor that dies loses only its own task."""
+    """Tasks on Ray actors, one task at a time each; an actor that dies loses only its own task.
+    Actors come from (and go back to) the session's idle ones, so a job's first episodes, and a
+    replacement for a dead actor, take an idle actor before a new one is started."""
 
-    def __init__(self, ray: Any, actor_cls: Any, job: Job) -> None:
-        self.ray, self.actor_cls, self.job, self.cfg_dict = ray, actor_cls, job, job.plain_cfg()
-        self.slots = job.workers
-        self.idle: list[Any] = []
+    def __init__(self, ray: Any, num_cpus: float, job: Job) -> None:
+        self.ray, self.job, self.slots = ray, job, job.workers
+        self.actor_cls = ray.remote(num_cpus=num_cpus)(EpisodeActor)
+        cfg_dict = job.plain_cfg()
+        self.key, self.cfg_ref = digest(cfg_dict), ray.put(cfg_dict)
+        self.idle = _SESSION.actors.setdefault(num_cpus, [])
+        while len(self.idle) > self.slots:  # an earlier job's, beyond what this one uses: free their CPUs
+            ray.kill(self.idle.pop())
         self.busy: dict[Any, Any] = {}
 
     def submit(self, index: int, attempt: int) -> Any:
-        actor = self.idle.pop() if self.idle else self.actor_cls.remote(self.cfg_dict, self.job.build, self.job.work)
-        ref = actor.run.remote(index, attempt)
+        actor = self.idle.pop() if self.idle else self.actor_cls.remote()
+        ref = actor.run.remote(self.key, self.cfg_ref, self.job.build, self.job.work, index, attempt)
         self.busy[ref] = actor
         return ref
 
@@ -241,6 +287,7 @@ class _ActorBackend:
             self.ray.kill(actor)
             return {}, [ref]
         except self.ray.exceptions.RayTaskError as err:
+            self.idle.append(actor)
             raise err.as_instanceof_cause() from None
         self.idle.append(actor)
         return {ref: result}, []
@@ -250,18 +297,19 @@ class _ActorBackend:
             self.ray.kill(actor)
 
     def release_idle(self) -> None:
-        """Idle actors keep their CPUs; a replacement for a dead one (its node gone) may wait for them."""
-        for actor in self.idle:
-            self.ray.kill(actor)
-        self.idle.clear()
+        """Inside a Ray job the sweep's other jobs run beside this one on the same cluster, and a
+        replacement actor of theirs may wait for the CPUs these hold; elsewhere they wait for the next job."""
+        if not _SESSION.started:
+            _SESSION.release()
 
 
 class RayExecutor:
     """Episodes as tasks on Ray actors (``num_cpus`` each), on a local Ray instance or a cluster.
 
     Inside a Ray job (the Hydra Ray launcher) it uses that job's cluster; otherwise it connects to
-    ``address`` (``null`` starts a local instance in ``temp_dir``, shut down at the end, and reaped
-    by :mod:`mpl.jobs.reaper` if this process dies first).
+    ``address`` (``null`` starts a local instance in ``temp_dir``, reaped by :mod:`mpl.jobs.reaper`
+    if this process dies). That instance and its idle actors serve every later job of this process
+    (:class:`_RaySession`) and end with it; inside a Ray job, the actors end with the job.
     """
 
     def __init__(self, address: str | None = None, num_cpus: float = 1.0, temp_dir: str | None = None,
@@ -269,38 +317,36 @@ class RayExecutor:
         self.num_cpus = number("executor.num_cpus", num_cpus, 0)  # CPUs per episode actor
         self.max_restarts = integer("executor.max_restarts", max_restarts, 0)
         self.address, self.temp_dir = address, temp_dir
-        self._started = False
-        self._reaper: subprocess.Popen | None = None
 
     def _connect(self) -> Any:
+        global _SESSION
         import ray
 
+        options = (self.address, self.temp_dir)
+        if _SESSION is not None and _SESSION.options != options:
+            _end_session()
+        if _SESSION is None:
+            _SESSION = self._start(ray, options)
+        return ray
+
+    def _start(self, ray: Any, options: tuple) -> _RaySession:
         if ray.is_initialized():
-            return ray
-        options: dict[str, Any] = {"address": self.address or "local", "include_dashboard": False, "log_to_driver": False}
+            return _RaySession(options, started=False, actors={})
+        kwargs: dict[str, Any] = {"address": self.address or "local", "include_dashboard": False, "log_to_driver": False}
         if self.temp_dir:
-            options["_temp_dir"] = self.temp_dir
-        context = ray.init(**options)
+            kwargs["_temp_dir"] = self.temp_dir
+        context = ray.init(**kwargs)
+        session = _RaySession(options, started=True, actors={})
         if not self.address:
             from mpl.jobs import reaper
 
-            self._reaper = reaper.start(context.address_info["session_dir"])
-        self._started = True
-        return ray
+            session.reaper = reaper.start(context.address_info["session_dir"])
+        return session
 
     def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
         ray = self._connect()
-        actor_cls = ray.remote(num_cpus=self.num_cpus)(EpisodeActor)
-        return _with_restarts(_ActorBackend(ray, actor_cls, job), indices, self.max_restarts, job.on_death)
+        return _with_restarts(_ActorBackend(ray, self.num_cpus, job), indices, self.max_restarts, job.on_death)
 
     def close(self) -> None:
-        if not self._started:
-            return
-        import ray
-
-        ray.shutdown()
-        self._started = False
-        if self._reaper:
-            self._reaper.stdin.close()  # the reaper ends whatever the shutdown left
-            self._reaper.wait()
-            self._reaper = None
+        if _SESSION is not None and not _SESSION.started:
+            _SESSION.release()
