@@ -78,7 +78,8 @@ class Regressor(nn.Module):
 
     @torch.no_grad()
     def predict(self, x: np.ndarray, image: np.ndarray | None = None) -> np.ndarray:
-        self.eval()
+        if self.training:  # batch norm's running statistics, not the batch's
+            self.eval()
         image = None if image is None else torch.as_tensor(image, dtype=torch.float32)
         return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), image).numpy()
 
