@@ -29,6 +29,7 @@ from typing import ClassVar
 import numpy as np
 
 from mpl.core.checks import ConfigError, number, vector
+from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
@@ -83,9 +84,7 @@ class ArticulatedObjectWorld(ABC):
 
     def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
         """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
-        quat = np.asarray(quat_wxyz, dtype=float)
-        if quat @ self.task.reference_orientation < 0:  # mpl.core.geometry.hemisphere, for one quaternion
-            quat = -quat
+        quat = hemisphere(np.asarray(quat_wxyz, dtype=float), self.task.reference_orientation)
         return np.concatenate([np.asarray(position, dtype=float), quat])
 
     def reset(self, seed: int) -> None:
