@@ -134,3 +134,27 @@ def test_a_retrained_registry_model_is_not_served_from_the_cache(tmp_path):
     assert timings() == first  # the same model: served from the cache
     _register(uri, files[1])
     assert timings() != first  # the new latest: run again
+
+
+def test_the_plans_an_episode_ran_are_saved_again_with_their_trajectory(tmp_path):
+    """A plan is saved as it was made (no toppra for plans that never run); once an episode has run
+    it, it is saved again with its trajectory, so a later job that loads it does not compute it
+    again, and the episode that job runs is the same."""
+    from mpl.core.rng import environment_seed
+    from mpl.jobs.components import build_components
+    from mpl.jobs.evaluation import run_one
+    from tests.conftest import compose_config
+
+    cfg = compose_config(*FAST[:3], "tracking.enabled=false", "record.episodes=[]", f"cache.dir={tmp_path}",
+                         "cache.episodes=false")
+    components = build_components(cfg)
+    record, episode = run_one(components, cfg, 0)
+    cache, env_seed = components.plan_cache, environment_seed(int(cfg.seeds.test), 0)
+    components.simulator.reset(env_seed)  # the estimate the plans were made from
+    estimate = components.simulator.estimate()
+    stored = [cache.get(cache.key(estimate, (int(cfg.seed), env_seed, "ensemble", i))) for i in range(3)]
+    ran = set(episode.choices)
+    assert ran and all((plan._reference is not None) == (i in ran) for i, plan in enumerate(stored))
+    again, replay = run_one(build_components(cfg), cfg, 0)
+    assert (again.success, again.steps, again.choices) == (record.success, record.steps, record.choices)
+    assert (replay.observations == episode.observations).all()

@@ -20,7 +20,7 @@ from mpl.jobs.executors import Job
 from mpl.jobs.faults import inject
 from mpl.jobs.schema import Split
 from mpl.jobs.store import EpisodeStore, episode_key
-from mpl.method.ensemble import create_ensemble
+from mpl.method.ensemble import create_ensemble, save_plans
 from mpl.method.execution import Episode, FailedEpisode, run_episode
 from mpl.method.interfaces import Task
 from mpl.records.recording import EpisodeRecorder
@@ -46,12 +46,13 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
     sim.reset(env_seed)
     plan_start = time.perf_counter()
     unreadable = _unreadable_plans(components)
+    estimate, seed = sim.estimate(), (int(cfg.seed), env_seed, "ensemble")
     ensemble = create_ensemble(
         components.planner,
-        sim.estimate(),
+        estimate,
         components.task.goal,
         size=int(cfg.ensemble.size),
-        seed=(int(cfg.seed), env_seed, "ensemble"),
+        seed=seed,
         max_hypotheses=int(cfg.ensemble.max_hypotheses),
         cache=components.plan_cache,
     )
@@ -69,6 +70,8 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         unstick_noise=float(cfg.ensemble.unstick_noise),
         observer=recorder,
     )
+    if components.plan_cache:  # the plans that ran, with what running them computed
+        save_plans(components.plan_cache, estimate, seed, ensemble, sorted(set(episode.choices)))
     recording = ""
     if recorder:
         recording = str(recorder.write(

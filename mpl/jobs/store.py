@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import inspect
 import json
 import pickle
 from collections.abc import Callable, Iterable
@@ -165,11 +166,23 @@ class EpisodeStore(_PickleDir):
         self.put(f"{self.key}-{index}", value)
 
 
+#: What a :class:`PlanPolicy` has: its attributes, methods and properties.
+_PLAN_MEMBERS = (*PlanPolicy.__annotations__,
+                 *(name for name, v in vars(PlanPolicy).items() if not name.startswith("_") and (callable(v) or isinstance(v, property))))
+
+
+def is_plan_policy(value: Any) -> bool:
+    """``isinstance(value, PlanPolicy)``, with the members looked up statically: Python 3.11's
+    check of a runtime protocol reads its properties, and a push plan's ``phase`` time-parameterises
+    the plan (toppra) on reading, so every plan loaded from the cache paid for it, run or not."""
+    return all(inspect.getattr_static(value, name, None) is not None for name in _PLAN_MEMBERS)
+
+
 class PlanCache(_PickleDir):
     """Plan policies by the key of everything that determines them (see the module docstring)."""
 
     def __init__(self, root: Path, base: str, packages: Iterable[str] = ()) -> None:
-        super().__init__(Path(root) / "plans", lambda _, v: isinstance(v, PlanPolicy), packages)
+        super().__init__(Path(root) / "plans", lambda _, v: is_plan_policy(v), packages)
         self.base = base
 
     def key(self, estimate: Any, stream_keys: tuple) -> str:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Hashable, Iterable, Sequence
 from typing import Protocol
 
 import numpy as np
@@ -60,6 +60,16 @@ def create_ensemble(
                 cache.put(key, policy)
         ensemble.append(policy)
     return ensemble
+
+
+def save_plans(cache: PlanCache, estimate: WorldState, seed: tuple[int | str, ...], ensemble: Sequence[PlanPolicy],
+               indices: Iterable[int]) -> None:
+    """Save plans ``indices`` of an ``ensemble`` that :func:`create_ensemble` made or loaded from
+    ``estimate`` and ``seed`` once more: a plan that has run carries what running it computed (the
+    push's trajectory), and a later job that loads it then need not compute that again. A plan is
+    saved first as it was made, since most plans of an ensemble never run."""
+    for i in indices:
+        cache.put(cache.key(estimate, (*seed, i)), ensemble[i])
 
 
 def _plan_one(
