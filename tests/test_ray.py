@@ -90,6 +90,23 @@ def test_a_sweeps_jobs_share_one_ray_instance_and_it_ends_with_them(tmp_path, ne
     assert summaries(ray_out) == summaries(local_out)
 
 
+def test_a_later_job_with_smaller_actors_does_not_wait_for_an_earlier_jobs_idle_ones(tmp_path, netns):
+    """The first job's two actors take every CPU of the local instance; the second job's actors are
+    of another size. The idle ones must go, or the second job's second actor never gets a CPU."""
+    cpus = os.cpu_count()
+    sweep = (f"executor.num_cpus={cpus / 2},{cpus / 4}", "eval.n_envs=4", "tracking.enabled=false", "eval.workers=2",
+             "cache.episodes=false")  # the second job runs its episodes, not the first job's from the cache
+    ray_tmp = Path(tempfile.mkdtemp(prefix="mplray-", dir="/tmp"))  # Ray's socket paths must stay short
+    cmd, ray_out, _ = run_command(tmp_path / "on_ray", *sweep, "executor=ray", f"executor.temp_dir={ray_tmp}", multirun=True)
+    try:
+        on_ray = subprocess.run(["ip", "netns", "exec", netns, *cmd], capture_output=True, text=True, timeout=120)
+    finally:
+        reap(str(ray_tmp), spare=set())
+        shutil.rmtree(ray_tmp, ignore_errors=True)
+    assert on_ray.returncode == 0, on_ray.stderr[-3000:]
+    assert [json.loads((ray_out / job / "summary.json").read_text())["n_episodes"] for job in ("0", "1")] == [4, 4]
+
+
 RAY = str(Path(sys.executable).with_name("ray"))
 HEAD_PORT = 6379  # the namespace's own loopback: no other cluster can hold it
 

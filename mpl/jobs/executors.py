@@ -29,7 +29,7 @@ from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from omegaconf import DictConfig, OmegaConf
@@ -223,16 +223,16 @@ class _RaySession:
 
     options: tuple  # (address, temp_dir) it was started with
     started: bool  # this process called ray.init (else it runs inside a Ray job of the Hydra Ray launcher)
-    actors: dict[float, list[Any]]  # idle actors by their num_cpus
+    idle: list[Any] = field(default_factory=list)  # idle actors, each of num_cpus CPUs
+    num_cpus: float | None = None
     reaper: subprocess.Popen | None = None
 
     def release(self) -> None:
-        """Kill the idle actors, whose CPUs the sweep's other jobs (on the launcher's cluster) may wait for."""
+        """Kill the idle actors, whose CPUs other actors (another job's, or of another size) may wait for."""
         import ray
 
-        for idle in self.actors.values():
-            while idle:
-                ray.kill(idle.pop())
+        while self.idle:
+            ray.kill(self.idle.pop())
 
     def close(self) -> None:
         import ray
@@ -267,7 +267,10 @@ class _ActorBackend:
         self.actor_cls = ray.remote(num_cpus=num_cpus)(EpisodeActor)
         cfg_dict = job.plain_cfg()
         self.key, self.cfg_ref = digest(cfg_dict), ray.put(cfg_dict)
-        self.idle = _SESSION.actors.setdefault(num_cpus, [])
+        if _SESSION.num_cpus != num_cpus:  # an earlier job's actors of another size would keep their CPUs
+            _SESSION.release()
+            _SESSION.num_cpus = num_cpus
+        self.idle = _SESSION.idle
         while len(self.idle) > self.slots:  # an earlier job's, beyond what this one uses: free their CPUs
             ray.kill(self.idle.pop())
         self.busy: dict[Any, Any] = {}
@@ -331,12 +334,12 @@ class RayExecutor:
 
     def _start(self, ray: Any, options: tuple) -> _RaySession:
         if ray.is_initialized():
-            return _RaySession(options, started=False, actors={})
+            return _RaySession(options, started=False)
         kwargs: dict[str, Any] = {"address": self.address or "local", "include_dashboard": False, "log_to_driver": False}
         if self.temp_dir:
             kwargs["_temp_dir"] = self.temp_dir
         context = ray.init(**kwargs)
-        session = _RaySession(options, started=True, actors={})
+        session = _RaySession(options, started=True)
         if not self.address:
             from mpl.jobs import reaper
 
