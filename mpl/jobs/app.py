@@ -150,7 +150,7 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
 
 
 def train_job(cfg: DictConfig, out: Path) -> dict:
-    from mpl.jobs.training import build_model, log_dataset, registered_name, train
+    from mpl.jobs.training import best_val_loss, build_model, log_dataset, registered_name, train
     from mpl.method.learning import featurize
 
     task = build_task(cfg)
@@ -166,12 +166,12 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
         if run:
             log_dataset(run, dataset, Path(cfg.train.dataset))
         results, model_path = train(cfg, dataset, features, out, run)
-    first, best = results[0], [min(r.val_loss) for r in results]
+    first = results[0]
     summary = {"model": str(model_path), "features": type(features).__name__, "input_dim": features.dim,
-               "best_val_loss": sum(best) / len(best), "baseline_val_loss": first.baseline_val_loss,
+               "best_val_loss": best_val_loss(results), "baseline_val_loss": first.baseline_val_loss,
                "first_val_loss": first.val_loss[0], "best_epoch": first.best_epoch, "epochs": len(first.val_loss),
                "n_train": first.n_train, "n_val": first.n_val, "n_episodes": dataset.n_episodes,
-               "members": len(results), "member_val_losses": best,
+               "members": len(results), "member_val_losses": [min(r.val_loss) for r in results],
                "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}
     write_summary(out / "summary.json", summary, {}, {})
     average = f"the mean of {len(results)} members' " if len(results) > 1 else ""

@@ -151,8 +151,8 @@ def training_lines(collect: dict, n_test: int) -> list[str]:
         f"collects ({collect['n_samples']} samples in all), whole episodes only (`train.episodes=N`); 20% of each subset's",
         "episodes are held out for validation and early stopping, so each validation MSE is on its own subset. Every model",
         f"then runs as LearnedF2 on the same {n_test} test environments at ±10 cm, as does RandProgress. LearnedF2 xK",
-        "is the average of K networks, network k trained from seed k on its own split (`train.members=K`): a small",
-        "training set gives networks that choose differently from seed to seed, and their average varies less.",
+        "is the average of K networks, network k trained from seed `seed + k` on its own split (`train.members=K`): a",
+        "small training set gives networks that choose differently from seed to seed, which an average may smooth.",
     ]
 
 

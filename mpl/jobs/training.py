@@ -87,9 +87,14 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
     return results, model_path
 
 
+def best_val_loss(results: list[TrainResult]) -> float:
+    """The trained model's validation MSE: its members' best, averaged (each on its own split)."""
+    return sum(min(r.val_loss) for r in results) / len(results)
+
+
 def log_training(run: JobRun, results: list[TrainResult], figure: Path, model_path: Path) -> None:
     """The loss curves (member k's as ``train_loss_k``/``val_loss_k`` beyond the first), the
-    first member's numbers, the figure and the model."""
+    validation MSE, the first member's other numbers, the figure and the model."""
     from mlflow.entities import Metric
 
     metrics = []
@@ -100,7 +105,7 @@ def log_training(run: JobRun, results: list[TrainResult], figure: Path, model_pa
     for i in range(0, len(metrics), 900):  # MLflow takes at most 1000 metrics per batch
         run.client.log_batch(run.run_id, metrics=metrics[i : i + 900])
     first = results[0]
-    run.log_metrics({"best_val_loss": min(first.val_loss), "best_epoch": first.best_epoch,
+    run.log_metrics({"best_val_loss": best_val_loss(results), "best_epoch": first.best_epoch,
                      "baseline_val_loss": first.baseline_val_loss, "n_train": first.n_train, "n_val": first.n_val})
     run.log_artifact(figure)
     run.log_artifact(model_path, MODEL_ARTIFACT)

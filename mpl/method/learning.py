@@ -140,7 +140,8 @@ class ProgressRegressor(Regressor):
 class AveragedRegressor(Regressor):
     """The mean prediction of ``members``, networks of one spec trained from different seeds, each
     on its own split of episodes (``train.members``). On a small training set single networks
-    choose differently from seed to seed; their average varies less than any one of them."""
+    choose differently from seed to seed, which an average may smooth (README, Data efficiency, says
+    where it did and where it did not)."""
 
     def __init__(self, members: Sequence[ProgressRegressor]):
         super().__init__()
