@@ -257,3 +257,17 @@ def test_an_average_needs_members_of_one_spec():
         AveragedRegressor([ProgressRegressor(29), ProgressRegressor(175)])
     with pytest.raises(ValueError, match="two or more members"):
         AveragedRegressor([ProgressRegressor(29)])
+
+
+def test_an_averaged_models_validation_mse_is_its_members_mean_in_the_summary_and_in_mlflow(small_dataset, tmp_path):
+    _, _, path = small_dataset
+    proc, out, db = run_py(tmp_path, "+experiment=train", "features=f2", f"train.dataset={path}", "train.epochs=4",
+                           "train.members=2", "train.register=false")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["members"] == 2 and summary["best_val_loss"] == pytest.approx(np.mean(summary["member_val_losses"]))
+    from mlflow import MlflowClient
+    client = MlflowClient(f"sqlite:///{db}")
+    (run,) = client.search_runs([client.get_experiment_by_name("train").experiment_id])
+    assert run.data.metrics["best_val_loss"] == pytest.approx(summary["best_val_loss"])
+    assert len(client.get_metric_history(run.info.run_id, "val_loss_1")) > 0
