@@ -43,6 +43,11 @@ eval:
   max_steps: 200      # timesteps per episode (T in Algorithm 1), >= 1
   workers: null       # parallel episode workers (executor=local|ray); null means one per CPU core
 
+# Training data (job=collect): beside each choice of a plan (the paper's samples), every
+# `probe_every`-th state a running plan passes, labelled with the progress it went on to make.
+collect:
+  probe_every: 0      # timesteps between probes, >= 1; 0: the choices only (the paper's data)
+
 # Caches under `dir`: finished episodes (an interrupted run resumes where it stopped; the
 # same command run again reuses them) and plans (sweep points that share environments plan
 # each hypothesis once). Keys cover every setting that changes a result, and the code version.
@@ -93,6 +98,7 @@ train:
   weight_decay: 0.0001
   patience: 30          # epochs without a better validation loss before stopping
   members: 1            # networks trained (member k from seed + k, on its own split) and averaged; 1: the paper's one
+  probes: false         # also train on the dataset's probes (collect.probe_every > 0); validation is on choices only
   register: true        # register the model in MLflow's registry as mpl-best-<features>
 
 # The Gymnasium environments (mpl.gym: `gymnasium.make("mpl/DoorClose-v0", overrides=[...])`, see README).

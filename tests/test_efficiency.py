@@ -23,7 +23,7 @@ def cabinet_dataset(episodes: list[int]) -> Dataset:
     rng = np.random.default_rng(0)
     arrays = {"window": rng.normal(size=(n, WINDOW, layout.dim)), "context": rng.normal(size=(n, layout.context_dim)),
               "progress": np.arange(n, dtype=float), "episode": np.array(episodes),
-              **{k: np.zeros(n, dtype=np.int64) for k in ("plan", "env_seed", "start", "length")}}
+              **{k: np.zeros(n, dtype=np.int64) for k in ("plan", "env_seed", "start", "length", "offset")}}
     return Dataset(arrays, {"schema_version": SCHEMA_VERSION, "n_samples": n, "layout": layout_metadata(layout)})
 
 
@@ -72,6 +72,8 @@ def test_a_bad_train_episodes_is_one_clear_error_and_writes_nothing(tmp_path, ep
     ("paper.members=[5,1]", "paper.members must be an increasing list of train.members values (1 or more); got [5, 1]"),
     ("paper.members=[0,5]", "got [0, 5]"),
     ("paper.members=[]", "got []"),
+    ("paper.probes=[true,false]", "paper.probes must be [false], [true] or [false, true] (train.probes values); got [True, False]"),
+    ("paper.probes=[]", "got []"),
 ])
 def test_bad_pipeline_sizes_are_refused(override, message):
     cfg = compose_config("+experiment=data_efficiency", override)
@@ -83,6 +85,7 @@ def test_bad_pipeline_sizes_are_refused(override, message):
 def test_the_pipeline_sizes_are_the_issues_and_other_pipelines_need_none():
     assert list(compose_config("+experiment=data_efficiency").paper.episodes) == [50, 100, 250, 500, 1000]
     assert list(compose_config("+experiment=data_efficiency").paper.members) == [1, 5]
+    assert list(compose_config("+experiment=data_efficiency").paper.probes) == [False, True]
     paper = compose_config("+experiment=paper", "paper.collect_envs=8")  # a quick pass of the paper, no sizes checked
     assert paper.paper.episodes is None
     validate(paper)

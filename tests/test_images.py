@@ -70,7 +70,8 @@ def test_an_image_model_fits_only_image_features():
 def image_dataset(n: int = 4, image: tuple[int, int] | None = SHAPE) -> Dataset:
     layout = CabinetDoorTask.observation_layout
     arrays = {"window": np.zeros((n, WINDOW, layout.dim)), "context": np.zeros((n, layout.context_dim)),
-              "progress": np.full(n, 0.1), **{k: np.arange(n) for k in ("plan", "episode", "env_seed", "start", "length")}}
+              "progress": np.full(n, 0.1), **{k: np.arange(n) for k in ("plan", "episode", "env_seed", "start", "length")},
+              "offset": np.zeros(n, dtype=np.int64)}
     arrays["window"][..., 3] = arrays["context"][:, [3, 10]] = 1.0  # unit quaternions
     if image:
         arrays["image"] = np.ones((n, *image), dtype=IMAGE_DTYPE)

@@ -8,8 +8,10 @@ import torch
 
 from mpl.core.rng import stream
 from mpl.jobs.collection import collect
+from mpl.jobs.training import train
 from mpl.method.dataset import SCHEMA_VERSION, WINDOW, Dataset, DatasetError
 from mpl.method.ensemble import create_ensemble
+from mpl.method.interfaces import Observation
 from mpl.method.learning import AveragedRegressor, ModelError, ProgressRegressor, featurize, split_by_episode, train_regressor
 from mpl.records.registry import load_regressor
 from plugins.features import F1, F2
@@ -19,7 +21,7 @@ from tests.conftest import compose_config, run_py
 
 @pytest.fixture(scope="module")
 def small_dataset(tmp_path_factory):
-    cfg = compose_config("+experiment=collect", "eval.n_envs=16", "ensemble.size=4", "eval.workers=1")
+    cfg = compose_config("+experiment=collect", "eval.n_envs=16", "ensemble.size=4", "eval.workers=1", "collect.probe_every=0")
     dataset, records = collect(cfg)
     path = dataset.save(tmp_path_factory.mktemp("data") / "dataset.npz")
     return dataset, records, path
@@ -37,13 +39,60 @@ def test_collection_holds_one_triplet_per_segment(small_dataset):
     assert np.all(np.abs(a["progress"]) <= np.pi / 2 + 1e-6) and a["progress"].sum() > 0
 
 
+@pytest.fixture(scope="module")
+def probed_dataset(small_dataset):
+    """The same 16 episodes, probed every 4 timesteps."""
+    cfg = compose_config("+experiment=collect", "eval.n_envs=16", "ensemble.size=4", "eval.workers=1", "collect.probe_every=4")
+    return collect(cfg)[0]
+
+
+def test_probes_add_the_states_of_running_plans_and_leave_the_choices_alone(small_dataset, probed_dataset, components):
+    dataset, probed = small_dataset[0], probed_dataset
+    for name, array in dataset.arrays.items():  # probing only reads the state: the same episodes, the same choices
+        assert np.array_equal(probed.arrays[name][probed.choices], array), name
+    a, goal = probed.arrays, components.task.goal
+    probes = np.flatnonzero(~probed.choices)
+    assert len(probes) > len(dataset) and np.all(a["offset"][probes] % 4 == 0)
+    choice_of = np.maximum.accumulate(np.where(probed.choices, np.arange(len(probed)), 0))  # each row's choice
+
+    def distance(row: int) -> float:
+        state = a["window"][row, -1]
+        return goal.distance(Observation(state[:7], state[7:14], state[14:]))
+
+    for i in probes:
+        c = choice_of[i]
+        assert a["episode"][i] == a["episode"][c] and a["start"][i] == a["start"][c] + a["offset"][i]
+        assert a["length"][i] == a["length"][c] - a["offset"][i] > 0
+        # what the plan covered from the probe on = what it covered from its choice, less what it had covered by then
+        assert a["progress"][i] == pytest.approx(a["progress"][c] - (distance(c) - distance(i)), abs=1e-9)
+
+
+def test_training_reads_probes_only_when_asked(small_dataset, probed_dataset, tmp_path):
+    cfg = compose_config("+experiment=train", "train.dataset=unused", "train.epochs=4", "features=f2")
+    plain, _ = train(cfg, small_dataset[0], F2(), tmp_path, run=None)
+    ignored, _ = train(cfg, probed_dataset, F2(), tmp_path, run=None)
+    assert ignored[0].model.digest() == plain[0].model.digest()  # train.probes=false: the paper's samples, bit for bit
+    cfg.train.probes = True
+    probed, _ = train(cfg, probed_dataset, F2(), tmp_path, run=None)
+    assert probed[0].n_train > plain[0].n_train and probed[0].n_val == plain[0].n_val  # validated on choices only
+
+
+def test_a_dataset_from_before_probes_reads_as_choices_only(small_dataset, tmp_path):
+    dataset = small_dataset[0]
+    old = tmp_path / "v4.npz"
+    arrays = {k: v for k, v in dataset.arrays.items() if k != "offset"}
+    np.savez(old, metadata=np.array(json.dumps({**dataset.metadata, "schema_version": 4})), **arrays)
+    loaded = Dataset.load(old)
+    assert loaded.digest() == dataset.digest() and loaded.choices.all()
+
+
 def test_dataset_round_trips_with_its_schema(small_dataset, tmp_path):
     dataset, _, path = small_dataset
     loaded = Dataset.load(path)
     assert loaded.metadata == dataset.metadata and loaded.digest() == dataset.digest()
     for name, array in dataset.arrays.items():
         assert np.array_equal(loaded.arrays[name], array) and loaded.arrays[name].dtype == array.dtype
-    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 4
+    assert "task:" in loaded.metadata["config"] and loaded.metadata["schema_version"] == SCHEMA_VERSION == 5
 
 
 @pytest.mark.parametrize("damage,message", [

@@ -6,6 +6,7 @@ that the reproduction made, as it would after ``+experiment=paper``."""
 
 import json
 import re
+from itertools import product
 
 import numpy as np
 import pytest
@@ -84,27 +85,36 @@ def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
 
 
 def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_success(tmp_path):
-    """Sizes 3 and 4 of a 4-episode collection, one network and the average of 2: each model is
-    trained on its first episodes' samples only, kept out of the registry, evaluated, and in the
-    report; a second run reuses every step."""
+    """Sizes 3 and 4 of a 4-episode collection, one network and the average of 2, on the choices
+    and on the probes too: each model is trained on its first episodes' samples only (validated
+    on their choices), kept out of the registry, evaluated, and in the report; a second run
+    reuses every step."""
     args = ("+experiment=data_efficiency", f"paper.root={tmp_path / 'paper'}", "paper.collect_envs=4", "paper.episodes=[3,4]",
-            "paper.members=[1,2]", 'paper.overrides=["eval.n_envs=4","train.epochs=5"]')
+            "paper.members=[1,2]", "paper.probes=[false,true]", 'paper.overrides=["eval.n_envs=4","train.epochs=5"]')
     proc, _, db = run_py(tmp_path, *args)
     assert proc.returncode == 0, proc.stderr[-3000:]
     root = tmp_path / "paper" / "cabinet_door"
     report = (root / "data_efficiency_report.md").read_text()
     (data,) = root.glob("collect-*/dataset.npz")
-    episodes = Dataset.load(data).arrays["episode"]
-    for n, members, method in ((3, 1, "LearnedF2"), (4, 1, "LearnedF2"), (3, 2, "LearnedF2 x2"), (4, 2, "LearnedF2 x2")):
-        size = f"{n}ep" if members == 1 else f"{n}ep_x{members}"
+    dataset = Dataset.load(data)
+    episodes = dataset.arrays["episode"]
+    trained = {}
+    for (n, members, probes), method in zip(product((3, 4), (1, 2), (False, True)), ["LearnedF2", "LearnedF2 +probes",
+                                                                                    "LearnedF2 x2", "LearnedF2 x2 +probes"] * 2):
+        size = f"{n}ep" + (f"_x{members}" if members > 1 else "") + ("_probes" if probes else "")
         (train,) = root.glob(f"train_f2_{size}-*")
-        summary = json.loads((train / "summary.json").read_text())
-        samples = int(np.isin(episodes, range(n)).sum())
-        assert summary["n_episodes"] == n and summary["n_train"] + summary["n_val"] == samples
-        assert summary["members"] == members == len(summary["member_val_losses"])
+        summary = trained[n, members, probes] = json.loads((train / "summary.json").read_text())
+        choices = int(np.isin(episodes[dataset.choices], range(n)).sum())
+        assert summary["n_episodes"] == n and summary["members"] == members == len(summary["member_val_losses"])
+        if probes:  # the same split, validated on the same choices; trained on the probes too
+            plain = trained[n, members, False]
+            assert summary["n_val"] == plain["n_val"] and summary["n_train"] > plain["n_train"] and summary["probes"]
+        else:
+            assert summary["n_train"] + summary["n_val"] == choices and not summary["probes"]
         (evaluation,) = root.glob(f"eval_f2_{size}-*")
         assert f"models.f2={train / 'model.pt'}" in json.loads((evaluation / "DONE").read_text())["cmd"]
-        assert re.search(rf"^\| {method} \| {n} \| {samples} \(\d+ / \d+\) \| [0-9.]+ \([0-9.]+\) \| [0-9.]+ ± [0-9.]+ \|",
+        samples = summary["n_train"] + summary["n_val"]
+        assert re.search(rf"^\| {re.escape(method)} \| {n} \| {samples} \(\d+ / \d+\) \| [0-9.]+ \([0-9.]+\) \| [0-9.]+ ± [0-9.]+ \|",
                          report, re.M), (method, n)
     assert "| RandProgress (no learning) | 0 | - | - |" in report
     assert re.search(r"with 250 training episodes or fewer: \*\*(met|not met)\*\*", report)
@@ -113,7 +123,7 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
     assert MlflowClient(f"sqlite:///{db}").search_registered_models() == []  # the subsets' models are not mpl-best-f2
     again, _, _ = run_py(tmp_path, *args)
     assert again.returncode == 0, again.stderr[-3000:]
-    assert again.stdout.count("reusing") == 10
+    assert again.stdout.count("reusing") == 18
 
 
 def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
@@ -122,7 +132,8 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     root = tmp_path / "paper"
     rl = '+paper.step_overrides.rl=["rl.timesteps=128","+rl.hyperparameters.ppo.n_steps=64","+rl.hyperparameters.ppo.batch_size=32"]'
     bc = '+paper.step_overrides.bc=["bc.episodes=6","bc.epochs=3"]'
-    sizes = ["paper.collect_envs=4", "paper.episodes=[3,4]", "paper.members=[1]", 'paper.overrides=["eval.n_envs=4","train.epochs=3"]']
+    sizes = ["paper.collect_envs=4", "paper.episodes=[3,4]", "paper.members=[1]", "paper.probes=[false]",
+             'paper.overrides=["eval.n_envs=4","train.epochs=3"]']
     proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", *sizes, rl, bc)
     assert proc.returncode == 0, proc.stderr[-3000:]
     commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}

@@ -43,7 +43,8 @@ def drawer_observations(n: int) -> np.ndarray:
 def drawer_dataset(n: int = 4) -> Dataset:
     layout = DrawerTask.observation_layout
     arrays = {"window": np.zeros((n, WINDOW, layout.dim)), "context": np.zeros((n, layout.context_dim)),
-              "progress": np.full(n, 0.1), **{k: np.arange(n) for k in ("plan", "episode", "env_seed", "start", "length")}}
+              "progress": np.full(n, 0.1), **{k: np.arange(n) for k in ("plan", "episode", "env_seed", "start", "length")},
+              "offset": np.zeros(n, dtype=np.int64)}
     return Dataset(arrays, {"schema_version": SCHEMA_VERSION, "n_samples": n, "layout": layout_metadata(layout)})
 
 

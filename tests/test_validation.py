@@ -39,6 +39,7 @@ BAD_INPUTS = [
     (["planner.controller.kp=inf"], "planner.controller.kp must be a finite number >= 0, got inf"),
     (["task.success_threshold=-1"], "task.success_threshold must be a finite number in (0, 1.5707963267948966)"),
     (["train.lr=nan"], "train.lr must be a finite number > 0, got nan"),
+    (["collect.probe_every=-1"], "collect.probe_every must be an integer >= 0, got -1"),
     (["method=learned_f1", "models.f1=/no/such/model.pt"], "selector.model: no model file at /no/such/model.pt"),
     (["+experiment=train", "train.dataset=/no/such/dataset.npz"], "dataset file not found: /no/such/dataset.npz"),
     (["hydra.run.dir=/proc/mpl-out"], "hydra.run.dir: cannot write to /proc/mpl-out"),

@@ -11,3 +11,4 @@ name: baselines
 paper:
   episodes: [50, 100, 250, 500, 1000]   # the data-efficiency sizes (training episodes)
   members: [1, 5]                      # one network (the paper's), and the average of 5 (train.members=5)
+  probes: [false, true]                # on the choices (the paper's samples), and on the probes of the same episodes too

@@ -11,6 +11,8 @@ defaults:
   - override /selector: random
 name: bc_baseline
 label: BC
+collect:
+  probe_every: 5            # the collection's: with the rest of its settings, its episodes' cache key
 bc:
   episodes: 1000            # the collection's episodes (their successful ones are the demonstrations)
   train_uncertainty: 0.10   # task.uncertainty of the collection

@@ -12,3 +12,4 @@ name: data_efficiency
 paper:
   episodes: [50, 100, 250, 500, 1000]
   members: [1, 5]                      # one network (the paper's), and the average of 5 (train.members=5)
+  probes: [false, true]                # on the choices (the paper's samples), and on the probes of the same episodes too

@@ -15,4 +15,5 @@ paper:
   overrides: []                      # extra overrides for every step
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
   members: [1]                       # the data-efficiency models' train.members: one model of each size for each
+  probes: [false]                    # and their train.probes: also train on the collection's probes, for true
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

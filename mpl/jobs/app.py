@@ -136,8 +136,8 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
         dataset, records = collect(cfg, components=components)
         path = dataset.save(out / "dataset.npz")
         summary = summarize(records)
-        stats = {"n_samples": len(dataset), "n_episodes": dataset.n_episodes,
-                 "mean_progress": float(dataset.arrays["progress"].mean())}
+        stats = {"n_samples": len(dataset), "n_choices": int(dataset.choices.sum()), "n_episodes": dataset.n_episodes,
+                 "probe_every": int(cfg.collect.probe_every), "mean_progress": float(dataset.arrays["progress"].mean())}
         write_episodes(out / "episodes.csv", records)
         write_summary(out / "summary.json", summary, {label: summary}, {"method": label, "dataset": str(path), **stats})
         if run:
@@ -172,6 +172,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
                "first_val_loss": first.val_loss[0], "best_epoch": first.best_epoch, "epochs": len(first.val_loss),
                "n_train": first.n_train, "n_val": first.n_val, "n_episodes": dataset.n_episodes,
                "members": len(results), "member_val_losses": [min(r.val_loss) for r in results],
+               "probes": bool(cfg.train.probes),
                "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}
     write_summary(out / "summary.json", summary, {}, {})
     average = f"the mean of {len(results)} members' " if len(results) > 1 else ""

@@ -8,35 +8,32 @@ from omegaconf import DictConfig, OmegaConf
 from mpl.core.version import git_commit
 from mpl.jobs.components import Components, axis_values, build_components
 from mpl.jobs.evaluation import iter_episodes, split_root
-from mpl.method.dataset import IMAGE_DTYPE, SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
+from mpl.method.dataset import FIELDS, IMAGE_DTYPE, SCHEMA_VERSION, WINDOW, Dataset, layout_metadata
 from mpl.method.execution import Episode
 from mpl.method.features import trace_window
 from mpl.records.summary import EpisodeRecord
 
 
 def collect(cfg: DictConfig, desc: str = "collect", components: Components | None = None) -> tuple[Dataset, list[EpisodeRecord]]:
-    """Run ``eval.n_envs`` episodes of ``eval.split`` and turn each segment into a sample (with
-    the depth image at its choice where a camera is configured)."""
+    """Run ``eval.n_envs`` episodes of ``eval.split`` and turn each segment into a sample, followed
+    by one per probe of its plan (``collect.probe_every``); with the depth image at each where a
+    camera is configured."""
     components = components or build_components(cfg)
     camera = components.simulator.camera
-    names = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length", *(("image",) if camera else ()))
-    columns: dict[str, list] = {k: [] for k in names}
+    columns: dict[str, list] = {k: [] for k in (*FIELDS, *(("image",) if camera else ()))}
     records = []
     for record, episode in iter_episodes(cfg, range(cfg.eval.n_envs), desc=desc, components=components):
         records.append(record)
         if not isinstance(episode, Episode):  # a failed episode leaves no triplets
             continue
         for segment in episode.segments:
-            columns["window"].append(trace_window(episode.observations, segment.start, WINDOW))
-            columns["context"].append(segment.context)
-            columns["progress"].append(segment.progress)
-            columns["plan"].append(segment.plan)
-            columns["episode"].append(record.index)
-            columns["env_seed"].append(record.env_seed)
-            columns["start"].append(segment.start)
-            columns["length"].append(segment.end - segment.start)
-            if camera:
-                columns["image"].append(segment.image)
+            for probe in segment.samples():
+                row = {"window": trace_window(episode.observations, probe.step, WINDOW), "context": probe.context,
+                       "progress": probe.progress, "plan": segment.plan, "episode": record.index,
+                       "env_seed": record.env_seed, "start": probe.step, "length": segment.end - probe.step,
+                       "offset": probe.step - segment.start, "image": probe.image}
+                for name, column in columns.items():
+                    column.append(row[name])
     dtypes = {"window": np.float64, "context": np.float64, "progress": np.float64, "image": IMAGE_DTYPE}
     arrays = {k: np.asarray(v, dtype=dtypes.get(k, np.int64)) for k, v in columns.items()}
     metadata = {

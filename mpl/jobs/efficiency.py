@@ -4,7 +4,9 @@ Steps: the paper's collection (the same step as ``+experiment=paper``'s, so one 
 both), F2 trained on the first N of its episodes for each N in ``paper.episodes`` and each K in
 ``paper.members`` (``train.episodes=N train.members=K``: one network, the paper's, or the average
 of K; kept out of the model registry so that ``models:/mpl-best-f2/latest`` stays a model of all
-the data), each model run as LearnedF2 (or LearnedF2 xK) at ±10 cm on the test environments
+the data), trained on the choices alone (the paper's samples) and, for ``true`` in ``paper.probes``,
+on the collection's probes of the same episodes too (``train.probes=true``), each model run as
+LearnedF2 (or LearnedF2 xK, +probes) at ±10 cm on the test environments
 (``+experiment=data_efficiency_eval``), and RandProgress there as the reference without learning.
 The report has a table and a figure of success (and steps, distance to goal) against episodes.
 :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its steps are made with;
@@ -14,6 +16,7 @@ they are imported where used, since that module imports this one.
 from __future__ import annotations
 
 import json
+from itertools import product
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -27,21 +30,21 @@ FIGURE = "data_efficiency.png"
 BASELINE = "eval_rand_progress"
 
 
-def _size(n: int, members: int) -> str:
-    return f"{n}ep" if members == 1 else f"{n}ep_x{members}"
+def _size(n: int, members: int, probes: bool) -> str:
+    return f"{n}ep" + (f"_x{members}" if members > 1 else "") + ("_probes" if probes else "")
 
 
-def train_step(n: int, members: int) -> str:
-    return f"train_f2_{_size(n, members)}"
+def train_step(n: int, members: int, probes: bool = False) -> str:
+    return f"train_f2_{_size(n, members, probes)}"
 
 
-def eval_step(n: int, members: int) -> str:
-    return f"eval_f2_{_size(n, members)}"
+def eval_step(n: int, members: int, probes: bool = False) -> str:
+    return f"eval_f2_{_size(n, members, probes)}"
 
 
-def method_name(members: int) -> str:
-    """LearnedF2, or LearnedF2 x5 for the average of 5 networks."""
-    return "LearnedF2" if members == 1 else f"LearnedF2 x{members}"
+def method_name(members: int, probes: bool = False) -> str:
+    """LearnedF2; LearnedF2 x5 for the average of 5 networks; "+probes" where trained on the probes too."""
+    return "LearnedF2" + (f" x{members}" if members > 1 else "") + (" +probes" if probes else "")
 
 
 def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
@@ -50,16 +53,16 @@ def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
 
     evaluate = ["+experiment=data_efficiency_eval", *skill_args(), *_common(cfg)]
     pipeline = [_collect("collect", cfg), Step(BASELINE, ["method=rand_progress", *evaluate])]
-    for members in cfg.paper.members:
-        for n in cfg.paper.episodes:
-            train = train_step(n, members)
-            if "collect" in folders:
-                pipeline.append(_train(train, cfg, "f2", folders["collect"] / "dataset.npz",
-                                       (f"train.episodes={n}", f"train.members={members}", "train.register=false")))
-            if train in folders:
-                pipeline.append(Step(eval_step(n, members), [
-                    "method=learned_f2", f"label={method_name(members).replace(' ', '-')}-{n}ep",
-                    f"models.f2={folders[train] / 'model.pt'}", *evaluate]))
+    for probes, members, n in product(cfg.paper.probes, cfg.paper.members, cfg.paper.episodes):
+        train = train_step(n, members, probes)
+        if "collect" in folders:
+            pipeline.append(_train(train, cfg, "f2", folders["collect"] / "dataset.npz",
+                                   (f"train.episodes={n}", f"train.members={members}",
+                                    f"train.probes={str(probes).lower()}", "train.register=false")))
+        if train in folders:
+            label = method_name(members, probes).replace(" +", "-").replace(" ", "-")
+            pipeline.append(Step(eval_step(n, members, probes), [
+                "method=learned_f2", f"label={label}-{n}ep", f"models.f2={folders[train] / 'model.pt'}", *evaluate]))
     return pipeline
 
 
@@ -75,8 +78,8 @@ def efficiency_rows(folders: dict[str, Path]) -> list[dict]:
     for name, folder in folders.items():
         if name.startswith("eval_f2_"):  # its model's folder is train_f2_...
             train, evaluation = _summary(folders["train" + name.removeprefix("eval")]), _summary(folder)
-            rows.append({**evaluation, "method": method_name(train["members"]), "episodes": train["n_episodes"],
-                         "members": train["members"], "train": train})
+            rows.append({**evaluation, "method": method_name(train["members"], train["probes"]),
+                         "episodes": train["n_episodes"], "members": train["members"], "train": train})
     return rows
 
 
@@ -148,8 +151,12 @@ def training_lines(collect: dict, n_test: int) -> list[str]:
     """What the sizes are subsets of, and how each model is trained and tested."""
     return [
         f"Training data: the first N of the {collect['n_episodes']} train-split episodes at ±10 cm that `+experiment=paper`",
-        f"collects ({collect['n_samples']} samples in all), whole episodes only (`train.episodes=N`); 20% of each subset's",
-        "episodes are held out for validation and early stopping, so each validation MSE is on its own subset. Every model",
+        f"collects ({collect['n_choices']} choices of a plan in all, the paper's samples), whole episodes only",
+        "(`train.episodes=N`); 20% of each subset's episodes are held out for validation and early stopping, so each",
+        "validation MSE is on the choices of its own subset. A model marked +probes trains on the probes of its training",
+        f"episodes too ({collect['n_samples'] - collect['n_choices']} in all, `train.probes=true`): the states a running plan "
+        f"passed every `collect.probe_every` = {collect['probe_every']} timesteps, each labelled with the progress the plan "
+        "went on to make. Every model",
         f"then runs as LearnedF2 on the same {n_test} test environments at ±10 cm, as does RandProgress. LearnedF2 xK",
         "is the average of K networks, network k trained from seed `seed + k` on its own split (`train.members=K`): a",
         "small training set gives networks that choose differently from seed to seed, which an average may smooth.",

@@ -69,6 +69,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         planner=components.planner,
         unstick_noise=float(cfg.ensemble.unstick_noise),
         observer=recorder,
+        probe_every=int(cfg.collect.probe_every),
     )
     if components.plan_cache:  # the plans that ran, with what running them computed
         save_plans(components.plan_cache, estimate, seed, ensemble, sorted(set(episode.choices)))

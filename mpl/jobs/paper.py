@@ -156,7 +156,8 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     data, then the meta-policy sweep with LearnedF3."""
     pipeline = []
     for sim in IMAGE_SIMULATORS:
-        pipeline.append(_collect(f"collect_{sim}", cfg, sim, ("sensors=depth",)))
+        # no probes: F3 would need an image at each, rendered and stored (25 kB at 128 x 96 float16)
+        pipeline.append(_collect(f"collect_{sim}", cfg, sim, ("sensors=depth", "collect.probe_every=0")))
         if f"collect_{sim}" in folders:
             data = folders[f"collect_{sim}"] / "dataset.npz"
             pipeline += [_train(f"train_{f}_{sim}", cfg, f, data) for f in IMAGE_FEATURES]

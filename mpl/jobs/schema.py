@@ -97,6 +97,14 @@ class Eval:
 
 
 @dataclass
+class Collect:
+    probe_every: int = MISSING
+
+    def __post_init__(self) -> None:
+        integer("collect.probe_every", self.probe_every, 0)
+
+
+@dataclass
 class Record:
     episodes: Any = MISSING
     dir: Optional[str] = MISSING
@@ -143,6 +151,7 @@ class Train:
     weight_decay: float = MISSING
     patience: int = MISSING
     members: int = MISSING
+    probes: bool = MISSING
     register: bool = MISSING
 
     def __post_init__(self) -> None:
@@ -168,6 +177,7 @@ class Paper:
     overrides: list[str] = MISSING
     episodes: Optional[list[int]] = MISSING
     members: list[int] = MISSING
+    probes: list[bool] = MISSING
     step_overrides: Optional[dict[str, list[str]]] = MISSING
 
     def __post_init__(self) -> None:
@@ -175,6 +185,8 @@ class Paper:
         counts = list(self.members)
         if not counts or counts != sorted(set(counts)) or counts[0] < 1:
             raise ConfigError(f"paper.members must be an increasing list of train.members values (1 or more); got {counts}")
+        if list(self.probes) not in ([False], [True], [False, True]):
+            raise ConfigError(f"paper.probes must be [false], [true] or [false, true] (train.probes values); got {list(self.probes)}")
         if self.episodes is not None:
             sizes = list(self.episodes)
             if not sizes or sizes != sorted(set(sizes)) or not all(2 <= n <= self.collect_envs for n in sizes):
@@ -246,6 +258,7 @@ class MplConfig:
     seeds: Seeds = MISSING
     ensemble: Ensemble = MISSING
     eval: Eval = MISSING
+    collect: Collect = MISSING
     record: Record = MISSING
     tracking: Tracking = MISSING
     cache: Cache = MISSING

@@ -37,7 +37,7 @@ from mpl.method.interfaces import PlanPolicy
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
 EPISODE_KEYS = ("task", "simulator", "sensors", "planner", "switching", "selector", "features", "ensemble", "seeds",
-                "seed", "faults")
+                "seed", "faults", "collect")
 EPISODE_EVAL_KEYS = ("split", "max_steps")
 
 

@@ -60,7 +60,9 @@ def plot_losses(results: list[TrainResult], path: Path, title: str) -> Path:
 
 def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[list[TrainResult], Path]:
     """Train ``train.members`` networks, member k from seed ``seed + k`` (its split of episodes and
-    its initial weights), and save the one network, or their :class:`AveragedRegressor`."""
+    its initial weights), and save the one network, or their :class:`AveragedRegressor`. Each
+    trains on its episodes' choices (and probes, with ``train.probes``) and validates on the
+    other episodes' choices: the states at which ``best`` is asked."""
     x, y, images = featurize(dataset, features)
     t, members = cfg.train, int(cfg.train.members)
     results = []
@@ -70,9 +72,10 @@ def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | 
             bar.set_postfix(train=f"{train_loss:.4f}", val=f"{val_loss:.4f}")
 
         for seed in range(int(cfg.seed), int(cfg.seed) + members):
-            train_mask, _ = split_by_episode(dataset.arrays["episode"], float(t.val_fraction), seed)
+            train_mask, val_mask = split_by_episode(dataset.arrays["episode"], float(t.val_fraction), seed)
+            train_mask, val_mask = train_mask & (dataset.choices | bool(t.probes)), val_mask & dataset.choices
             torch.manual_seed(seed)  # the initial weights come from torch's global stream
-            results.append(train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=seed,
+            results.append(train_regressor(x, y, train_mask, build_model(cfg, features, dataset), seed=seed, val_mask=val_mask,
                                            epochs=int(t.epochs), batch_size=int(t.batch_size), lr=float(t.lr),
                                            weight_decay=float(t.weight_decay), patience=int(t.patience), images=images,
                                            on_epoch=on_epoch))

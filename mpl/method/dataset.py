@@ -1,6 +1,7 @@
 """The meta-policy's training data: (state, plan, progress) triplets, one file per collection.
 
-Schema (version 4), one row per segment of execution (a plan chosen, run until it lost control):
+Schema (version 5), one row per segment of execution (a plan chosen, run until it lost control),
+and where the collection probed (``collect.probe_every``), one per probe of a running plan:
 
 | array      | shape            | dtype   | meaning                                                        |
 | ---------- | ---------------- | ------- | -------------------------------------------------------------- |
@@ -10,8 +11,9 @@ Schema (version 4), one row per segment of execution (a plan chosen, run until i
 | `plan`     | (M,)             | int64   | index of the chosen plan in its ensemble                        |
 | `episode`  | (M,)             | int64   | episode index within the collection (train/val split unit)      |
 | `env_seed` | (M,)             | int64   | the environment's seed                                          |
-| `start`    | (M,)             | int64   | timestep at which the plan was chosen                           |
-| `length`   | (M,)             | int64   | timesteps it ran                                                |
+| `start`    | (M,)             | int64   | timestep of the sample's state (for a choice: the plan chosen)   |
+| `length`   | (M,)             | int64   | timesteps the plan ran on from there                            |
+| `offset`   | (M,)             | int64   | timesteps since the plan was chosen: 0 for a choice, > 0 a probe |
 | `image`    | (M, H, W)        | float16 | the depth image (m) observed at the choice; only with a camera   |
 
 plus `metadata`, a JSON object: schema version, the observation layout (`layout`: the size of
@@ -20,7 +22,8 @@ stated them, and the image's (H, W), null where no camera was configured), the c
 config, seeds, code version, counts. Files are ``.npz``, written to a temporary name and
 renamed, so a file either is complete or does not exist;
 ``load`` checks the schema (against the file's own layout, and against the configured task's
-when given one) and fails with :class:`DatasetError`.
+when given one) and fails with :class:`DatasetError`. A version 4 file (before probes) reads as
+choices only (``offset`` 0).
 """
 
 from __future__ import annotations
@@ -37,13 +40,16 @@ import numpy as np
 from mpl.core.atomic import atomic_path
 from mpl.method.interfaces import ObservationLayout
 
-#: 4: the depth image at each choice (``image``) where a camera was configured; 3: array widths
-#: from the task's observation layout, stored in the metadata (2 fixed them in the code);
+#: 5: probes of running plans beside the choices (``offset``); 4: the depth image at each choice
+#: (``image``) where a camera was configured; 3: array widths from the task's observation layout,
+#: stored in the metadata (2 fixed them in the code);
 #: 2: quaternions in the task's reference hemisphere (1 had w >= 0, whose signs flipped).
-SCHEMA_VERSION = 4
+SCHEMA_VERSION = 5
+#: The version before probes, read as a dataset of choices only.
+CHOICES_ONLY_VERSION = 4
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
-FIELDS = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length")
+FIELDS = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length", "offset")
 #: How images are stored: depth to about 1 mm at 2 m, half the size of float32.
 IMAGE_DTYPE = np.float16
 
@@ -59,7 +65,7 @@ def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]
         "window": ((None, WINDOW, sum(layout["observation"].values())), np.floating),
         "context": ((None, layout["context"]), np.floating),
         "progress": ((None,), np.floating),
-        **{name: ((None,), np.integer) for name in ("plan", "episode", "env_seed", "start", "length")},
+        **{name: ((None,), np.integer) for name in ("plan", "episode", "env_seed", "start", "length", "offset")},
     }
     if layout["image"] is not None:
         shapes["image"] = ((None, *layout["image"]), np.floating)
@@ -81,6 +87,11 @@ class Dataset:
     @property
     def n_episodes(self) -> int:
         return len(np.unique(self.arrays["episode"]))
+
+    @property
+    def choices(self) -> np.ndarray:
+        """Which samples are choices of a plan (the paper's samples), not probes of a running one."""
+        return self.arrays["offset"] == 0
 
     @property
     def image_shape(self) -> tuple[int, int] | None:
@@ -133,6 +144,9 @@ class Dataset:
             metadata = json.loads(str(contents.pop("metadata")))
         except json.JSONDecodeError as err:
             raise DatasetError(f"dataset {path}: metadata is not JSON ({err})") from err
+        if isinstance(metadata, dict) and metadata.get("schema_version") == CHOICES_ONLY_VERSION and "progress" in contents:
+            contents["offset"] = np.zeros(len(contents["progress"]), dtype=np.int64)
+            metadata = {**metadata, "schema_version": SCHEMA_VERSION}
         _validate(contents, metadata, str(path))
         stated = {k: metadata["layout"][k] for k in ("observation", "context")}
         if layout is not None and stated != (expected := {"observation": layout.sizes, "context": layout.context_dim}):

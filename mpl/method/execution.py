@@ -18,6 +18,18 @@ def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
     return np.concatenate([poses[min(policy.locate(obs) + 1, len(poses) - 1)], poses[-1]])
 
 
+@dataclass(frozen=True)
+class Probe:
+    """A state that a running plan passed through, as a learned ``best`` would see it if the plan
+    were chosen there: the label is the progress the plan went on to make until it lost control.
+    (Chosen there, the plan would restart its tracking and the switching rule: an approximation.)"""
+
+    step: int  # timestep of the state
+    context: np.ndarray  # plan_context() of the running plan at that state
+    progress: float  # distance to goal covered from that state to the segment's end
+    image: np.ndarray | None = None  # the depth image there (None: no camera)
+
+
 @dataclass
 class Segment:
     """One stretch of execution under one chosen plan."""
@@ -29,6 +41,11 @@ class Segment:
     score: float  # what the selector predicted for it
     context: np.ndarray  # plan_context() of the chosen plan when it was chosen
     image: np.ndarray | None = None  # the observation's depth image when it was chosen (None: no camera)
+    probes: list[Probe] = field(default_factory=list)  # every ``probe_every``-th state after the choice
+
+    def samples(self) -> list[Probe]:
+        """What a learned ``best`` can be trained on: the choice itself (a probe at offset 0), then the probes."""
+        return [Probe(self.start, self.context, self.progress, self.image), *self.probes]
 
 
 @dataclass
@@ -73,6 +90,7 @@ def run_episode(
     planner: Planner | None = None,
     unstick_noise: float = 0.0,
     observer: Callable[[int, Observation], None] | None = None,
+    probe_every: int = 0,
 ) -> Episode:
     """Run one episode of Algorithm 1 in the simulator's current environment.
 
@@ -80,7 +98,9 @@ def run_episode(
     copy of the plan re-planned with the end effector shifted by U(+-unstick_noise) per axis
     (``planner.perturb``; the paper's noise that unsticks a single plan). The loop keeps the
     last ``selector.history`` observations for ``best``. ``observer(t, obs)`` sees every
-    observation (for recordings); it must not act.
+    observation (for recordings); it must not act. With ``probe_every`` = k > 0, each segment
+    also keeps a :class:`Probe` of every k-th state after its choice while its plan runs on
+    (reading the state only: the episode is the same).
     """
     ensemble = list(ensemble)
     base_path = ensemble[0].path
@@ -102,6 +122,7 @@ def run_episode(
             policy.enter(obs)
         rule.reset(obs, policy, goal)
         start, start_distance, context, image = t, goal.distance(obs), plan_context(obs, policy), obs.depth
+        passed: list[tuple[int, np.ndarray, float, np.ndarray | None]] = []
         while t < max_steps:
             actions.append(policy.act(obs))
             sim.execute(actions[-1])
@@ -116,8 +137,12 @@ def run_episode(
             history.append(obs)
             if goal.reached(obs) or not rule.progress(obs, policy, goal):
                 break
-        progress = start_distance - goal.distance(obs)
-        segments.append(Segment(choice, start, t, progress, float(scores[choice]), context, image))
+            if probe_every and (t - start) % probe_every == 0 and t < max_steps:
+                passed.append((t, plan_context(obs, policy), goal.distance(obs), obs.depth))
+        end_distance = goal.distance(obs)
+        probes = [Probe(step, ctx, distance - end_distance, depth) for step, ctx, distance, depth in passed]
+        segments.append(Segment(choice, start, t, start_distance - end_distance, float(scores[choice]), context, image,
+                                probes))
     return Episode(
         success=goal.reached(obs),
         steps=t,

@@ -230,6 +230,7 @@ def train_regressor(
     train_mask: np.ndarray,
     model: ProgressRegressor,
     seed: int,
+    val_mask: np.ndarray | None = None,
     epochs: int = 300,
     batch_size: int = 256,
     lr: float = 1e-3,
@@ -238,14 +239,16 @@ def train_regressor(
     on_epoch: Callable[[int, float, float], None] | None = None,
     images: np.ndarray | None = None,
 ) -> TrainResult:
-    """Adam on MSE with early stopping on the validation loss; returns the best model.
-    ``images`` (one per sample) feed the model's image branch."""
+    """Adam on MSE with early stopping on the loss over ``val_mask``'s samples (default: all
+    those outside ``train_mask``); returns the best model. ``images`` (one per sample) feed the
+    model's image branch."""
     torch.manual_seed(seed)
+    val_mask = ~train_mask if val_mask is None else val_mask
     xt, yt = torch.as_tensor(x[train_mask], dtype=torch.float32), torch.as_tensor(y[train_mask], dtype=torch.float32)
-    xv, yv = torch.as_tensor(x[~train_mask], dtype=torch.float32), torch.as_tensor(y[~train_mask], dtype=torch.float32)
+    xv, yv = torch.as_tensor(x[val_mask], dtype=torch.float32), torch.as_tensor(y[val_mask], dtype=torch.float32)
     it = iv = None
     if model.encoder is not None:
-        it, iv = torch.as_tensor(images[train_mask]), torch.as_tensor(images[~train_mask])
+        it, iv = torch.as_tensor(images[train_mask]), torch.as_tensor(images[val_mask])
         model.encoder.mean.copy_(it.mean())
         model.encoder.std.copy_(it.std().clamp_min(1e-6))
     model.mean.copy_(xt.mean(0))
