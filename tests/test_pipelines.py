@@ -118,6 +118,9 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
                          report, re.M), (method, n)
     assert "| RandProgress (no learning) | 0 | - | - |" in report
     assert re.search(r"with 250 training episodes or fewer: \*\*(met|not met)\*\*", report)
+    claim = (r"^- LearnedF2( x2)? \+probes beats LearnedF2( x2)? with [34] episodes: [0-9.]+ -> [0-9.]+, "
+             r".*\*\*(holds|does not hold|a tie)\*\*\.$")
+    assert len(re.findall(claim, report, re.M)) == 4
     assert (root / "data_efficiency.png").stat().st_size > 1000
     from mlflow import MlflowClient
     assert MlflowClient(f"sqlite:///{db}").search_registered_models() == []  # the subsets' models are not mpl-best-f2

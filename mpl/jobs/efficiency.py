@@ -23,6 +23,7 @@ from omegaconf import DictConfig
 
 from mpl.method.interfaces import Task
 from mpl.records.plots import plot_against
+from mpl.records.stats import Sample, bootstrap_mean, paired_bootstrap, read_sample
 
 #: The goal: LearnedF2's success at ±10 cm reaches GOAL_SUCCESS with GOAL_EPISODES training episodes or fewer.
 GOAL_SUCCESS, GOAL_EPISODES = 0.95, 250
@@ -72,14 +73,15 @@ def _summary(folder: Path) -> dict:
 
 def efficiency_rows(folders: dict[str, Path]) -> list[dict]:
     """One row per model (training-set size and members), in the pipeline's order: the evaluation's
-    summary (as method LearnedF2 or LearnedF2 xK), with ``episodes``, ``members`` and the
-    training's summary under ``train``."""
+    summary (as method LearnedF2, LearnedF2 xK, +probes), with ``episodes``, ``members``, the
+    training's summary under ``train`` and the path of the evaluation's ``episodes.csv`` (``csv``)."""
     rows = []
     for name, folder in folders.items():
         if name.startswith("eval_f2_"):  # its model's folder is train_f2_...
             train, evaluation = _summary(folders["train" + name.removeprefix("eval")]), _summary(folder)
             rows.append({**evaluation, "method": method_name(train["members"], train["probes"]),
-                         "episodes": train["n_episodes"], "members": train["members"], "train": train})
+                         "episodes": train["n_episodes"], "members": train["members"], "train": train,
+                         "csv": str(folder / "episodes.csv")})
     return rows
 
 
@@ -89,11 +91,34 @@ def goal_line(rows: list[dict]) -> str:
     reached = [r for r in small if r["success_rate"] >= GOAL_SUCCESS]
     goal = f"LearnedF2 at {GOAL_SUCCESS:.2f} or more at ±10 cm with {GOAL_EPISODES} training episodes or fewer"
     if reached:
-        return f"- {goal}: **met** ({reached[0]['success_rate']:.2f}, {reached[0]['method']} with {reached[0]['episodes']} episodes)."
+        return (f"- {goal}: **met** by the mean ({reached[0]['success_rate']:.2f}, {reached[0]['method']} with "
+                f"{reached[0]['episodes']} episodes; the claims below give each such mean's interval).")
     if not small:
         return f"- {goal}: not measured (no size of {GOAL_EPISODES} episodes or fewer)."
     top = max(small, key=lambda r: r["success_rate"])
     return f"- {goal}: **not met** (at most {top['success_rate']:.2f}, {top['method']} with {top['episodes']} episodes)."
+
+
+def efficiency_claims(rows: list[dict]) -> list[str]:
+    """Each model of GOAL_EPISODES episodes against the goal, and each +probes model against the
+    same model without probes, with paired bootstrap intervals over the test environments."""
+    from mpl.jobs.paper import _claim, _part
+
+    def success(r: dict) -> Sample:
+        return read_sample(Path(r["csv"]), "success", r["method"])
+
+    lines = []
+    for r in rows:
+        if r["episodes"] == GOAL_EPISODES:
+            lines += _claim(f"{r['method']} with {GOAL_EPISODES} episodes reaches {GOAL_SUCCESS:.2f} at ±10 cm",
+                            [_part("", bootstrap_mean(success(r)), ".2f", boundary=GOAL_SUCCESS)])
+    for r in rows:
+        plain = [p for p in rows if (p["episodes"], p["members"], p["train"]["probes"]) == (r["episodes"], r["members"], False)]
+        if r["train"]["probes"] and plain:
+            lines += _claim(f"{r['method']} beats {plain[0]['method']} with {r['episodes']} episodes",
+                            [_part(f"{plain[0]['success_rate']:.2f} -> {r['success_rate']:.2f}, ",
+                                   paired_bootstrap(success(r), success(plain[0])), "+.2f")])
+    return lines
 
 
 def _row(cells: tuple[str, ...], r: dict) -> str:
@@ -118,14 +143,17 @@ def efficiency_table(rows: list[dict], baseline: dict, unit: str) -> list[str]:
 
 
 def efficiency_section(folders: dict[str, Path], out: Path, task: Task) -> list[str]:
-    """The table, the figure (drawn to ``out/data_efficiency.png``) and the goal, as report lines."""
+    """The table, the figure (drawn to ``out/data_efficiency.png``), the goal and the claims, as report lines."""
+    from mpl.jobs.paper import VERDICTS
+
     rows, baseline = efficiency_rows(folders), {**_summary(folders[BASELINE]), "method": "RandProgress"}
     plot_against(rows, "episodes", out / FIGURE, "training episodes", task.progress.unit,
                  f"the learned best (F2) at ±10 cm against training episodes ({rows[0]['n_episodes']} test environments)",
                  log_x=True, baselines=[baseline])
     return [*efficiency_table(rows, baseline, task.progress.unit),
             "", "(mean ± standard deviation over the test environments; the figure's error bars are 0.25 of it)",
-            "", f"![data efficiency]({FIGURE})", "", "Against the goal:", "", goal_line(rows), ""]
+            "", f"![data efficiency]({FIGURE})", "", "Against the goal:", "", goal_line(rows), "",
+            VERDICTS, "", *efficiency_claims(rows), ""]
 
 
 def write_efficiency_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
