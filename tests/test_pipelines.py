@@ -4,6 +4,7 @@ data efficiency.
 Both share one folder, so the transfer pipeline reuses the SAPIEN collection and F2 training
 that the reproduction made, as it would after ``+experiment=paper``."""
 
+import csv
 import json
 import re
 from itertools import product
@@ -31,7 +32,7 @@ def _numbers(root) -> list[str]:
 
 def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared, tmp_path):
     """Its steps run 2 at a time (``paper.parallel=2``, the default), those side by side with their
-    output in ``<step folder>.log``; run one at a time in another folder, every number is the same."""
+    output in ``logs/``; run one at a time in another folder, every number is the same."""
     proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = (shared / "paper" / "cabinet_door" / "report.md").read_text()
@@ -45,12 +46,12 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared, tmp_
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
-    logs = sorted(p.name.rsplit("-", 1)[0] for p in (shared / "paper" / "cabinet_door").glob("*.log"))
+    logs = sorted(p.name.rsplit("-", 1)[0] for p in (shared / "paper" / "cabinet_door" / "logs").glob("*.log"))
     assert logs == ["ablation", "collect", "train_f1", "train_f2"]  # side by side; the meta-policy sweep ran alone
     alone, _, _ = run_py(tmp_path, "+experiment=paper", f"paper.root={tmp_path / 'paper'}", "paper.parallel=1", *TINY)
     assert alone.returncode == 0, alone.stderr[-3000:]
     assert _numbers(shared) == _numbers(tmp_path) and len(_numbers(shared)) > 20
-    assert not list((tmp_path / "paper" / "cabinet_door").glob("*.log"))
+    assert not (tmp_path / "paper" / "cabinet_door" / "logs").exists()
 
 
 def test_a_step_that_fails_beside_another_shows_its_output_and_ends_the_pipeline(tmp_path):
@@ -166,6 +167,10 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     assert sorted(commands) == ["bc", "collect", "eval_f2_3ep", "eval_f2_4ep", "eval_rand_progress", "methods", "rl",
                                 "train_f1", "train_f2", "train_f2_3ep", "train_f2_4ep"]
     assert "rl.timesteps=128" in commands["rl"] and "rl.timesteps=128" not in commands["bc"]
+    (collection,) = (root / "cabinet_door").glob("collect-*")
+    with (collection / "episodes.csv").open() as f:
+        budget = sum(int(row["steps"]) for row in csv.DictReader(f))  # the skill's own experience
+    assert commands["rl"].index(f"rl.timesteps={budget}") < commands["rl"].index("rl.timesteps=128")  # which wins
     report = (root / "cabinet_door" / "baselines_report.md").read_text()
     for method in ("Oracle \\(ceiling\\)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
         assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method

@@ -9,6 +9,7 @@ import pytest
 from mlflow import MlflowClient
 
 from mpl.jobs.report import main as report_main
+from mpl.records.tracking import client_for, experiment_id
 from tests.conftest import run_command, run_py
 
 
@@ -114,3 +115,18 @@ def test_sweeps_of_different_sizes_have_runs_named_apart(tmp_path):
     for child in children:
         sweep = parents[child.data.tags["mlflow.parentRunId"]]
         assert child.data.tags["mpl.sweep_name"] == sweep and sweep.endswith(f"n_envs={child.data.params['eval.n_envs']}")
+
+
+def test_an_experiment_that_another_process_just_created_is_found_not_an_error(tmp_path, monkeypatch):
+    """Two pipeline steps side by side may both look for a new experiment, find none, and both
+    create it: the one that loses the race gets the other's id."""
+    client = client_for(f"sqlite:///{tmp_path / 'mlflow.db'}")
+    created = client.create_experiment("race")  # by the other process, after this one looked
+    real, looked = client.get_experiment_by_name, []
+
+    def before_then_after(name):
+        looked.append(name)
+        return None if len(looked) == 1 else real(name)
+
+    monkeypatch.setattr(client, "get_experiment_by_name", before_then_after)
+    assert experiment_id(client, "race") == created and looked == ["race", "race"]

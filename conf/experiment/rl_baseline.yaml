@@ -10,9 +10,9 @@ defaults:
 name: rl_baseline
 rl:
   algorithm: sac        # sac | ppo
-  # Environment steps of training: the meta-policy's data for door closing, 1000 episodes x 94.204
-  # mean steps (outputs/paper/cabinet_door/collect-*/summary.json). PPO collects whole rollouts
-  # (n_steps each), so it ends at the next multiple of n_steps (94208 at its default 2048).
+  # Environment steps of training: the meta-policy's data for door closing, the 94204 timesteps of its
+  # 1000 collected episodes (+experiment=baselines sets it from the skill's own collection). PPO collects
+  # whole rollouts (n_steps each), so it ends at the next multiple of n_steps (94208 at its default 2048).
   timesteps: 94204
   train_uncertainty: 0.10   # task.uncertainty of the training environments (the meta-policy's data: +-10 cm)
   train_envs: 1000          # training episodes draw their environment from the first train_envs of the train split

@@ -5,8 +5,9 @@ PPO (``+experiment=rl_baseline``) and behaviour cloning (``+experiment=bc_baseli
 LearnedF2 grows with its data (the steps of ``+experiment=data_efficiency``).
 
 Steps: the paper's collection and F1/F2 trainings (the same steps as ``+experiment=paper``'s, so
-their folders serve both), one sweep of the ensemble methods with those models, the RL sweep, the
-BC sweep, and the data-efficiency steps (:mod:`mpl.jobs.efficiency`) for ``paper.episodes``.
+their folders serve both), one sweep of the ensemble methods with those models, the RL sweep (its
+``rl.timesteps`` the collection's timesteps: the skill's own experience budget), the BC sweep, and
+the data-efficiency steps (:mod:`mpl.jobs.efficiency`) for ``paper.episodes``.
 ``paper.step_overrides.<step>`` adds overrides to one step only (e.g. a tiny ``rl.timesteps`` for
 ``rl``). The report has one table, each method against LearnedF2 at ±10 cm with its paired
 interval, and the data-efficiency table and figure. :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its
@@ -21,6 +22,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from mpl.method.interfaces import Task
+from mpl.records.stats import read_sample
 
 #: The table's rows, in order: a ceiling first, then the method, then what one would use instead.
 METHODS = ("Oracle (ceiling)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC")
@@ -36,16 +38,21 @@ def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
     def own(step: str) -> list[str]:
         return [*skill_args(), *_common(cfg), *(cfg.paper.step_overrides or {}).get(step, [])]
 
-    pipeline = [_collect("collect", cfg)]
+    pipeline = [_collect("collect", cfg), Step("bc", ["+experiment=bc_baseline", *own("bc")], multirun=True)]
     if "collect" in folders:
         pipeline += [_train(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in ("f1", "f2")]
+        budget = f"rl.timesteps={experience(folders['collect'])}"  # before own("rl"), whose overrides win
+        pipeline.append(Step("rl", ["+experiment=rl_baseline", budget, *own("rl")], multirun=True))
     if "train_f1" in folders and "train_f2" in folders:
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
         pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *own("methods")], multirun=True))
-    pipeline += [Step("rl", ["+experiment=rl_baseline", *own("rl")], multirun=True),
-                 Step("bc", ["+experiment=bc_baseline", *own("bc")], multirun=True)]
     names = {step.name for step in pipeline}
     return pipeline + [step for step in efficiency_steps(cfg, folders) if step.name not in names]  # "collect" is shared
+
+
+def experience(collection: Path) -> int:
+    """The meta-policy's experience: the timesteps of the collection's episodes."""
+    return int(read_sample(collection / "episodes.csv", "steps").values.sum())
 
 
 def baseline_table(rows: list[dict]) -> list[str]:

@@ -10,7 +10,7 @@ LearnedF3 beside the paper's four methods.
 Every step runs the pipeline's skill (its ``task``, ``planner`` and ``simulator`` choices, e.g.
 from ``skill=drawer_close``: :func:`skill_args`). Each runs as its own ``run.py`` process
 (exactly the command a user would type; ``paper.parallel`` of them at a time, each with its
-output in ``<step folder>.log``) in a folder ``<paper.root>/<task>/<step>-<key>``, where
+output in ``logs/<step folder name>.log``) in a folder ``<paper.root>/<task>/<step>-<key>``, where
 the key hashes the step's command line, the config files and the code version; the report is
 copied beside the steps. A folder that holds a ``DONE`` marker is reused; one without it (an
 interrupted step) is cleared and run again.
@@ -75,7 +75,7 @@ def step_key(step: Step, version: str) -> str:
 
 def run_step(step: Step, root: Path, version: str, quiet: bool = False) -> tuple[Path, bool]:
     """The step's folder, and whether it was reused. ``quiet`` (steps running side by side): its
-    output goes to ``<folder>.log`` beside the folder, and the end of it here if the step fails."""
+    output goes to ``logs/<folder name>.log`` beside the folder, and the end of it here if the step fails."""
     folder = root / f"{step.name}-{step_key(step, version)}"
     if (folder / DONE).is_file():
         print(f"[{step.name}] reusing {folder}", flush=True)
@@ -84,10 +84,11 @@ def run_step(step: Step, root: Path, version: str, quiet: bool = False) -> tuple
         shutil.rmtree(folder)
     dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
     cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
-    log = folder.with_name(f"{folder.name}.log")
+    log = root / "logs" / f"{folder.name}.log"
     print(f"[{step.name}] {' '.join(cmd[1:])}" + (f"\n[{step.name}] its output: {log}" if quiet else ""), flush=True)
     start = time.perf_counter()
     if quiet:
+        log.parent.mkdir(exist_ok=True)
         with log.open("w") as out:
             code = subprocess.run(cmd, cwd=PROJECT_ROOT, stdout=out, stderr=subprocess.STDOUT).returncode
         if code:

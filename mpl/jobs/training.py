@@ -24,7 +24,7 @@ from mpl.method.learning import (  # noqa: E402
     split_by_episode,
     train_regressor,
 )
-from mpl.records.tracking import JobRun  # noqa: E402
+from mpl.records.tracking import JobRun, already_exists  # noqa: E402
 
 
 def build_model(cfg: DictConfig, features, dataset: Dataset) -> object:
@@ -134,13 +134,10 @@ def log_dataset(run: JobRun, dataset: Dataset, path: Path) -> None:
 def register(run: JobRun, name: str) -> None:
     """A new version of the registered model ``name`` whose files are the run's ``model/`` artifact folder
     (a ``model.pt`` of weights and spec, loaded without running code)."""
-    from mlflow.exceptions import MlflowException
-    from mlflow.protos.databricks_pb2 import RESOURCE_ALREADY_EXISTS, ErrorCode
-
     try:
         run.client.create_registered_model(name)
-    except MlflowException as err:
-        if err.error_code != ErrorCode.Name(RESOURCE_ALREADY_EXISTS):
+    except Exception as err:
+        if not already_exists(err):
             raise
     source = f"{run.client.get_run(run.run_id).info.artifact_uri}/{MODEL_ARTIFACT}"
     run.client.create_model_version(name, source, run_id=run.run_id, await_creation_for=0)

@@ -153,7 +153,20 @@ def experiment_id(client, name: str) -> str:
         return experiment.experiment_id
     database = sqlite_path(client.tracking_uri)
     location = (database.parent / "mlartifacts" / name).resolve().as_uri() if database else None
-    return client.create_experiment(name, artifact_location=location)
+    try:
+        return client.create_experiment(name, artifact_location=location)
+    except Exception as err:  # another process (a pipeline step beside this one) created it meanwhile
+        if not already_exists(err):
+            raise
+        return client.get_experiment_by_name(name).experiment_id
+
+
+def already_exists(err: Exception) -> bool:
+    """Whether MLflow refused to create something because it exists."""
+    from mlflow.exceptions import MlflowException
+    from mlflow.protos.databricks_pb2 import RESOURCE_ALREADY_EXISTS, ErrorCode
+
+    return isinstance(err, MlflowException) and err.error_code == ErrorCode.Name(RESOURCE_ALREADY_EXISTS)
 
 
 def flatten(cfg: Mapping, prefix: str = "") -> dict[str, str]:
