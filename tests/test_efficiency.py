@@ -74,8 +74,6 @@ def test_a_bad_train_episodes_is_one_clear_error_and_writes_nothing(tmp_path, ep
     ("paper.members=[]", "got []"),
     ("paper.probes=[true,false]", "paper.probes must be [false], [true] or [false, true] (train.probes values); got [True, False]"),
     ("paper.probes=[]", "got []"),
-    ("paper.parallel=0", "paper.parallel must be an integer >= 1, got 0"),
-    ('paper.overrides=["executor=ray"]', "paper.parallel: 2 steps at once would each start a Ray instance"),
 ])
 def test_bad_pipeline_sizes_are_refused(override, message):
     cfg = compose_config("+experiment=data_efficiency", override)

@@ -24,15 +24,7 @@ def shared(tmp_path_factory):
     return tmp_path_factory.mktemp("pipelines")
 
 
-def _numbers(root) -> list[str]:
-    """The report's table rows and claims, without the lines that name folders."""
-    text = (root / "paper" / "cabinet_door" / "report.md").read_text()
-    return [line for line in text.splitlines() if line.startswith(("| ", "- ")) and "`" not in line]
-
-
-def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared, tmp_path):
-    """Its steps run 2 at a time (``paper.parallel=2``, the default), those side by side with their
-    output in ``logs/``; run one at a time in another folder, every number is the same."""
+def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = (shared / "paper" / "cabinet_door" / "report.md").read_text()
@@ -46,21 +38,6 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared, tmp_
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
-    logs = sorted(p.name.rsplit("-", 1)[0] for p in (shared / "paper" / "cabinet_door" / "logs").glob("*.log"))
-    assert logs == ["ablation", "collect", "train_f1", "train_f2"]  # side by side; the meta-policy sweep ran alone
-    alone, _, _ = run_py(tmp_path, "+experiment=paper", f"paper.root={tmp_path / 'paper'}", "paper.parallel=1", *TINY)
-    assert alone.returncode == 0, alone.stderr[-3000:]
-    assert _numbers(shared) == _numbers(tmp_path) and len(_numbers(shared)) > 20
-    assert not (tmp_path / "paper" / "cabinet_door" / "logs").exists()
-
-
-def test_a_step_that_fails_beside_another_shows_its_output_and_ends_the_pipeline(tmp_path):
-    proc, _, _ = run_py(tmp_path, "+experiment=paper", f"paper.root={tmp_path / 'paper'}", "paper.collect_envs=2",
-                        'paper.overrides=["eval.n_envs=2","faults.job=true"]')
-    assert proc.returncode != 0
-    assert re.search(r"\[(ablation|collect)\] failed; the end of .*\.log:", proc.stderr)
-    assert "faults.job" in proc.stderr  # the step's own error, from its log
-    assert not list((tmp_path / "paper").glob("*/*/DONE"))
 
 
 def test_transfer_pipeline_evaluates_every_model_in_every_simulator(shared):

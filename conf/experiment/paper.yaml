@@ -16,5 +16,4 @@ paper:
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
   members: [1]                       # the data-efficiency models' train.members: one model of each size for each
   probes: [false]                    # and their train.probes: also train on the collection's probes, for true
-  parallel: 2                        # steps run side by side (each whose inputs exist), their output in <root>/<task>/logs/; 1: one at a time, output here
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

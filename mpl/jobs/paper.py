@@ -9,8 +9,7 @@ collection with the depth camera, F1, F2 and F3 trained on it, and the meta-poli
 LearnedF3 beside the paper's four methods.
 Every step runs the pipeline's skill (its ``task``, ``planner`` and ``simulator`` choices, e.g.
 from ``skill=drawer_close``: :func:`skill_args`). Each runs as its own ``run.py`` process
-(exactly the command a user would type; ``paper.parallel`` of them at a time, each with its
-output in ``logs/<step folder name>.log``) in a folder ``<paper.root>/<task>/<step>-<key>``, where
+(exactly the command a user would type) in a folder ``<paper.root>/<task>/<step>-<key>``, where
 the key hashes the step's command line, the config files and the code version; the report is
 copied beside the steps. A folder that holds a ``DONE`` marker is reused; one without it (an
 interrupted step) is cleared and run again.
@@ -24,9 +23,7 @@ import shutil
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from itertools import repeat
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
@@ -54,7 +51,6 @@ from mpl.records.stats import (
     read_sample,
     verdict,
 )
-from mpl.records.tracking import prepare_store, tracking_uri
 
 DONE = "DONE"
 
@@ -73,9 +69,8 @@ def step_key(step: Step, version: str) -> str:
     return h.hexdigest()[:12]
 
 
-def run_step(step: Step, root: Path, version: str, quiet: bool = False) -> tuple[Path, bool]:
-    """The step's folder, and whether it was reused. ``quiet`` (steps running side by side): its
-    output goes to ``logs/<folder name>.log`` beside the folder, and the end of it here if the step fails."""
+def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
+    """The step's folder, and whether it was reused."""
     folder = root / f"{step.name}-{step_key(step, version)}"
     if (folder / DONE).is_file():
         print(f"[{step.name}] reusing {folder}", flush=True)
@@ -84,22 +79,10 @@ def run_step(step: Step, root: Path, version: str, quiet: bool = False) -> tuple
         shutil.rmtree(folder)
     dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
     cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
-    log = root / "logs" / f"{folder.name}.log"
-    print(f"[{step.name}] {' '.join(cmd[1:])}" + (f"\n[{step.name}] its output: {log}" if quiet else ""), flush=True)
+    print(f"[{step.name}] {' '.join(cmd[1:])}", flush=True)
     start = time.perf_counter()
-    if quiet:
-        log.parent.mkdir(exist_ok=True)
-        with log.open("w") as out:
-            code = subprocess.run(cmd, cwd=PROJECT_ROOT, stdout=out, stderr=subprocess.STDOUT).returncode
-        if code:
-            print(f"[{step.name}] failed; the end of {log}:\n{log.read_text()[-4000:]}", file=sys.stderr, flush=True)
-            raise subprocess.CalledProcessError(code, cmd)
-    else:
-        subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
-    wall = time.perf_counter() - start
-    (folder / DONE).write_text(json.dumps({"wall_time": wall, "cmd": cmd}))
-    if quiet:
-        print(f"[{step.name}] done in {wall:.0f} s", flush=True)
+    subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
+    (folder / DONE).write_text(json.dumps({"wall_time": time.perf_counter() - start, "cmd": cmd}))
     return folder, False
 
 
@@ -187,9 +170,7 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
 
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     """Run ``cfg.job``'s pipeline (:data:`PIPELINES`: ``job=paper``, ``transfer``, ``images`` or
-    ``data_efficiency``, the last in :mod:`mpl.jobs.efficiency`) and write its report. The steps
-    whose inputs exist run ``paper.parallel`` at a time: each is its own process and depends only
-    on its command and the folders it names, so the results do not depend on the order."""
+    ``data_efficiency``, the last in :mod:`mpl.jobs.efficiency`) and write its report."""
     steps, write, figures = PIPELINES[cfg.job.name]
     root = Path(str(cfg.paper.root)) / HydraConfig.get().runtime.choices["task"]  # one folder per skill
     root.mkdir(parents=True, exist_ok=True)
@@ -197,13 +178,9 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     folders: dict[str, Path] = {}
     reused: dict[str, bool] = {}
     start = time.perf_counter()
-    if cfg.tracking.enabled and int(cfg.paper.parallel) > 1:
-        prepare_store(tracking_uri(cfg))
-    with ThreadPoolExecutor(int(cfg.paper.parallel)) as pool:
-        while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
-            quiet = [len(pending) > 1 and int(cfg.paper.parallel) > 1] * len(pending)
-            for step, result in zip(pending, pool.map(run_step, pending, repeat(root), repeat(version), quiet)):
-                folders[step.name], reused[step.name] = result  # in the pipeline's order, however they finished
+    while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
+        for step in pending:
+            folders[step.name], reused[step.name] = run_step(step, root, version)
     wall = time.perf_counter() - start
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[step] / name, out / f"{step}.png")

@@ -179,14 +179,9 @@ class Paper:
     members: list[int] = MISSING
     probes: list[bool] = MISSING
     step_overrides: Optional[dict[str, list[str]]] = MISSING
-    parallel: int = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
-        integer("paper.parallel", self.parallel, 1)
-        if self.parallel > 1 and any(o.replace(" ", "") == "executor=ray" for o in self.overrides):
-            raise ConfigError(f"paper.parallel: {self.parallel} steps at once would each start a Ray instance "
-                              "(paper.overrides has executor=ray); set paper.parallel=1 with executor=ray")
         counts = list(self.members)
         if not counts or counts != sorted(set(counts)) or counts[0] < 1:
             raise ConfigError(f"paper.members must be an increasing list of train.members values (1 or more); got {counts}")

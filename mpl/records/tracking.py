@@ -101,15 +101,6 @@ def client_for(uri: str):
     return MlflowClient(tracking_uri=uri, registry_uri=uri)
 
 
-def prepare_store(uri: str) -> None:
-    """Create a SQLite store (MLflow's tables and their migrations) before processes that share it
-    start: two processes creating one new database at once fail in its schema migration."""
-    if sqlite_path(uri):
-        client = client_for(uri)
-        client.search_experiments(max_results=1)
-        client.search_registered_models(max_results=1)
-
-
 def server_lost(err: BaseException) -> BaseException | None:
     """The connection error, timeout or exhausted retries behind ``err``, if the server is what failed."""
     from requests.exceptions import ConnectionError, RetryError, Timeout
@@ -155,7 +146,7 @@ def experiment_id(client, name: str) -> str:
     location = (database.parent / "mlartifacts" / name).resolve().as_uri() if database else None
     try:
         return client.create_experiment(name, artifact_location=location)
-    except Exception as err:  # another process (a pipeline step beside this one) created it meanwhile
+    except Exception as err:  # another process on the same store (a job started beside this one) created it meanwhile
         if not already_exists(err):
             raise
         return client.get_experiment_by_name(name).experiment_id
