@@ -35,15 +35,15 @@ def _size(n: int, members: int, probes: bool) -> str:
     return f"{n}ep" + (f"_x{members}" if members > 1 else "") + ("_probes" if probes else "")
 
 
-def train_step(n: int, members: int, probes: bool = False) -> str:
+def train_step(n: int, members: int, probes: bool) -> str:
     return f"train_f2_{_size(n, members, probes)}"
 
 
-def eval_step(n: int, members: int, probes: bool = False) -> str:
+def eval_step(n: int, members: int, probes: bool) -> str:
     return f"eval_f2_{_size(n, members, probes)}"
 
 
-def method_name(members: int, probes: bool = False) -> str:
+def method_name(members: int, probes: bool) -> str:
     """LearnedF2; LearnedF2 x5 for the average of 5 networks; "+probes" where trained on the probes too."""
     return "LearnedF2" + (f" x{members}" if members > 1 else "") + (" +probes" if probes else "")
 

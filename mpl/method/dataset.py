@@ -49,7 +49,8 @@ SCHEMA_VERSION = 5
 CHOICES_ONLY_VERSION = 4
 #: Observations kept per sample: enough for every feature set here (F2 reads 6).
 WINDOW = 6
-FIELDS = ("window", "context", "progress", "plan", "episode", "env_seed", "start", "length", "offset")
+INTEGER_FIELDS = ("plan", "episode", "env_seed", "start", "length", "offset")
+FIELDS = ("window", "context", "progress", *INTEGER_FIELDS)
 #: How images are stored: depth to about 1 mm at 2 m, half the size of float32.
 IMAGE_DTYPE = np.float16
 
@@ -65,7 +66,7 @@ def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]
         "window": ((None, WINDOW, sum(layout["observation"].values())), np.floating),
         "context": ((None, layout["context"]), np.floating),
         "progress": ((None,), np.floating),
-        **{name: ((None,), np.integer) for name in ("plan", "episode", "env_seed", "start", "length", "offset")},
+        **{name: ((None,), np.integer) for name in INTEGER_FIELDS},
     }
     if layout["image"] is not None:
         shapes["image"] = ((None, *layout["image"]), np.floating)
