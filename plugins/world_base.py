@@ -124,9 +124,9 @@ class ArticulatedObjectWorld(ABC):
     def execute(self, action: np.ndarray) -> None:
         """One timestep: drive the arm towards the joint targets ``action``."""
         action = np.asarray(action, dtype=float)
-        if action.shape != self.home.shape or not np.all(np.isfinite(action)):
+        if action.shape != self.home.shape or not np.isfinite(action).all():
             raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
-        targets = self._target + np.outer(self._fractions, action - self._target)
+        targets = self._target + self._fractions[:, None] * (action - self._target)  # np.outer's values
         for row in targets.tolist():
             self._substep(row)
         self._target = action.copy()

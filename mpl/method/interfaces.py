@@ -163,7 +163,7 @@ class Goal:
 
     def distance(self, obs: Observation) -> float:
         """Distance to goal: the largest of the object joints' distances to their targets."""
-        return float(np.max(np.abs(obs.object_joints - self.object_joints)))
+        return float(np.abs(obs.object_joints - self.object_joints).max())
 
     def reached(self, obs: Observation) -> bool:
         return self.distance(obs) <= self.tolerance

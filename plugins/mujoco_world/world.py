@@ -86,18 +86,28 @@ class MujocoWorld(ArticulatedObjectWorld):
         self.integrator = integrators[integrator]
         self.model: mujoco.MjModel | None = None
         self.data: mujoco.MjData | None = None
+        self._panda: mujoco.MjSpec | None = None
+
+    def _robot_spec(self) -> mujoco.MjSpec:
+        """A copy of the Panda's spec with this world's options and drives, prepared once: parsing
+        and preparing it for every episode took a third of a reset, and a copy of a parsed spec,
+        its meshes read already, also compiles faster."""
+        if self._panda is None:
+            spec = mujoco.MjSpec.from_string(mujoco_panda_urdf())
+            spec.option.timestep = self.timestep
+            spec.option.integrator = self.integrator
+            for body in spec.bodies[1:]:
+                body.gravcomp = 1.0
+            for geom in spec.geoms:
+                geom.contype, geom.conaffinity = _ROBOT_BITS
+            self._add_actuators(spec)
+            self._panda = spec
+        return self._panda.copy()
 
     # -- building -----------------------------------------------------------------------
     def _build(self, env: ObjectEnvironment) -> None:
-        spec = mujoco.MjSpec.from_string(mujoco_panda_urdf())
-        spec.option.timestep = self.timestep
-        spec.option.integrator = self.integrator
-        for body in spec.bodies[1:]:
-            body.gravcomp = 1.0
-        for geom in spec.geoms:
-            geom.contype, geom.conaffinity = _ROBOT_BITS
+        spec = self._robot_spec()
         self._robot_bodies = len(spec.bodies)
-        self._add_actuators(spec)
         prefix = self._add_object(spec, env)
         if self.camera is not None:
             self._add_camera(spec, self.camera)
