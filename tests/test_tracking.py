@@ -130,3 +130,49 @@ def test_an_experiment_that_another_process_just_created_is_found_not_an_error(t
 
     monkeypatch.setattr(client, "get_experiment_by_name", before_then_after)
     assert experiment_id(client, "race") == created and looked == ["race", "race"]
+
+
+def schema(db) -> list[str]:
+    with sqlite3.connect(db) as con:
+        rows = con.execute("select sql from sqlite_master where sql is not null").fetchall()
+    return sorted(sql for (sql,) in rows)
+
+
+def test_a_new_store_is_the_store_mlflow_makes(tmp_path):
+    own, copied = tmp_path / "own.db", tmp_path / "copied.db"
+    ours = client_for(f"sqlite:///{copied}")
+    theirs = MlflowClient(tracking_uri=f"sqlite:///{own}", registry_uri=f"sqlite:///{own}")
+    assert schema(copied) == schema(own)
+    for client in (ours, theirs):  # the default experiment, made when the store is opened, and ids after it
+        assert [e.name for e in client.search_experiments()] == ["Default"]
+        assert experiment_id(client, "a") == "1" and experiment_id(client, "b") == "2"
+        client.create_registered_model("m")
+    assert [m.name for m in ours.search_registered_models()] == ["m"]
+
+
+def test_an_untrusted_empty_store_is_made_again_and_a_store_is_never_overwritten(tmp_path, monkeypatch):
+    from mpl.records import stores
+
+    template = tmp_path / "templates" / "empty.db"
+    monkeypatch.setattr(stores, "template_path", lambda: template)
+    template.parent.mkdir()
+    template.write_bytes(b"SQLite format 3\x00" + b"\x00" * 100)  # a truncated file
+    assert not stores.trusted(template)
+    db = tmp_path / "store.db"
+    client = client_for(f"sqlite:///{db}")
+    assert stores.trusted(template)
+    run = client.create_run(experiment_id(client, "kept"))
+    client_for(f"sqlite:///{db}")  # the store exists: left as it is
+    assert MlflowClient(f"sqlite:///{db}").get_run(run.info.run_id).info.run_id == run.info.run_id
+
+
+def _open_store(db: str) -> int:
+    return len(client_for(f"sqlite:///{db}").search_experiments())
+
+
+def test_two_processes_that_create_one_new_store_at_once_both_open_it(tmp_path):
+    import multiprocessing as mp
+
+    db = tmp_path / "shared.db"
+    with mp.get_context("spawn").Pool(2) as pool:
+        assert pool.map(_open_store, [str(db)] * 2) == [1, 1]

@@ -25,6 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mpl import PROJECT_ROOT
 from mpl.core.version import git_commit
+from mpl.records.stores import create_store
 
 #: MLflow settings, unless set in the environment. MLflow's own HTTP defaults (7 retries, backoff factor 2,
 #: 120 s timeout) keep a job waiting about 4 minutes per request when the server is gone; these give up on a
@@ -97,7 +98,7 @@ def client_for(uri: str):
 
     database = sqlite_path(uri)
     if database:
-        database.parent.mkdir(parents=True, exist_ok=True)
+        create_store(database)  # a new store copied from an empty one: MLflow's migrations take seconds
     return MlflowClient(tracking_uri=uri, registry_uri=uri)
 
 
