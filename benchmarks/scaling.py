@@ -48,7 +48,7 @@ def ensemble_row(cfg, size: int, envs: int) -> tuple[float, float]:
     for i in range(envs + 1):  # environment 0 warms up (imports, first scene)
         sim.reset(environment_seed(cfg.seeds.val, i))
         start = time.perf_counter()
-        ensemble = create_ensemble(components.planner, sim.estimate(), components.task.goal, size, (0, "scaling", i))
+        ensemble = list(create_ensemble(components.planner, sim.estimate(), components.task.goal, size, (0, "scaling", i)))
         built = time.perf_counter()
         selector.best([sim.observe()] * selector.history, ensemble, None)
         if i:

@@ -150,7 +150,7 @@ def ensemble_time(cfg, n: int) -> None:
     for i in range(n + 1):
         sim.reset(environment_seed(cfg.seeds.val, i))
         start = time.perf_counter()
-        create_ensemble(components.planner, sim.estimate(), components.task.goal, 10, (0, "bench", i))
+        list(create_ensemble(components.planner, sim.estimate(), components.task.goal, 10, (0, "bench", i)))  # every plan made
         times.append(time.perf_counter() - start)
     times = times[1:]
     print(f"3. 10-plan ensemble: median {1e3 * statistics.median(times):.0f} ms, "

@@ -134,3 +134,33 @@ def test_each_switching_option_sets_the_single_plan_noise():
     assert compose_config("switching=fixed").ensemble.unstick_noise == 0.0
     assert compose_config("switching=fixed", "ensemble.unstick_noise=0.05").ensemble.unstick_noise == 0.05
     assert "unstick_noise" not in compose_config("switching=progress").switching
+
+
+def test_plans_are_made_when_first_used_and_are_those_made_all_at_once(components, monkeypatch):
+    """Random selection never looks at the plans it does not choose: they are not made. The plans
+    that are made are the ones a list of the whole ensemble holds, and so is the episode."""
+    planner = type(components.planner)
+    made = []
+    make_policy = planner.make_policy
+    monkeypatch.setattr(planner, "make_policy", lambda self, path: made.append(path) or make_policy(self, path))
+    lazy = _episode(components, 7, ProgressRule(), size=10)
+    assert 0 < len(made) == len(set(lazy.choices)) < 10
+    sim = components.simulator
+    sim.reset(7)
+    every = list(create_ensemble(components.planner, sim.estimate(), components.task.goal, 10, (0, 7)))
+    eager = run_episode(sim, every, RandomSelector(), ProgressRule(), components.task.goal, 200,
+                        stream(0, 7, "select"), planner=components.planner)
+    assert eager.choices == lazy.choices
+    np.testing.assert_array_equal(eager.observations, lazy.observations)
+
+
+def test_an_ensemble_counts_the_plans_it_has_made_and_the_time(components):
+    sim = components.simulator
+    sim.reset(3)
+    ensemble = create_ensemble(components.planner, sim.estimate(), components.task.goal, 4, (0, 3))
+    assert len(ensemble) == 4 and ensemble.planning_time == 0.0
+    first = ensemble[-1]
+    assert ensemble[3] is first and ensemble.planning_time > 0
+    assert ensemble[2:] == [ensemble[2], first]
+    with pytest.raises(IndexError):
+        ensemble[4]

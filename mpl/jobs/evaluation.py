@@ -44,7 +44,6 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
     env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
     sim = components.simulator
     sim.reset(env_seed)
-    plan_start = time.perf_counter()
     unreadable = _unreadable_plans(components)
     estimate, seed = sim.estimate(), (int(cfg.seed), env_seed, "ensemble")
     ensemble = create_ensemble(
@@ -56,7 +55,6 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         max_hypotheses=int(cfg.ensemble.max_hypotheses),
         cache=components.plan_cache,
     )
-    planning_time = time.perf_counter() - plan_start
     recorder = EpisodeRecorder(sim) if index in recorded_episodes(cfg) else None
     episode = run_episode(
         sim,
@@ -89,7 +87,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         n_switches=len(episode.segments) - 1,
         choices=" ".join(map(str, episode.choices)),
         switch_steps=" ".join(map(str, episode.switch_steps)),
-        planning_time=planning_time,
+        planning_time=ensemble.planning_time,  # plans are made when first used, mostly in the episode
         wall_time=time.perf_counter() - start,
         recording=recording,
     )

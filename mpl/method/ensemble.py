@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Iterable, Sequence
-from typing import Protocol
+import time
+from collections.abc import Callable, Hashable, Iterable, Sequence
+from typing import Protocol, overload
 
 import numpy as np
 
@@ -32,6 +33,42 @@ def check_planning(size: int, max_hypotheses: int) -> None:
     integer("ensemble.size", size, 1, MAX_SIZE)
     integer("ensemble.max_hypotheses", max_hypotheses, 1)
 
+class Ensemble(Sequence[PlanPolicy]):
+    """The plans of an ensemble, each made when it is first used.
+
+    Plan ``i`` comes from its own random stream, so when it is made changes nothing about it. A
+    selector that scores every plan (a learned ``best``) has them all made at its first selection;
+    one that does not look at them (random selection) only those it chooses: about 2 of 10 in the
+    paper's collection, where making all ten took 40% of the time. So a plan that cannot be made
+    (:class:`PlanningError`) fails the episode where it is first used, and one never used fails
+    nothing. ``planning_time`` adds up the seconds spent making (or loading) plans.
+    """
+
+    def __init__(self, size: int, make: Callable[[int], PlanPolicy]) -> None:
+        self._plans: list[PlanPolicy | None] = [None] * size
+        self._make = make
+        self.planning_time = 0.0
+
+    def __len__(self) -> int:
+        return len(self._plans)
+
+    @overload
+    def __getitem__(self, index: int) -> PlanPolicy: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[PlanPolicy]: ...
+
+    def __getitem__(self, index: int | slice) -> PlanPolicy | list[PlanPolicy]:
+        if isinstance(index, slice):
+            return [self[i] for i in range(len(self))[index]]
+        index = range(len(self))[index]  # IndexError beyond the ends, as a list's
+        if self._plans[index] is None:
+            start = time.perf_counter()
+            self._plans[index] = self._make(index)
+            self.planning_time += time.perf_counter() - start
+        return self._plans[index]
+
+
 def create_ensemble(
     planner: Planner,
     estimate: WorldState,
@@ -40,8 +77,9 @@ def create_ensemble(
     seed: tuple[int | str, ...],
     max_hypotheses: int = 20,
     cache: PlanCache | None = None,
-) -> list[PlanPolicy]:
-    """``size`` plans, each for its own world hypothesis drawn around ``estimate``.
+) -> Ensemble:
+    """``size`` plans, each for its own world hypothesis drawn around ``estimate``, each made
+    when first used (:class:`Ensemble`; ``list()`` makes them all).
 
     Plan ``i`` uses its own random stream, so an ensemble of one is the first plan of an
     ensemble of ten. A hypothesis for which the planner finds no path is replaced by a fresh
@@ -50,16 +88,17 @@ def create_ensemble(
     ``max_hypotheses`` must be what the config's ``ensemble`` allows (ConfigError otherwise).
     """
     check_planning(size, max_hypotheses)
-    ensemble = []
-    for i in range(size):
+
+    def make(i: int) -> PlanPolicy:
         key = cache.key(estimate, (*seed, i)) if cache else None
         policy = cache.get(key) if cache else None
         if policy is None:
             policy = _plan_one(planner, estimate, goal, stream(*seed, i), max_hypotheses)
             if cache:
                 cache.put(key, policy)
-        ensemble.append(policy)
-    return ensemble
+        return policy
+
+    return Ensemble(size, make)
 
 
 def save_plans(cache: PlanCache, estimate: WorldState, seed: tuple[int | str, ...], ensemble: Sequence[PlanPolicy],
