@@ -132,10 +132,12 @@ def test_an_experiment_that_another_process_just_created_is_found_not_an_error(t
     assert experiment_id(client, "race") == created and looked == ["race", "race"]
 
 
-def schema(db) -> list[str]:
+def schema(db) -> list[list[str]]:
+    """Every table's and index's definition, as sorted lines: MLflow's own migrations write a table's
+    constraints in an order that differs from one new store to the next."""
     with sqlite3.connect(db) as con:
         rows = con.execute("select sql from sqlite_master where sql is not null").fetchall()
-    return sorted(sql for (sql,) in rows)
+    return sorted(sorted(line.strip().rstrip(",") for line in sql.splitlines()) for (sql,) in rows)
 
 
 def test_a_new_store_is_the_store_mlflow_makes(tmp_path):
