@@ -30,3 +30,27 @@ def test_splits_are_disjoint_and_named():
     assert not (seeds["train"] & seeds["val"]) and not (seeds["train"] & seeds["test"]) and not (seeds["val"] & seeds["test"])
     with pytest.raises(ValueError, match="not a valid Split"):
         split_root(cfg, "holdout")
+
+
+def _built_here() -> tuple[int, str | None]:
+    """In a worker: its process id and the key of the configuration whose plugins it holds."""
+    import os
+    import time
+
+    from mpl.jobs import executors
+
+    time.sleep(0.5)  # so that two of these run in two workers at once
+    return os.getpid(), None if executors._BUILT is None else executors._BUILT[0]
+
+
+def test_prestarted_workers_hold_the_job_plugins_before_its_first_episode(components):
+    from mpl.jobs import executors
+    from mpl.jobs.evaluation import _job, prestart
+    from mpl.jobs.store import digest
+
+    cfg = compose_config("ensemble.size=2", "eval.n_envs=4", "eval.workers=2")
+    prestart(cfg, components)
+    pool = executors._pool(2)
+    found = [f.result(timeout=120) for f in [pool.submit(_built_here) for _ in range(2)]]
+    assert len({pid for pid, _ in found}) == 2
+    assert {key for _, key in found} == {digest(_job(cfg, 2, components).plain_cfg())}

@@ -14,7 +14,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mpl.jobs.collection import collect
 from mpl.jobs.components import axis_values, build_components, build_task
-from mpl.jobs.evaluation import iter_episodes
+from mpl.jobs.evaluation import iter_episodes, prestart
 from mpl.jobs.faults import fail_job
 from mpl.jobs.schema import training_data, validate
 from mpl.jobs.store import job_key
@@ -91,6 +91,7 @@ def report_errors(records) -> None:
 def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     resolve_recording(cfg, out)
     components = build_components(cfg)  # a bad plugin setting or model fails before any run exists
+    prestart(cfg, components)
     label, task = method_label(cfg), components.task
     with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, task)}{size_suffix(cfg)}", out,
                  job_key(cfg, components.selector.fingerprint)) as run:
@@ -129,6 +130,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
 def collect_job(cfg: DictConfig, out: Path) -> dict:
     resolve_recording(cfg, out)
     components = build_components(cfg)
+    prestart(cfg, components)
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, components.task)} n={cfg.eval.n_envs}", out,
                  job_key(cfg, components.selector.fingerprint)) as run:

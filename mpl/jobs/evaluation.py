@@ -137,6 +137,13 @@ def _job(cfg: DictConfig, n: int, components: Components) -> Job:
     return Job(cfg, components, n, run_safely, build_components, on_death, inline=not cfg.faults.crash)
 
 
+def prestart(cfg: DictConfig, components: Components) -> None:
+    """Start the configured executor's workers now, building their plugins while the job sets up
+    (its MLflow run): by its first episode they are ready."""
+    n = resolve_workers(cfg.eval.workers, int(cfg.eval.n_envs))
+    instantiate(cfg.executor).prestart(_job(cfg, n, components))
+
+
 def iter_episodes(
     cfg: DictConfig,
     indices: Sequence[int],

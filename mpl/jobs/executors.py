@@ -120,13 +120,23 @@ def _inline(job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
 _BUILT: tuple[str, Any, DictConfig] | None = None
 
 
-def _run_in_worker(key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
-    """Build the plugins for this configuration once per worker, then run the episode."""
+def _prepare(key: str, cfg_dict: dict, build: Callable) -> tuple[Any, DictConfig]:
+    """The plugins for this configuration and the configuration, built once per worker."""
     global _BUILT
     if _BUILT is None or _BUILT[0] != key:
         cfg = OmegaConf.create(cfg_dict)
         _BUILT = (key, build(cfg), cfg)
-    _, components, cfg = _BUILT
+    return _BUILT[1], _BUILT[2]
+
+
+def _warm(key: str, cfg_dict: dict, build: Callable) -> None:
+    """A started worker's first task (:meth:`LocalExecutor.prestart`): build the plugins, return nothing."""
+    _prepare(key, cfg_dict, build)
+
+
+def _run_in_worker(key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
+    """Build the plugins for this configuration once per worker, then run the episode."""
+    components, cfg = _prepare(key, cfg_dict, build)
     return work(components, cfg, index, attempt, True)
 
 
@@ -198,6 +208,16 @@ class LocalExecutor:
     def __init__(self, max_restarts: int = 2) -> None:
         self.max_restarts = integer("executor.max_restarts", max_restarts, 0)
 
+    def prestart(self, job: Job) -> None:
+        """Start ``job``'s workers now and have each build its plugins: a job's own set-up (its MLflow
+        run) then overlaps the workers' start (seconds: the simulators' imports), which its first
+        episodes would otherwise wait for. Nothing for a job run in this process."""
+        if job.workers > 1 or not job.inline:
+            cfg_dict = job.plain_cfg()
+            pool = _pool(job.workers)
+            for _ in range(job.workers):  # one task each, as they take them from the queue
+                pool.submit(_warm, digest(cfg_dict), cfg_dict, job.build)
+
     def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
         if job.workers == 1 and job.inline:
             return _inline(job, indices)
@@ -213,6 +233,9 @@ class EpisodeActor:
 
     def run(self, key: str, cfg_dict: dict, build: Callable, work: Work, index: int, attempt: int) -> Result:
         return _run_in_worker(key, cfg_dict, build, work, index, attempt)
+
+    def warm(self, key: str, cfg_dict: dict, build: Callable) -> None:
+        _warm(key, cfg_dict, build)
 
 
 @dataclass
@@ -345,6 +368,15 @@ class RayExecutor:
 
             session.reaper = reaper.start(context.address_info["session_dir"])
         return session
+
+    def prestart(self, job: Job) -> None:
+        """Connect, and start ``job``'s actors now, each building its plugins (as
+        :meth:`LocalExecutor.prestart`): they start while the job sets up its run."""
+        backend = _ActorBackend(self._connect(), self.num_cpus, job)
+        while len(backend.idle) < backend.slots:
+            actor = backend.actor_cls.remote()
+            actor.warm.remote(backend.key, backend.cfg_ref, job.build)
+            backend.idle.append(actor)
 
     def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
         ray = self._connect()
