@@ -143,6 +143,7 @@ def test_the_plans_an_episode_ran_are_saved_again_with_their_trajectory(tmp_path
     from mpl.core.rng import environment_seed
     from mpl.jobs.components import build_components
     from mpl.jobs.evaluation import run_one
+    from mpl.method.ensemble import create_ensemble
     from tests.conftest import compose_config
 
     cfg = compose_config(*FAST[:3], "tracking.enabled=false", "record.episodes=[]", f"cache.dir={tmp_path}",
@@ -152,9 +153,13 @@ def test_the_plans_an_episode_ran_are_saved_again_with_their_trajectory(tmp_path
     cache, env_seed = components.plan_cache, environment_seed(int(cfg.seeds.test), 0)
     components.simulator.reset(env_seed)  # the estimate the plans were made from
     estimate = components.simulator.estimate()
-    stored = [cache.get(cache.key(estimate, (int(cfg.seed), env_seed, "ensemble", i))) for i in range(3)]
+    seed = (int(cfg.seed), env_seed, "ensemble")
+    stored = lambda: [cache.get(cache.key(estimate, (*seed, i))) for i in range(3)]  # noqa: E731
     ran = set(episode.choices)
-    assert ran and all((plan._reference is not None) == (i in ran) for i, plan in enumerate(stored))
+    assert ran and all((plan is not None) == (i in ran) for i, plan in enumerate(stored()))  # random selection made no other
+    assert all(stored()[i]._reference is not None for i in ran)
+    list(create_ensemble(components.planner, estimate, components.task.goal, 3, seed, cache=cache))  # makes the others
+    assert all((plan._reference is not None) == (i in ran) for i, plan in enumerate(stored()))  # saved as made
     again, replay = run_one(build_components(cfg), cfg, 0)
     assert (again.success, again.steps, again.choices) == (record.success, record.steps, record.choices)
     assert (replay.observations == episode.observations).all()

@@ -33,6 +33,7 @@ def check_planning(size: int, max_hypotheses: int) -> None:
     integer("ensemble.size", size, 1, MAX_SIZE)
     integer("ensemble.max_hypotheses", max_hypotheses, 1)
 
+
 class Ensemble(Sequence[PlanPolicy]):
     """The plans of an ensemble, each made when it is first used.
 
