@@ -148,11 +148,13 @@ class PandaModel:
                 return IKResult(q, True, err_norm, it)
             jac = pin.Jlog6(i_m_d.inverse()) @ pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
             dq = jac.T @ solve_damped(jac @ jac.T + regulariser, err)
-            blocked = ((q <= self._at_lower) & (dq < 0)) | ((q >= self._at_upper) & (dq > 0))
-            if blocked.any():
-                free = ~blocked
-                jf = jac[:, free]
-                dq = np.zeros(self.nq)
-                dq[free] = jf.T @ np.linalg.solve(jf @ jf.T + regulariser, err)
+            at_lower, at_upper = q <= self._at_lower, q >= self._at_upper
+            if (at_lower | at_upper).any():  # only a joint on a limit can be blocked: most iterations have none
+                blocked = (at_lower & (dq < 0)) | (at_upper & (dq > 0))
+                if blocked.any():
+                    free = ~blocked
+                    jf = jac[:, free]
+                    dq = np.zeros(self.nq)
+                    dq[free] = jf.T @ np.linalg.solve(jf @ jf.T + regulariser, err)
             q = np.minimum(np.maximum(q + step * dq, lower), upper)  # np.clip's values, at a third of its cost
         return IKResult(q, False, err_norm, max_iters)
