@@ -168,6 +168,16 @@ def test_an_untrusted_empty_store_is_made_again_and_a_store_is_never_overwritten
     assert MlflowClient(f"sqlite:///{db}").get_run(run.info.run_id).info.run_id == run.info.run_id
 
 
+def test_where_no_empty_store_can_be_kept_mlflow_makes_the_store(tmp_path, monkeypatch):
+    from mpl.records import stores
+
+    blocked = tmp_path / "a-file"
+    blocked.write_text("not a folder")
+    monkeypatch.setattr(stores, "template_path", lambda: blocked / "empty.db")
+    client = client_for(f"sqlite:///{tmp_path / 'store.db'}")
+    assert experiment_id(client, "x") == "1"
+
+
 def _open_store(db: str) -> int:
     return len(client_for(f"sqlite:///{db}").search_experiments())
 

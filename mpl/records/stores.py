@@ -65,13 +65,19 @@ def empty_store() -> Path:
 
 
 def create_store(database: Path) -> None:
-    """A new store at ``database`` (a copy of :func:`empty_store`), unless a file is there already."""
+    """A new store at ``database`` (a copy of :func:`empty_store`), unless a file is there already.
+    Where the template cannot be kept (a temporary folder that cannot be written), nothing is made
+    here: MLflow makes the store itself, as it always could."""
     database.parent.mkdir(parents=True, exist_ok=True)
     if database.exists():
         return
     tmp = database.with_name(f".{database.name}.{os.getpid()}.new")
     try:
-        shutil.copyfile(empty_store(), tmp)
+        template = empty_store()
+    except OSError:
+        return
+    try:
+        shutil.copyfile(template, tmp)
         os.link(tmp, database)  # atomic, and never replaces: another process's store stays
     except FileExistsError:
         pass
