@@ -60,6 +60,11 @@ class Job:
     def plain_cfg(self) -> dict:
         return OmegaConf.to_container(self.cfg, resolve=True)
 
+    @property
+    def runs_here(self) -> bool:
+        """Whether a local executor runs it in this process: one worker, where the job allows it."""
+        return self.workers == 1 and self.inline
+
 
 class _Backend(Protocol):
     """Workers that run one task each at a time, and report which tasks they lost by dying."""
@@ -212,14 +217,14 @@ class LocalExecutor:
         """Start ``job``'s workers now and have each build its plugins: a job's own set-up (its MLflow
         run) then overlaps the workers' start (seconds: the simulators' imports), which its first
         episodes would otherwise wait for. Nothing for a job run in this process."""
-        if job.workers > 1 or not job.inline:
+        if not job.runs_here:
             cfg_dict = job.plain_cfg()
             pool = _pool(job.workers)
             for _ in range(job.workers):  # one task each, as they take them from the queue
                 pool.submit(_warm, digest(cfg_dict), cfg_dict, job.build)
 
     def map(self, job: Job, indices: Sequence[int]) -> Iterator[tuple[int, Result]]:
-        if job.workers == 1 and job.inline:
+        if job.runs_here:
             return _inline(job, indices)
         return _with_restarts(_PoolBackend(job), indices, self.max_restarts, job.on_death)
 

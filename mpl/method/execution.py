@@ -102,9 +102,10 @@ def run_episode(
     also keeps a :class:`Probe` of every k-th state after its choice while its plan runs on
     (reading the state only: the episode is the same).
     """
-    if len(ensemble) == 1:  # a copy: unsticking replaces its plan; a larger ensemble is not copied, its plans
-        ensemble = list(ensemble)  # may be made when first used (mpl.method.ensemble.Ensemble)
-    base_path = ensemble[0].path if len(ensemble) == 1 else None
+    base_path = None
+    if len(ensemble) == 1:  # a copy, whose plan unsticking replaces; a larger ensemble is not copied:
+        ensemble = list(ensemble)  # its plans may be made when first used (mpl.method.ensemble.Ensemble)
+        base_path = ensemble[0].path
     obs = sim.observe()
     if observer:
         observer(0, obs)
