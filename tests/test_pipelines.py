@@ -7,11 +7,13 @@ that the reproduction made, as it would after ``+experiment=paper``."""
 import csv
 import json
 import re
+import subprocess
 from itertools import product
 
 import numpy as np
 import pytest
 
+from mpl.jobs.paper import DONE, STEP_LOG, Step, run_steps
 from mpl.method.dataset import Dataset
 from tests.conftest import run_py
 from tests.test_sensors import needs_egl
@@ -35,9 +37,23 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     assert len(claims) == 10  # 3 of the ablation, 7 of the meta-policy sweep
     assert re.search(r"fixed [0-9.]+ -> [0-9.]+, [+-][0-9.]+ \[[+-][0-9.]+, [+-][0-9.]+\] \((holds|does not hold|a tie)\)", report)
     assert (shared / "paper" / "cabinet_door" / "ablation.png").stat().st_size > 1000
+    # the ablation and the collection need nothing from each other: they ran side by side, each
+    # with its output in its folder, whose last lines were printed when it ended
+    (collect,) = (shared / "paper" / "cabinet_door").glob("collect-*")
+    assert "collected" in (collect / STEP_LOG).read_text() and "[collect] done after" in proc.stdout
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
+
+
+def test_a_step_that_fails_beside_another_raises_once_the_other_has_finished(tmp_path):
+    ok = Step("ok", ["eval.n_envs=1", "ensemble.size=1", "tracking.enabled=false", f"cache.dir={tmp_path / 'cache'}"])
+    bad = Step("bad", ["eval.n_envs=0"])  # out of range: refused before any work
+    with pytest.raises(subprocess.CalledProcessError):
+        run_steps([bad, ok], tmp_path, "version", concurrent=2)
+    (ok_folder,), (bad_folder,) = tmp_path.glob("ok-*"), tmp_path.glob("bad-*")
+    assert (ok_folder / DONE).is_file()  # kept: a rerun reuses it
+    assert not (bad_folder / DONE).exists() and "eval.n_envs" in (bad_folder / STEP_LOG).read_text()
 
 
 def test_transfer_pipeline_evaluates_every_model_in_every_simulator(shared):

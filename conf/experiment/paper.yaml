@@ -16,4 +16,6 @@ paper:
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
   members: [1]                       # the data-efficiency models' train.members: one model of each size for each
   probes: [false]                    # and their train.probes: also train on the collection's probes, for true
+  concurrent_steps: 2                # steps that need none of the others' output run this many side by side,
+                                     # each with its output in <step folder>/step.log; 1: one after another, output here
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

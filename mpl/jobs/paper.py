@@ -19,10 +19,12 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -53,6 +55,8 @@ from mpl.records.stats import (
 )
 
 DONE = "DONE"
+#: A step run beside another writes its output here, in its folder.
+STEP_LOG = "step.log"
 
 
 @dataclass
@@ -69,8 +73,9 @@ def step_key(step: Step, version: str) -> str:
     return h.hexdigest()[:12]
 
 
-def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
-    """The step's folder, and whether it was reused."""
+def run_step(step: Step, root: Path, version: str, log: bool = False) -> tuple[Path, bool]:
+    """The step's folder, and whether it was reused. With ``log``, the step's output goes to
+    ``<folder>/step.log`` (a step run beside another), and its last lines are printed when it ends."""
     folder = root / f"{step.name}-{step_key(step, version)}"
     if (folder / DONE).is_file():
         print(f"[{step.name}] reusing {folder}", flush=True)
@@ -79,11 +84,41 @@ def run_step(step: Step, root: Path, version: str) -> tuple[Path, bool]:
         shutil.rmtree(folder)
     dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
     cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
-    print(f"[{step.name}] {' '.join(cmd[1:])}", flush=True)
     start = time.perf_counter()
-    subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
+    if log:
+        folder.mkdir(parents=True)
+        print(f"[{step.name}] {' '.join(cmd[1:])}  (output: {folder / STEP_LOG})", flush=True)
+        # Threads of OpenMP (torch's trainings) that wait for work by spinning take the cores the
+        # step beside them needs: two F1/F2 trainings side by side took 21 s each instead of 9.
+        env = {"OMP_WAIT_POLICY": "PASSIVE", **os.environ}
+        with (folder / STEP_LOG).open("w") as out:
+            done = subprocess.run(cmd, cwd=PROJECT_ROOT, stdout=out, stderr=subprocess.STDOUT, env=env)
+        print(f"[{step.name}] {'failed' if done.returncode else 'done'} after {time.perf_counter() - start:.0f} s:\n"
+              f"{_tail(folder / STEP_LOG)}", flush=True)
+        done.check_returncode()
+    else:
+        print(f"[{step.name}] {' '.join(cmd[1:])}", flush=True)
+        subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
     (folder / DONE).write_text(json.dumps({"wall_time": time.perf_counter() - start, "cmd": cmd}))
     return folder, False
+
+
+def _tail(log: Path, lines: int = 12) -> str:
+    """The last ``lines`` lines of a step's output, its progress bars left out."""
+    text = log.read_bytes().decode(errors="replace").split("\n")  # not read_text, which reads each \r as a line's end
+    return "\n".join([line for line in text if "\r" not in line][-lines:]).strip("\n")  # a bar redraws itself after \r
+
+
+def run_steps(steps: list[Step], root: Path, version: str, concurrent: int) -> list[tuple[Path, bool]]:
+    """Run ``steps``, none of which needs another's output: up to ``concurrent`` side by side
+    (each step's results do not depend on what runs beside it; the cores one leaves idle while
+    it starts, composes its jobs and writes its runs, the other uses), or with ``concurrent``
+    1 one after another, their output on this terminal. A step that fails raises once the
+    steps beside it have ended, which are kept (a rerun reuses them)."""
+    if concurrent == 1 or len(steps) == 1:
+        return [run_step(step, root, version) for step in steps]
+    with ThreadPoolExecutor(min(concurrent, len(steps))) as pool:
+        return list(pool.map(lambda step: run_step(step, root, version, log=True), steps))
 
 
 def skill_args(simulator: str | None = None) -> list[str]:
@@ -179,8 +214,8 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     reused: dict[str, bool] = {}
     start = time.perf_counter()
     while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
-        for step in pending:
-            folders[step.name], reused[step.name] = run_step(step, root, version)
+        for step, (folder, was_reused) in zip(pending, run_steps(pending, root, version, cfg.paper.concurrent_steps)):
+            folders[step.name], reused[step.name] = folder, was_reused
     wall = time.perf_counter() - start
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[step] / name, out / f"{step}.png")
