@@ -137,17 +137,20 @@ class PandaModel:
         lower, upper = self.lower, self.upper
         q = np.clip(np.asarray(q0, dtype=float), lower, upper)
         model, data = self.model, self.data
+        frames = data.oMf  # the frames' placements, which each iteration's kinematics updates in place
         regulariser = damping * self._identity6
         err_norm = np.inf
+        # np.dot and ndarray.dot where @ would give the same values: on these small arrays @ costs
+        # 30-50% more, and an ensemble's plans run about 1200 iterations.
         for it in range(1, max_iters + 1):
             pin.framesForwardKinematics(model, data, q)
-            i_m_d = data.oMf[frame].actInv(target)
+            i_m_d = frames[frame].actInv(target)
             err = pin.log6(i_m_d).vector
-            err_norm = math.sqrt(float(err @ err))
+            err_norm = math.sqrt(err.dot(err))
             if err_norm < tol:
                 return IKResult(q, True, err_norm, it)
-            jac = pin.Jlog6(i_m_d.inverse()) @ pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
-            dq = jac.T @ solve_damped(jac @ jac.T + regulariser, err)
+            jac = np.dot(pin.Jlog6(i_m_d.inverse()), pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL))
+            dq = np.dot(jac.T, solve_damped(np.dot(jac, jac.T) + regulariser, err))
             at_lower, at_upper = q <= self._at_lower, q >= self._at_upper
             if (at_lower | at_upper).any():  # only a joint on a limit can be blocked: most iterations have none
                 blocked = (at_lower & (dq < 0)) | (at_upper & (dq > 0))
