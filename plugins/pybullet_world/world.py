@@ -224,7 +224,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         stiffness, damping, force_limit = self.drive
         error = np.array([*targets, *self._fingers]) - q
         dt = self.timestep
-        v_next = panda.solve_damped(mass + self._implicit_drive, mass @ v + dt * stiffness * error)
+        v_next = panda.solve_damped(mass + self._implicit_drive, np.dot(mass, v) + dt * stiffness * error)
         torque = np.minimum(np.maximum(stiffness * (error - dt * v_next) - damping * v_next, -force_limit), force_limit) + gravity
         self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.TORQUE_CONTROL, forces=torque.tolist())
         self._call(p.stepSimulation)
