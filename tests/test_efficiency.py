@@ -74,6 +74,7 @@ def test_a_bad_train_episodes_is_one_clear_error_and_writes_nothing(tmp_path, ep
     ("paper.members=[]", "got []"),
     ("paper.probes=[true,false]", "paper.probes must be [false], [true] or [false, true] (train.probes values); got [True, False]"),
     ("paper.probes=[]", "got []"),
+    ("paper.concurrent_steps=0", "paper.concurrent_steps must be an integer >= 1, got 0"),
 ])
 def test_bad_pipeline_sizes_are_refused(override, message):
     cfg = compose_config("+experiment=data_efficiency", override)
@@ -89,3 +90,33 @@ def test_the_pipeline_sizes_are_the_issues_and_other_pipelines_need_none():
     paper = compose_config("+experiment=paper", "paper.collect_envs=8")  # a quick pass of the paper, no sizes checked
     assert paper.paper.episodes is None
     validate(paper)
+
+
+def test_two_trainings_logging_one_dataset_at_once_both_link_it(tmp_path):
+    """The race of two trainings side by side: between one's check that the dataset is absent from
+    the store and its adding it, the other adds it. Forced with the store's real engine: the
+    first INSERT into ``datasets`` waits until the other run has logged the same dataset."""
+    from sqlalchemy import event
+
+    from mpl.jobs.training import log_dataset
+    from mpl.records.tracking import JobRun, client_for, experiment_id
+
+    client = client_for(f"sqlite:///{tmp_path / 'm.db'}")
+    exp = experiment_id(client, "train")
+    first, second = (JobRun(client, client.create_run(exp).info.run_id) for _ in range(2))
+    dataset, path = cabinet_dataset(EPISODES), tmp_path / "dataset.npz"
+    engine = client._tracking_client.store.engine
+    raced = []
+
+    def other_run_first(conn, cursor, statement, *args):
+        if statement.startswith("INSERT INTO datasets") and not raced:
+            raced.append(True)
+            log_dataset(second, dataset, path)
+
+    event.listen(engine, "before_cursor_execute", other_run_first)
+    log_dataset(first, dataset, path)
+    event.remove(engine, "before_cursor_execute", other_run_first)
+    assert raced
+    linked = [client.get_run(run.run_id).inputs.dataset_inputs for run in (first, second)]
+    assert [len(inputs) for inputs in linked] == [1, 1]
+    assert linked[0][0].dataset.digest == linked[1][0].dataset.digest == dataset.digest()

@@ -126,9 +126,20 @@ def dataset_input(dataset: Dataset, path: Path):
 
 
 def log_dataset(run: JobRun, dataset: Dataset, path: Path) -> None:
+    """The dataset as the run's training input. Two trainings on one dataset (side by side in a
+    pipeline) may both find it absent from the store and both add it: MLflow refuses the second
+    addition (a unique constraint) and undoes all of that call, so it is made again, which then
+    finds the first training's entry and links the run to it."""
     from mlflow.entities import DatasetInput, InputTag
+    from mlflow.exceptions import MlflowException
 
-    run.client.log_inputs(run.run_id, [DatasetInput(dataset_input(dataset, path), [InputTag("mlflow.data.context", "training")])])
+    inputs = [DatasetInput(dataset_input(dataset, path), [InputTag("mlflow.data.context", "training")])]
+    try:
+        run.client.log_inputs(run.run_id, inputs)
+    except MlflowException as err:
+        if "IntegrityError" not in f"{err} {err.__cause__!r}":
+            raise
+        run.client.log_inputs(run.run_id, inputs)
 
 
 def register(run: JobRun, name: str) -> None:
