@@ -74,7 +74,7 @@ def test_a_bad_train_episodes_is_one_clear_error_and_writes_nothing(tmp_path, ep
     ("paper.members=[]", "got []"),
     ("paper.probes=[true,false]", "paper.probes must be [false], [true] or [false, true] (train.probes values); got [True, False]"),
     ("paper.probes=[]", "got []"),
-    ("paper.concurrent_steps=0", "paper.concurrent_steps must be an integer >= 1, got 0"),
+    ("paper.cores=0", "paper.cores must be an integer >= 1 or null, got 0"),
 ])
 def test_bad_pipeline_sizes_are_refused(override, message):
     cfg = compose_config("+experiment=data_efficiency", override)

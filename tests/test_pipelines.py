@@ -18,7 +18,7 @@ from mpl.method.dataset import Dataset
 from tests.conftest import run_py
 from tests.test_sensors import needs_egl
 
-TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]']
+TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]', "paper.cores=2", "eval.workers=2"]
 
 
 @pytest.fixture(scope="module")
@@ -37,10 +37,12 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     assert len(claims) == 10  # 3 of the ablation, 7 of the meta-policy sweep
     assert re.search(r"fixed [0-9.]+ -> [0-9.]+, [+-][0-9.]+ \[[+-][0-9.]+, [+-][0-9.]+\] \((holds|does not hold|a tie)\)", report)
     assert (shared / "paper" / "cabinet_door" / "ablation.png").stat().st_size > 1000
-    # the ablation and the collection need nothing from each other: they ran side by side, each
-    # with its output in its folder, whose last lines were printed when it ended
-    (collect,) = (shared / "paper" / "cabinet_door").glob("collect-*")
-    assert "collected" in (collect / STEP_LOG).read_text() and "[collect] done after" in proc.stdout
+    # in 2 cores: the ablation and the collection (2 workers each) one after another, the two
+    # trainings (1 core each) side by side, each with its output in its folder's step.log, whose
+    # last lines were printed when it ended
+    folders = {f.name.rsplit("-", 1)[0]: f for f in (shared / "paper" / "cabinet_door").iterdir() if f.is_dir()}
+    assert not (folders["collect"] / STEP_LOG).exists() and not (folders["ablation"] / STEP_LOG).exists()
+    assert "trained best-F1" in (folders["train_f1"] / STEP_LOG).read_text() and "[train_f1] done after" in proc.stdout
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
@@ -50,7 +52,7 @@ def test_a_step_that_fails_beside_another_raises_once_the_other_has_finished(tmp
     ok = Step("ok", ["eval.n_envs=1", "ensemble.size=1", "tracking.enabled=false", f"cache.dir={tmp_path / 'cache'}"])
     bad = Step("bad", ["eval.n_envs=0"])  # out of range: refused before any work
     with pytest.raises(subprocess.CalledProcessError):
-        run_steps([bad, ok], tmp_path, "version", concurrent=2)
+        run_steps([bad, ok], tmp_path, "version", cores=2, workers=1)
     (ok_folder,), (bad_folder,) = tmp_path.glob("ok-*"), tmp_path.glob("bad-*")
     assert (ok_folder / DONE).is_file()  # kept: a rerun reuses it
     assert not (bad_folder / DONE).exists() and "eval.n_envs" in (bad_folder / STEP_LOG).read_text()

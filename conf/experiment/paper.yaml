@@ -16,6 +16,7 @@ paper:
   episodes: null                     # training-set sizes in episodes (+experiment=data_efficiency sets them)
   members: [1]                       # the data-efficiency models' train.members: one model of each size for each
   probes: [false]                    # and their train.probes: also train on the collection's probes, for true
-  concurrent_steps: 2                # steps that need none of the others' output run this many side by side,
-                                     # each with its output in <step folder>/step.log; 1: one after another, output here
+  cores: null                        # steps that need none of each other's output run side by side while the cores they
+                                     # keep busy (eval.workers each; a training 1) fit in this many, each with its output
+                                     # in <step folder>/step.log; null: this machine's cores; 1: one after another
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'

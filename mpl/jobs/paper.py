@@ -24,7 +24,7 @@ import shutil
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,6 +64,9 @@ class Step:
     name: str
     args: list[str]
     multirun: bool = False
+    #: The cores it keeps busy, for running steps side by side (:func:`run_steps`); None: its
+    #: episodes' workers (``eval.workers``). A training runs no episodes: about one.
+    cores: int | None = None
 
 
 def step_key(step: Step, version: str) -> str:
@@ -109,16 +112,27 @@ def _tail(log: Path, lines: int = 12) -> str:
     return "\n".join([line for line in text if "\r" not in line][-lines:]).strip("\n")  # a bar redraws itself after \r
 
 
-def run_steps(steps: list[Step], root: Path, version: str, concurrent: int) -> list[tuple[Path, bool]]:
-    """Run ``steps``, none of which needs another's output: up to ``concurrent`` side by side
-    (each step's results do not depend on what runs beside it; the cores one leaves idle while
-    it starts, composes its jobs and writes its runs, the other uses), or with ``concurrent``
-    1 one after another, their output on this terminal. A step that fails raises once the
-    steps beside it have ended, which are kept (a rerun reuses them)."""
-    if concurrent == 1 or len(steps) == 1:
+def run_steps(steps: list[Step], root: Path, version: str, cores: int, workers: int) -> list[tuple[Path, bool]]:
+    """Run ``steps``, none of which needs another's output, side by side as long as the cores
+    they keep busy (:attr:`Step.cores`, or ``workers``: their episodes' workers) add up to at most
+    ``cores``; a step's results do not depend on what runs beside it. Where no two fit together,
+    one after another with their output on this terminal. A step that fails raises once the steps
+    beside it have ended (those are kept: a rerun reuses them); no further step starts."""
+    need = {step.name: step.cores or workers for step in steps}
+    if len(steps) == 1 or sum(sorted(need.values())[:2]) > cores:
         return [run_step(step, root, version) for step in steps]
-    with ThreadPoolExecutor(min(concurrent, len(steps))) as pool:
-        return list(pool.map(lambda step: run_step(step, root, version, log=True), steps))
+    waiting, running, ended = list(steps), {}, {}
+    with ThreadPoolExecutor(len(steps)) as pool:
+        while waiting or running:
+            while waiting and (not running or sum(need[s.name] for s in running.values()) + need[waiting[0].name] <= cores):
+                step = waiting.pop(0)
+                running[pool.submit(run_step, step, root, version, True)] = step
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                ended[running.pop(future).name] = future
+                if future.exception():
+                    waiting.clear()
+    return [ended[step.name].result() for step in steps if step.name in ended]
 
 
 def skill_args(simulator: str | None = None) -> list[str]:
@@ -145,7 +159,7 @@ def _collect(name: str, cfg: DictConfig, simulator: str | None = None, extra: tu
 
 def _train(name: str, cfg: DictConfig, features: str, data: Path, extra: tuple[str, ...] = ()) -> Step:
     return Step(name, ["+experiment=train", *skill_args(simulator=""), f"features={features}", f"train.dataset={data}", *extra,
-                       *_common(cfg)])
+                       *_common(cfg)], cores=1)
 
 
 def paper_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
@@ -213,8 +227,9 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     folders: dict[str, Path] = {}
     reused: dict[str, bool] = {}
     start = time.perf_counter()
+    cores, workers = (n or os.cpu_count() or 1 for n in (cfg.paper.cores, cfg.eval.workers))  # null: one per core
     while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
-        for step, (folder, was_reused) in zip(pending, run_steps(pending, root, version, cfg.paper.concurrent_steps)):
+        for step, (folder, was_reused) in zip(pending, run_steps(pending, root, version, cores, workers)):
             folders[step.name], reused[step.name] = folder, was_reused
     wall = time.perf_counter() - start
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png

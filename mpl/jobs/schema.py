@@ -179,11 +179,11 @@ class Paper:
     members: list[int] = MISSING
     probes: list[bool] = MISSING
     step_overrides: Optional[dict[str, list[str]]] = MISSING
-    concurrent_steps: int = MISSING
+    cores: Optional[int] = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
-        integer("paper.concurrent_steps", self.concurrent_steps, 1)
+        integer("paper.cores", self.cores, 1, optional=True)
         counts = list(self.members)
         if not counts or counts != sorted(set(counts)) or counts[0] < 1:
             raise ConfigError(f"paper.members must be an increasing list of train.members values (1 or more); got {counts}")
