@@ -36,6 +36,7 @@ from mpl.core.version import code_version
 from mpl.jobs.baselines import BASELINES
 from mpl.jobs.components import build_task
 from mpl.jobs.efficiency import EFFICIENCY
+from mpl.jobs.evaluation import resolve_workers
 from mpl.jobs.sweep import table
 from mpl.method.interfaces import Task
 from mpl.records.stats import (
@@ -88,9 +89,9 @@ def run_step(step: Step, root: Path, version: str, log: bool = False) -> tuple[P
     dir_key = "hydra.sweep.dir" if step.multirun else "hydra.run.dir"
     cmd = [sys.executable, str(PROJECT_ROOT / "run.py"), *(["-m"] if step.multirun else []), *step.args, f"{dir_key}={folder}"]
     start = time.perf_counter()
+    print(f"[{step.name}] {' '.join(cmd[1:])}" + (f"  (output: {folder / STEP_LOG})" if log else ""), flush=True)
     if log:
         folder.mkdir(parents=True)
-        print(f"[{step.name}] {' '.join(cmd[1:])}  (output: {folder / STEP_LOG})", flush=True)
         # Threads of OpenMP (torch's trainings) that wait for work by spinning take the cores the
         # step beside them needs: two F1/F2 trainings side by side took 21 s each instead of 9.
         env = {"OMP_WAIT_POLICY": "PASSIVE", **os.environ}
@@ -100,7 +101,6 @@ def run_step(step: Step, root: Path, version: str, log: bool = False) -> tuple[P
               f"{_tail(folder / STEP_LOG)}", flush=True)
         done.check_returncode()
     else:
-        print(f"[{step.name}] {' '.join(cmd[1:])}", flush=True)
         subprocess.run(cmd, check=True, cwd=PROJECT_ROOT)
     (folder / DONE).write_text(json.dumps({"wall_time": time.perf_counter() - start, "cmd": cmd}))
     return folder, False
@@ -227,7 +227,8 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     folders: dict[str, Path] = {}
     reused: dict[str, bool] = {}
     start = time.perf_counter()
-    cores, workers = (n or os.cpu_count() or 1 for n in (cfg.paper.cores, cfg.eval.workers))  # null: one per core
+    cores = cfg.paper.cores or os.cpu_count() or 1  # null: this machine's
+    workers = resolve_workers(cfg.eval.workers, int(cfg.eval.n_envs))  # an episode step's, by the rule it runs by
     while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
         for step, (folder, was_reused) in zip(pending, run_steps(pending, root, version, cores, workers)):
             folders[step.name], reused[step.name] = folder, was_reused
