@@ -43,11 +43,27 @@ def test_first_episodes_keeps_every_sample_of_the_lowest_episode_indices_and_not
 def test_train_episodes_trains_on_the_first_episodes_only(tmp_path):
     path = cabinet_dataset(EPISODES).save(tmp_path / "dataset.npz")
     proc, out, _ = run_py(tmp_path, "+experiment=train", "features=f1", f"train.dataset={path}", "train.episodes=3",
-                          "train.epochs=3", "train.register=false")
+                          "train.epochs=3", "train.register=false", "train.val_fraction=0.4")
     assert proc.returncode == 0, proc.stderr[-3000:]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["n_episodes"] == 3 and summary["n_train"] + summary["n_val"] == 7  # episodes 0, 1, 2: 2 + 2 + 3 of the 12 samples
+    assert summary["val_fraction"] == 0.4
     assert "trained best-F1 on" in proc.stdout
+
+
+def test_the_report_states_the_share_of_episodes_the_trainings_held_out(tmp_path):
+    """The trainings' own ``train.val_fraction`` (from their summaries), not the default's 20%."""
+    from mpl.jobs.efficiency import BASELINE, training_lines
+
+    summaries = {"collect": {"n_episodes": 8, "n_choices": 20, "n_samples": 30, "probe_every": 5},
+                 BASELINE: {"n_episodes": 4}, "train_f2_3ep": {"val_fraction": 0.4, "n_episodes": 3, "members": 1, "probes": False},
+                 "eval_f2_3ep": {"success_rate": 0.5}}
+    folders = {}
+    for name, summary in summaries.items():
+        (folders.setdefault(name, tmp_path / name)).mkdir()
+        (folders[name] / "summary.json").write_text(json.dumps(summary))
+    text = " ".join(training_lines(folders))
+    assert "40% of each subset's episodes are held out" in text and "20%" not in text
 
 
 @pytest.mark.parametrize("episodes,message", [

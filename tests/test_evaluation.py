@@ -54,3 +54,22 @@ def test_prestarted_workers_hold_the_job_plugins_before_its_first_episode(compon
     found = [f.result(timeout=120) for f in [pool.submit(_built_here) for _ in range(2)]]
     assert len({pid for pid, _ in found}) == 2
     assert {key for _, key in found} == {digest(_job(cfg, 2, components).plain_cfg())}
+
+
+@pytest.mark.parametrize("recorded", [[], [1]])
+def test_prestart_starts_no_worker_where_the_cache_holds_every_episode_to_run(components, tmp_path, monkeypatch, recorded):
+    """A finished job run again needs no worker; one more episode, or one to record (recordings are
+    never read from the cache), does."""
+    from mpl.jobs import executors
+    from mpl.jobs.evaluation import prestart
+
+    cfg = compose_config("ensemble.size=2", "eval.n_envs=2", "eval.workers=2", f"cache.dir={tmp_path}", "record.episodes=[]")
+    list(iter_episodes(cfg, range(2), workers=1, components=components))  # into the cache, in this process
+    monkeypatch.setattr(executors, "_POOL", None)  # this test's pools only (the earlier one is restored after it)
+    cfg.record.episodes = recorded
+    prestart(cfg, components)
+    assert (executors._POOL is not None) == bool(recorded)
+    cfg.eval.n_envs, cfg.record.episodes = 3, []
+    prestart(cfg, components)
+    assert executors._POOL is not None
+    executors._POOL[1].shutdown(cancel_futures=True)

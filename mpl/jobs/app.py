@@ -172,7 +172,8 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     summary = {"model": str(model_path), "features": type(features).__name__, "input_dim": features.dim,
                "best_val_loss": best_val_loss(results), "baseline_val_loss": first.baseline_val_loss,
                "first_val_loss": first.val_loss[0], "best_epoch": first.best_epoch, "epochs": len(first.val_loss),
-               "n_train": first.n_train, "n_val": first.n_val, "n_episodes": dataset.n_episodes,
+               "n_train": first.n_train, "n_val": first.n_val, "val_fraction": float(cfg.train.val_fraction),
+               "n_episodes": dataset.n_episodes,
                "members": len(results), "member_val_losses": [min(r.val_loss) for r in results],
                "probes": bool(cfg.train.probes),
                "registered_model": registered_name(features) if cfg.tracking.enabled and cfg.train.register else None}

@@ -16,7 +16,6 @@ steps are made with; they are imported where used, since that module imports thi
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -79,7 +78,7 @@ def baseline_claims(rows: list[dict]) -> list[str]:
 
 def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
     """``out/baselines_report.md``: the table, the comparisons, and the end-to-end policies' training."""
-    from mpl.jobs.efficiency import BASELINE, efficiency_section, training_lines
+    from mpl.jobs.efficiency import efficiency_section, training_lines
     from mpl.jobs.paper import _describe, _rows, _steps_table, skill_args
 
     rows = [r for step in SWEEPS for r in _rows(folders[step])]
@@ -98,8 +97,7 @@ def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wal
         "| --- | --- | --- | --- |",
         *[f"| {m} | {r['train_timesteps']} | {r['train_episodes']} | {r['train_wall_time']:.0f} |" for m, r in trained.items()],
         "", "## Data efficiency (LearnedF2, ±10 cm)", "",
-        *training_lines(json.loads((folders["collect"] / "summary.json").read_text()),
-                        json.loads((folders[BASELINE] / "summary.json").read_text())["n_episodes"]),
+        *training_lines(folders),
         "", *efficiency_section(folders, out, task),
     ]
     path = out / "baselines_report.md"

@@ -137,9 +137,21 @@ def _job(cfg: DictConfig, n: int, components: Components) -> Job:
     return Job(cfg, components, n, run_safely, build_components, on_death, inline=not cfg.faults.crash)
 
 
+def _episode_store(cfg: DictConfig, components: Components) -> EpisodeStore | None:
+    """The job's finished episodes (``cache.episodes``), or None."""
+    if not cfg.cache.episodes:
+        return None
+    valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
+    return EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint), valid)
+
+
 def prestart(cfg: DictConfig, components: Components) -> None:
     """Start the configured executor's workers now, building their plugins while the job sets up
-    (its MLflow run): by its first episode they are ready."""
+    (its MLflow run): by its first episode they are ready. Not where the episode cache holds every
+    episode to run (a finished job run again): no worker would run any, and starting them costs seconds."""
+    store, recorded = _episode_store(cfg, components), set(recorded_episodes(cfg))
+    if store and not any(i in recorded or not store.holds_episode(i) for i in range(int(cfg.eval.n_envs))):
+        return
     n = resolve_workers(cfg.eval.workers, int(cfg.eval.n_envs))
     instantiate(cfg.executor).prestart(_job(cfg, n, components))
 
@@ -163,8 +175,7 @@ def iter_episodes(
     """
     n = resolve_workers(workers if workers is not None else cfg.eval.workers, len(indices))
     components = components or build_components(cfg)
-    valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
-    store = EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint), valid) if cfg.cache.episodes else None
+    store = _episode_store(cfg, components)
     recorded = set(recorded_episodes(cfg))
     results: dict[int, tuple] = {}
     if store:

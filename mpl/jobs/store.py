@@ -142,6 +142,10 @@ class _PickleDir:
         self.unreadable += 1
         return None
 
+    def holds(self, key: str) -> bool:
+        """Whether an entry for ``key`` is there (:meth:`get` may still find it unreadable)."""
+        return self._path(key).is_file()
+
     def put(self, key: str, value: Any) -> None:
         path = self._path(key)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -161,6 +165,9 @@ class EpisodeStore(_PickleDir):
 
     def get_episode(self, index: int) -> Any | None:
         return self.get(f"{self.key}-{index}")
+
+    def holds_episode(self, index: int) -> bool:
+        return self.holds(f"{self.key}-{index}")
 
     def put_episode(self, index: int, value: Any) -> None:
         self.put(f"{self.key}-{index}", value)
