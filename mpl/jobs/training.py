@@ -24,6 +24,7 @@ from mpl.method.learning import (  # noqa: E402
     split_by_episode,
     train_regressor,
 )
+from mpl.records.plots import save_figure  # noqa: E402
 from mpl.records.tracking import JobRun, already_exists  # noqa: E402
 
 
@@ -52,10 +53,7 @@ def plot_losses(results: list[TrainResult], path: Path, title: str) -> Path:
     ax.set_yscale("log")
     ax.legend(fontsize="small", ncol=2 if len(results) > 1 else 1)
     ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def train(cfg: DictConfig, dataset: Dataset, features, out: Path, run: JobRun | None) -> tuple[list[TrainResult], Path]:

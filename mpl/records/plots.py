@@ -12,6 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 from mpl.core.atomic import atomic_path  # noqa: E402
 from mpl.method.interfaces import ProgressVariable  # noqa: E402
@@ -28,10 +29,12 @@ def panels(unit: str) -> tuple[tuple[str, str, str], ...]:
     )
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path) -> Path:
+    """``fig`` laid out and written to ``path`` (PNG, 120 dpi; atomically), then closed. zlib's level 1
+    writes the same pixels as matplotlib's default 6, a few percent sooner."""
     fig.tight_layout()
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120)
+        fig.savefig(tmp, dpi=120, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return path
 
@@ -50,7 +53,7 @@ def plot_methods(rows: Sequence[Mapping], path: Path, unit: str, title: str = ""
     axes[0].set_ylim(0, 1.05)
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, unit: str, title: str = "",
@@ -82,19 +85,24 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
     axes[0].legend(fontsize=8)
     if title:
         fig.suptitle(title)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_progress(traces: Sequence[np.ndarray], successes: Sequence[bool], progress: ProgressVariable, path: Path,
                   title: str = "") -> Path:
     """The task's progress variable against timestep in every episode of a job (green: success, red: failure)."""
     fig, ax = plt.subplots(figsize=(6, 3.8))
-    for trace, ok in zip(traces, successes):
-        ax.plot(trace, color="tab:green" if ok else "tab:red", alpha=0.35, lw=1)
+    # One collection, the traces in order (a later one over an earlier one) with a line's caps and
+    # joins: the figure a Line2D per trace drew, in two thirds of the time.
+    pairs = list(zip(traces, successes))
+    lines = [np.column_stack([np.arange(len(trace)), trace]) for trace, _ in pairs]
+    colors = ["tab:green" if ok else "tab:red" for _, ok in pairs]
+    ax.add_collection(LineCollection(lines, colors=colors, alpha=0.35, linewidths=1, capstyle="projecting", joinstyle="round"))
+    ax.autoscale_view()
     low, high = progress.bounds
     ax.set_xlabel("timestep")
     ax.set_ylabel(progress.label)
     ax.set_ylim(low - 0.03 * (high - low), high + 0.05 * (high - low))
     ax.grid(alpha=0.3)
     ax.set_title(title or f"{progress.name} per episode")
-    return _save(fig, path)
+    return save_figure(fig, path)
