@@ -104,12 +104,12 @@ def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
 
 
 def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_success(tmp_path):
-    """Sizes 3 and 4 of a 4-episode collection, one network and the average of 2, on the choices
-    and on the probes too: each model is trained on its first episodes' samples only (validated
-    on their choices), kept out of the registry, evaluated, and in the report; a second run
-    reuses every step."""
+    """Sizes 3 and 4 of a 4-episode collection, the average of 2 networks (one network: the baselines
+    pipeline's test), on the choices and on the probes too: each model is trained on its first
+    episodes' samples only (validated on their choices), kept out of the registry, evaluated, and
+    in the report; a second run reuses every step."""
     args = ("+experiment=data_efficiency", f"paper.root={tmp_path / 'paper'}", "paper.collect_envs=4", "paper.episodes=[3,4]",
-            "paper.members=[1,2]", "paper.probes=[false,true]", 'paper.overrides=["eval.n_envs=4","train.epochs=5"]')
+            "paper.members=[2]", "paper.probes=[false,true]", 'paper.overrides=["eval.n_envs=4","train.epochs=5"]')
     proc, _, db = run_py(tmp_path, *args)
     assert proc.returncode == 0, proc.stderr[-3000:]
     root = tmp_path / "paper" / "cabinet_door"
@@ -118,8 +118,7 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
     dataset = Dataset.load(data)
     episodes = dataset.arrays["episode"]
     trained = {}
-    for (n, members, probes), method in zip(product((3, 4), (1, 2), (False, True)), ["LearnedF2", "LearnedF2 +probes",
-                                                                                    "LearnedF2 x2", "LearnedF2 x2 +probes"] * 2):
+    for (n, members, probes), method in zip(product((3, 4), (2,), (False, True)), ["LearnedF2 x2", "LearnedF2 x2 +probes"] * 2):
         size = f"{n}ep" + (f"_x{members}" if members > 1 else "") + ("_probes" if probes else "")
         (train,) = root.glob(f"train_f2_{size}-*")
         summary = trained[n, members, probes] = json.loads((train / "summary.json").read_text())
@@ -137,15 +136,15 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
                          report, re.M), (method, n)
     assert "| RandProgress (no learning) | 0 | - | - |" in report
     assert re.search(r"with 250 training episodes or fewer: \*\*(met|not met)\*\*", report)
-    claim = (r"^- LearnedF2( x2)? \+probes beats LearnedF2( x2)? with [34] episodes: [0-9.]+ -> [0-9.]+, "
+    claim = (r"^- LearnedF2 x2 \+probes beats LearnedF2 x2 with [34] episodes: [0-9.]+ -> [0-9.]+, "
              r".*\*\*(holds|does not hold|a tie)\*\*\.$")
-    assert len(re.findall(claim, report, re.M)) == 4
+    assert len(re.findall(claim, report, re.M)) == 2
     assert (root / "data_efficiency.png").stat().st_size > 1000
     from mlflow import MlflowClient
     assert MlflowClient(f"sqlite:///{db}").search_registered_models() == []  # the subsets' models are not mpl-best-f2
     again, _, _ = run_py(tmp_path, *args)
     assert again.returncode == 0, again.stderr[-3000:]
-    assert again.stdout.count("reusing") == 18
+    assert again.stdout.count("reusing") == 10  # the collection, RandProgress, 4 trainings and their 4 evaluations
 
 
 def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
