@@ -19,6 +19,9 @@ from tests.conftest import run_py
 from tests.test_sensors import needs_egl
 
 TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]', "paper.cores=2", "eval.workers=2"]
+#: The paper's meta-policy sweep at two of its five uncertainties (8 jobs, not 20): ±10 cm, which
+#: its claims single out, and one other, for the claims averaged over uncertainties.
+PAPER = [*TINY, '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]']
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +30,7 @@ def shared(tmp_path_factory):
 
 
 def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
-    proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
+    proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER)
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = (shared / "paper" / "cabinet_door" / "report.md").read_text()
     for heading in ("## 1. Plan ensembles and the progress rule", "## 2. Learning a meta-policy"):
@@ -43,7 +46,11 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     folders = {f.name.rsplit("-", 1)[0]: f for f in (shared / "paper" / "cabinet_door").iterdir() if f.is_dir()}
     assert not (folders["collect"] / STEP_LOG).exists() and not (folders["ablation"] / STEP_LOG).exists()
     assert "trained best-F1" in (folders["train_f1"] / STEP_LOG).read_text() and "[train_f1] done after" in proc.stdout
-    again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *TINY)
+    # paper.step_overrides.meta_policy reached that step alone: 4 methods x its 2 uncertainties
+    meta = [json.loads(f.read_text()) for f in folders["meta_policy"].glob("*/summary.json")]
+    assert sorted({m["uncertainty"] for m in meta}) == [0.05, 0.1] and len(meta) == 8
+    assert "task.uncertainty=0.05,0.10" not in json.loads((folders["ablation"] / DONE).read_text())["cmd"]
+    again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
 
@@ -74,7 +81,7 @@ def test_the_paper_pipeline_runs_every_step_on_the_chosen_skill(tmp_path):
     """``skill=drawer_close``: every step's command carries the drawer's task and planner, and the
     report (in the skill's own folder) says so, in the drawer's unit."""
     root = tmp_path / "paper"
-    proc, _, _ = run_py(tmp_path, "+experiment=paper", "skill=drawer_close", f"paper.root={root}", *TINY)
+    proc, _, _ = run_py(tmp_path, "+experiment=paper", "skill=drawer_close", f"paper.root={root}", *PAPER)
     assert proc.returncode == 0, proc.stderr[-3000:]
     steps = [json.loads(done.read_text())["cmd"] for done in (root / "drawer_close").glob("*/DONE")]
     assert len(steps) == 5 and all("task=drawer_close" in cmd and "planner=drawer_push" in cmd for cmd in steps)
@@ -142,9 +149,13 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
     assert (root / "data_efficiency.png").stat().st_size > 1000
     from mlflow import MlflowClient
     assert MlflowClient(f"sqlite:///{db}").search_registered_models() == []  # the subsets' models are not mpl-best-f2
-    again, _, _ = run_py(tmp_path, *args)
-    assert again.returncode == 0, again.stderr[-3000:]
+    written = (root / "data_efficiency_report.md").stat().st_mtime_ns
+    # again, with overrides for a step it does not have: every step reused, then one error, no report
+    again, _, _ = run_py(tmp_path, *args, '+paper.step_overrides.eval_f2_5ep=["eval.n_envs=1"]')
+    assert again.returncode == 2 and "Traceback" not in again.stderr
+    assert "mpl: bad configuration: paper.step_overrides names no step of this pipeline: eval_f2_5ep (its steps: collect," in again.stderr
     assert again.stdout.count("reusing") == 10  # the collection, RandProgress, 4 trainings and their 4 evaluations
+    assert (root / "data_efficiency_report.md").stat().st_mtime_ns == written
 
 
 def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):

@@ -8,8 +8,8 @@ Steps: the paper's collection and F1/F2 trainings (the same steps as ``+experime
 their folders serve both), one sweep of the ensemble methods with those models, the RL sweep (its
 ``rl.timesteps`` the collection's timesteps: the skill's own experience budget), the BC sweep, and
 the data-efficiency steps (:mod:`mpl.jobs.efficiency`) for ``paper.episodes``.
-``paper.step_overrides.<step>`` adds overrides to one step only (e.g. a tiny ``rl.timesteps`` for
-``rl``). The report has one table, each method against LearnedF2 at ±10 cm with its paired
+``paper.step_overrides.<step>`` adds overrides to one step only, as in every pipeline (e.g. a tiny
+``rl.timesteps`` for ``rl``). The report has one table, each method against LearnedF2 at ±10 cm with its paired
 interval, and the data-efficiency table and figure. :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its
 steps are made with; they are imported where used, since that module imports this one.
 """
@@ -34,17 +34,15 @@ def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
     from mpl.jobs.efficiency import efficiency_steps
     from mpl.jobs.paper import Step, _collect, _common, _train, skill_args
 
-    def own(step: str) -> list[str]:
-        return [*skill_args(), *_common(cfg), *(cfg.paper.step_overrides or {}).get(step, [])]
-
-    pipeline = [_collect("collect", cfg), Step("bc", ["+experiment=bc_baseline", *own("bc")], multirun=True)]
+    shared = [*skill_args(), *_common(cfg)]
+    pipeline = [_collect("collect", cfg), Step("bc", ["+experiment=bc_baseline", *shared], multirun=True)]
     if "collect" in folders:
         pipeline += [_train(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in ("f1", "f2")]
-        budget = f"rl.timesteps={experience(folders['collect'])}"  # before own("rl"), whose overrides win
-        pipeline.append(Step("rl", ["+experiment=rl_baseline", budget, *own("rl")], multirun=True))
+        budget = f"rl.timesteps={experience(folders['collect'])}"  # before paper.step_overrides.rl, which win
+        pipeline.append(Step("rl", ["+experiment=rl_baseline", budget, *shared], multirun=True))
     if "train_f1" in folders and "train_f2" in folders:
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
-        pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *own("methods")], multirun=True))
+        pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *shared], multirun=True))
     names = {step.name for step in pipeline}
     return pipeline + [step for step in efficiency_steps(cfg, folders) if step.name not in names]  # "collect" is shared
 

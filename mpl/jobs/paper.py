@@ -17,6 +17,7 @@ interrupted step) is cleared and run again.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import os
@@ -32,11 +33,13 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
+from mpl.core.checks import ConfigError
 from mpl.core.version import code_version
 from mpl.jobs.baselines import BASELINES
 from mpl.jobs.components import build_task
 from mpl.jobs.efficiency import EFFICIENCY
 from mpl.jobs.evaluation import resolve_workers
+from mpl.jobs.schema import report_bad_input
 from mpl.jobs.sweep import table
 from mpl.method.interfaces import Task
 from mpl.records.stats import (
@@ -217,6 +220,18 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     return pipeline
 
 
+def with_own_overrides(step: Step, own: dict) -> Step:
+    """``step`` with ``paper.step_overrides.<its name>`` (``own``) after its other overrides, so they win."""
+    return dataclasses.replace(step, args=[*step.args, *own.get(step.name, [])]) if step.name in own else step
+
+
+def check_step_names(own: dict, folders: dict[str, Path]) -> None:
+    """Every step that ``paper.step_overrides`` (``own``) names is one the pipeline ran (``folders``)."""
+    if unknown := sorted(set(own) - set(folders)):
+        raise ConfigError(f"paper.step_overrides names no step of this pipeline: {', '.join(unknown)} "
+                          f"(its steps: {', '.join(folders)}); the steps it ran are kept, the report is not written")
+
+
 def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     """Run ``cfg.job``'s pipeline (:data:`PIPELINES`: ``job=paper``, ``transfer``, ``images`` or
     ``data_efficiency``, the last in :mod:`mpl.jobs.efficiency`) and write its report."""
@@ -229,9 +244,11 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     start = time.perf_counter()
     cores = cfg.paper.cores or os.cpu_count() or 1  # null: this machine's
     workers = resolve_workers(cfg.eval.workers, int(cfg.eval.n_envs))  # an episode step's, by the rule it runs by
-    while pending := [s for s in steps(cfg, folders) if s.name not in folders]:
+    own = dict(cfg.paper.step_overrides or {})
+    while pending := [with_own_overrides(s, own) for s in steps(cfg, folders) if s.name not in folders]:
         for step, (folder, was_reused) in zip(pending, run_steps(pending, root, version, cores, workers)):
             folders[step.name], reused[step.name] = folder, was_reused
+    report_bad_input(lambda _: check_step_names(own, folders), cfg)  # its steps are known once it has run them all
     wall = time.perf_counter() - start
     for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[step] / name, out / f"{step}.png")

@@ -379,8 +379,9 @@ def check_everything(cfg: DictConfig) -> None:
         get_method(cfg.job.check)(cfg)
 
 
-def _report(check, config: DictConfig) -> None:
-    """Run ``check``; on bad input print one line and exit 2, before anything is written."""
+def report_bad_input(check, config: DictConfig) -> None:
+    """Run ``check(config)``; on bad input print one line and exit 2 (before anything is written,
+    where the check can be made then)."""
     from hydra.errors import InstantiationException
 
     try:
@@ -397,7 +398,7 @@ class CheckConfig(Callback):
     """``hydra.callbacks.check_config``: validate before Hydra creates any output folder."""
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
-        _report(lambda c: (_writable("hydra.run.dir", c.hydra.run.dir), check_everything(c)), config)
+        report_bad_input(lambda c: (_writable("hydra.run.dir", c.hydra.run.dir), check_everything(c)), config)
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        _report(lambda c: (_writable("hydra.sweep.dir", c.hydra.sweep.dir), validate(c)), config)
+        report_bad_input(lambda c: (_writable("hydra.sweep.dir", c.hydra.sweep.dir), validate(c)), config)
