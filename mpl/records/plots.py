@@ -29,10 +29,12 @@ def panels(unit: str) -> tuple[tuple[str, str, str], ...]:
     )
 
 
-def save_figure(fig, path: Path) -> Path:
-    """``fig`` laid out and written to ``path`` (PNG, 120 dpi; atomically), then closed. zlib's level 1
-    writes the same pixels as matplotlib's default 6, a few percent sooner."""
-    fig.tight_layout()
+def save_figure(fig, path: Path, layout: bool = True) -> Path:
+    """``fig`` laid out (``layout``: tight, which draws the figure once more to measure its text) and
+    written to ``path`` (PNG, 120 dpi; atomically), then closed. zlib's level 1 writes the same
+    pixels as matplotlib's default 6, a few percent sooner."""
+    if layout:
+        fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=120, pil_kwargs={"compress_level": 1})
     plt.close(fig)
@@ -91,7 +93,9 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
 def plot_progress(traces: Sequence[np.ndarray], successes: Sequence[bool], progress: ProgressVariable, path: Path,
                   title: str = "") -> Path:
     """The task's progress variable against timestep in every episode of a job (green: success, red: failure)."""
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    # Margins fixed for its one axes and short labels: each job draws this figure, and a tight layout
+    # (a draw more) took a third of its time.
+    fig, ax = plt.subplots(figsize=(6, 3.8), gridspec_kw={"left": 0.11, "right": 0.97, "bottom": 0.13, "top": 0.92})
     # One collection, the traces in order (a later one over an earlier one) with a line's caps and
     # joins: the figure a Line2D per trace drew, in two thirds of the time.
     pairs = list(zip(traces, successes))
@@ -105,4 +109,4 @@ def plot_progress(traces: Sequence[np.ndarray], successes: Sequence[bool], progr
     ax.set_ylim(low - 0.03 * (high - low), high + 0.05 * (high - low))
     ax.grid(alpha=0.3)
     ax.set_title(title or f"{progress.name} per episode")
-    return save_figure(fig, path)
+    return save_figure(fig, path, layout=False)
