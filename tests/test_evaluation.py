@@ -1,12 +1,14 @@
 """Evaluation over environments: workers, seeds and splits."""
 
+import subprocess
+import sys
 from dataclasses import asdict
 
 import pytest
 
 from mpl.core.rng import environment_seed
 from mpl.jobs.evaluation import iter_episodes, split_root
-from tests.conftest import compose_config
+from tests.conftest import ROOT, compose_config
 
 
 def strip_timing(record):
@@ -30,6 +32,15 @@ def test_splits_are_disjoint_and_named():
     assert not (seeds["train"] & seeds["val"]) and not (seeds["train"] & seeds["test"]) and not (seeds["val"] & seeds["test"])
     with pytest.raises(ValueError, match="not a valid Split"):
         split_root(cfg, "holdout")
+
+
+def test_a_spawned_worker_imports_no_plotting_library():
+    """A worker spawned by ``python run.py`` first runs ``run.py`` as ``__mp_main__``, importing the
+    job's modules; pyplot (0.6 s of CPU) waits for the first figure, which workers never draw."""
+    code = ("import runpy, sys; runpy.run_path('run.py', run_name='__mp_main__'); "
+            "print(sorted(m for m in sys.modules if m.startswith('matplotlib')))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True)
+    assert done.stdout.strip() == "[]"
 
 
 def _built_here() -> tuple[int, str | None]:

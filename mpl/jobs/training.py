@@ -5,17 +5,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import torch  # noqa: E402
-from hydra.utils import instantiate  # noqa: E402
-from omegaconf import DictConfig, OmegaConf  # noqa: E402
-from tqdm import tqdm  # noqa: E402
-
-from mpl.method.dataset import Dataset  # noqa: E402
-from mpl.method.learning import (  # noqa: E402
+from mpl.method.dataset import Dataset
+from mpl.method.learning import (
     MODEL_ARTIFACT,
     MODEL_FILE,
     AveragedRegressor,
@@ -24,8 +20,8 @@ from mpl.method.learning import (  # noqa: E402
     split_by_episode,
     train_regressor,
 )
-from mpl.records.plots import save_figure  # noqa: E402
-from mpl.records.tracking import JobRun, already_exists  # noqa: E402
+from mpl.records.plots import pyplot, save_figure
+from mpl.records.tracking import JobRun, already_exists
 
 
 def build_model(cfg: DictConfig, features, dataset: Dataset) -> object:
@@ -41,7 +37,7 @@ def registered_name(features) -> str:
 
 def plot_losses(results: list[TrainResult], path: Path, title: str) -> Path:
     """Each member's training and validation loss, and its best epoch."""
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    fig, ax = pyplot().subplots(figsize=(6, 3.8))
     for k, result in enumerate(results):
         member = f" ({k})" if len(results) > 1 else ""
         ax.plot(result.train_loss, color="C0", alpha=0.8, label=f"train{member}")

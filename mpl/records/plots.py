@@ -7,15 +7,10 @@ from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
-
-from mpl.core.atomic import atomic_path  # noqa: E402
-from mpl.method.interfaces import ProgressVariable  # noqa: E402
+from mpl.core.atomic import atomic_path
+from mpl.method.interfaces import ProgressVariable
 
 ERROR_BAR_STD = 0.25
 
@@ -29,6 +24,18 @@ def panels(unit: str) -> tuple[tuple[str, str, str], ...]:
     )
 
 
+def pyplot():
+    """matplotlib's pyplot on the Agg backend, imported when the first figure is drawn: a spawned
+    worker imports this module (``run.py`` is its main module) and draws none, and pyplot takes
+    0.6 s of CPU to import."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def save_figure(fig, path: Path, layout: bool = True) -> Path:
     """``fig`` laid out (``layout``: tight, which draws the figure once more to measure its text) and
     written to ``path`` (PNG, 120 dpi; atomically), then closed. zlib's level 1 writes the same
@@ -37,13 +44,14 @@ def save_figure(fig, path: Path, layout: bool = True) -> Path:
         fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=120, pil_kwargs={"compress_level": 1})
-    plt.close(fig)
+    pyplot().close(fig)
     return path
 
 
 def plot_methods(rows: Sequence[Mapping], path: Path, unit: str, title: str = "") -> Path:
     """One bar per row (labelled by ``row['method']``), one panel per metric."""
     labels = [str(r["method"]) for r in rows]
+    plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(4 + 1.3 * len(rows), 3.8))
     x = np.arange(len(rows))
     colors = plt.cm.tab10(np.arange(len(rows)) % 10)
@@ -65,7 +73,7 @@ def plot_against(rows: Sequence[Mapping], x_key: str, path: Path, x_label: str, 
     by_method: dict[str, list[Mapping]] = defaultdict(list)
     for row in rows:
         by_method[str(row["method"])].append(row)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = pyplot().subplots(1, 3, figsize=(13, 3.8))
     for method, points in by_method.items():
         points = sorted(points, key=lambda r: float(r[x_key]))
         xs = [float(p[x_key]) for p in points]
@@ -95,7 +103,9 @@ def plot_progress(traces: Sequence[np.ndarray], successes: Sequence[bool], progr
     """The task's progress variable against timestep in every episode of a job (green: success, red: failure)."""
     # Margins fixed for its one axes and short labels: each job draws this figure, and a tight layout
     # (a draw more) took a third of its time.
-    fig, ax = plt.subplots(figsize=(6, 3.8), gridspec_kw={"left": 0.11, "right": 0.97, "bottom": 0.13, "top": 0.92})
+    from matplotlib.collections import LineCollection
+
+    fig, ax = pyplot().subplots(figsize=(6, 3.8), gridspec_kw={"left": 0.11, "right": 0.97, "bottom": 0.13, "top": 0.92})
     # One collection, the traces in order (a later one over an earlier one) with a line's caps and
     # joins: the figure a Line2D per trace drew, in two thirds of the time.
     pairs = list(zip(traces, successes))
