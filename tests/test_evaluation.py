@@ -36,7 +36,7 @@ def test_splits_are_disjoint_and_named():
 
 def test_a_spawned_worker_imports_no_plotting_library():
     """A worker spawned by ``python run.py`` first runs ``run.py`` as ``__mp_main__``, importing the
-    job's modules; pyplot (0.6 s of CPU) waits for the first figure, which workers never draw."""
+    job's modules; pyplot (0.3-0.6 s of CPU) waits for the first figure, which workers never draw."""
     code = ("import runpy, sys; runpy.run_path('run.py', run_name='__mp_main__'); "
             "print(sorted(m for m in sys.modules if m.startswith('matplotlib')))")
     done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True)

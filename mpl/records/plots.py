@@ -27,7 +27,7 @@ def panels(unit: str) -> tuple[tuple[str, str, str], ...]:
 def pyplot():
     """matplotlib's pyplot on the Agg backend, imported when the first figure is drawn: a spawned
     worker imports this module (``run.py`` is its main module) and draws none, and pyplot takes
-    0.6 s of CPU to import."""
+    0.3-0.6 s of CPU to import."""
     import matplotlib
 
     matplotlib.use("Agg")
