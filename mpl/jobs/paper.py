@@ -222,7 +222,7 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
 
 def with_own_overrides(step: Step, own: dict) -> Step:
     """``step`` with ``paper.step_overrides.<its name>`` (``own``) after its other overrides, so they win."""
-    return dataclasses.replace(step, args=[*step.args, *own.get(step.name, [])]) if step.name in own else step
+    return dataclasses.replace(step, args=[*step.args, *own[step.name]]) if step.name in own else step
 
 
 def check_step_names(own: dict, folders: dict[str, Path]) -> None:
