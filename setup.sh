@@ -13,9 +13,14 @@ want=$(cat requirements.lock pyproject.toml | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   echo "setup: installing pinned dependencies into .venv (a few minutes on a fresh machine)"
   quiet .venv/bin/python -m pip install -q --upgrade pip
-  quiet .venv/bin/python -m pip install -q -r requirements.lock
+  quiet .venv/bin/python -m pip install -q --no-compile -r requirements.lock
   .venv/bin/python -m pip uninstall -q -y mpl 2>/dev/null || true  # an editable install by older versions
   site=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+  # The ~22,700 modules byte-compiled on every core, not by pip on one (pip's own step took 150 of its
+  # 250 s on 2 cores). Compiled here, not at import, as PYTHONDONTWRITEBYTECODE would keep Python
+  # from saving what it compiles. A file that does not compile (torch's Python 3.12-only test file)
+  # is what pip skips too.
+  .venv/bin/python -m compileall -qq -j 0 "$site" || true
   pwd > "$site/mpl-project.pth"
   .venv/bin/python -m pip check
   echo "$want" > "$stamp"

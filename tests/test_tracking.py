@@ -66,10 +66,10 @@ def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
             time.sleep(0.5)
         time.sleep(1.0)
         proc.send_signal(sig)
-        proc.communicate(timeout=60)
+        _, err = proc.communicate(timeout=60)
     finally:
         proc.kill()
-    assert proc.returncode != 0
+    assert proc.returncode != 0, err[-3000:]
     _, found = runs(db)
     assert [r.info.status for r in found] == [status]
 
