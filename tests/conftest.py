@@ -23,6 +23,20 @@ warnings.filterwarnings("ignore", message=".*libvulkan.*")
 TEST_CACHE = tempfile.mkdtemp(prefix="mpl-test-cache-")
 
 
+#: Most pytest workers ``-n auto`` starts: a worker's test may run ``run.py`` with workers of its own
+#: (a pipeline: three processes of up to 1 GB), so more than this would trade cores for memory.
+MAX_TEST_WORKERS = 8
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int | None:
+    """``-n auto``: one worker per core this process may use (its CPU affinity, which a container's
+    CPU set limits), not xdist's count of physical cores, which is half the vCPUs where each core
+    runs two threads. ``PYTEST_XDIST_AUTO_NUM_WORKERS`` still wins (None: xdist reads it)."""
+    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
+        return None
+    return max(1, min(len(os.sched_getaffinity(0)), MAX_TEST_WORKERS))
+
+
 def compose_config(*overrides: str) -> DictConfig:
     with initialize_config_dir(str(CONF), version_base="1.3"):
         return compose("config", overrides=[f"cache.dir={TEST_CACHE}", f"tracking.uri=sqlite:///{TEST_CACHE}/mlflow.db",

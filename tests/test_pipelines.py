@@ -24,11 +24,16 @@ TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=
 PAPER = [*TINY, '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]']
 
 
+#: The transfer pipeline reuses the reproduction's steps: both run in one pytest worker, in this order.
+SHARED_FOLDER = pytest.mark.xdist_group("pipelines-shared-folder")
+
+
 @pytest.fixture(scope="module")
 def shared(tmp_path_factory):
     return tmp_path_factory.mktemp("pipelines")
 
 
+@SHARED_FOLDER
 def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     proc, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER)
     assert proc.returncode == 0, proc.stderr[-3000:]
@@ -65,6 +70,7 @@ def test_a_step_that_fails_beside_another_raises_once_the_other_has_finished(tmp
     assert not (bad_folder / DONE).exists() and "eval.n_envs" in (bad_folder / STEP_LOG).read_text()
 
 
+@SHARED_FOLDER
 def test_transfer_pipeline_evaluates_every_model_in_every_simulator(shared):
     proc, _, _ = run_py(shared, "+experiment=transfer", f"paper.root={shared / 'paper'}", *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]
