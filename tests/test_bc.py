@@ -57,6 +57,7 @@ def test_demonstrations_are_the_collections_successful_steps():
     assert np.all(np.abs(actions) <= 1.0) and obs.shape[1] == 15
 
 
+@pytest.mark.slow
 def test_the_job_trains_evaluates_and_logs(tmp_path):
     proc, out, db = run_py(tmp_path, *TINY)
     assert proc.returncode == 0, proc.stderr[-3000:]

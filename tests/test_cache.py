@@ -26,6 +26,7 @@ def results(out: Path) -> list[tuple]:
     return [(r["success"], r["steps"], r["distance_to_goal"], r["choices"]) for r in episodes(out)]
 
 
+@pytest.mark.slow
 def test_a_cached_episode_never_points_into_another_runs_folder(tmp_path):
     first, out, _ = run_py(tmp_path, *FAST, "tracking.enabled=true")  # records episodes 0 and 1 (auto)
     assert first.returncode == 0, first.stderr
@@ -111,6 +112,7 @@ def _register(uri: str, model_file: Path) -> None:
     register(run, "mpl-best-f1")
 
 
+@pytest.mark.slow
 def test_a_retrained_registry_model_is_not_served_from_the_cache(tmp_path):
     """``models:/NAME/latest`` names other weights after a training: episodes run by the old model
     must not be reused for the new one (their key holds the weights' digest, not only the URI)."""

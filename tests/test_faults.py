@@ -7,6 +7,7 @@ import subprocess
 import time
 
 import numpy as np
+import pytest
 from mlflow import MlflowClient
 
 from mpl.method.dataset import Dataset
@@ -18,6 +19,7 @@ def rows(out):
         return {int(r["index"]): r for r in csv.DictReader(f)}
 
 
+@pytest.mark.slow
 def test_episode_failures_are_recorded_and_a_dead_worker_is_replaced(tmp_path):
     proc, out, _ = run_py(tmp_path, "eval.n_envs=6", "ensemble.size=3", "eval.workers=2", "tracking.enabled=false",
                           "faults.exception=[1]", "faults.nan=[2]", "faults.ik=[3]", "faults.crash=[0,4]")
@@ -43,6 +45,7 @@ def collect_args(n=10):
     return ("+experiment=collect", f"eval.n_envs={n}", "ensemble.size=3", "eval.workers=1", "name=resume")
 
 
+@pytest.mark.slow
 def test_killed_collection_resumes_to_the_same_dataset(tmp_path):
     cmd, out, db = run_command(tmp_path / "killed", *collect_args())
     cache = tmp_path / "killed" / "cache"

@@ -24,6 +24,8 @@ TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=
 PAPER = [*TINY, '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]']
 
 
+pytestmark = pytest.mark.slow
+
 #: The transfer pipeline reuses the reproduction's steps: both run in one pytest worker, in this order.
 SHARED_FOLDER = pytest.mark.xdist_group("pipelines-shared-folder")
 

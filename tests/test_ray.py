@@ -53,6 +53,7 @@ def summaries(sweep, key=METRICS):
     return {job: {k: json.loads((sweep / job / "summary.json").read_text())[k] for k in key} for job in ("0", "1")}
 
 
+@pytest.mark.slow
 def test_ray_launcher_and_ray_episodes_match_the_local_run(tmp_path, netns):
     sweep = ("ensemble.size=1,2", "eval.n_envs=3", "tracking.enabled=false", "eval.workers=2")
     ray_tmp = Path(tempfile.mkdtemp(prefix="mplray-", dir="/tmp"))  # Ray's socket paths must stay short
@@ -71,6 +72,7 @@ def test_ray_launcher_and_ray_episodes_match_the_local_run(tmp_path, netns):
     assert leftover == [], "Ray processes outlived the sweep"
 
 
+@pytest.mark.slow
 def test_a_sweeps_jobs_share_one_ray_instance_and_it_ends_with_them(tmp_path, netns):
     """``-m ... executor=ray``: Hydra runs the jobs one after another in one process, and all use
     the Ray instance (and the actors) the first one started, which ends with the process. Starting
@@ -90,6 +92,7 @@ def test_a_sweeps_jobs_share_one_ray_instance_and_it_ends_with_them(tmp_path, ne
     assert summaries(ray_out) == summaries(local_out)
 
 
+@pytest.mark.slow
 def test_a_later_job_with_smaller_actors_does_not_wait_for_an_earlier_jobs_idle_ones(tmp_path, netns):
     """The first job's two actors take every CPU of the local instance; the second job's actors are
     of another size. The idle ones must go, or the second job's second actor never gets a CPU."""
@@ -165,6 +168,7 @@ def stored_episodes(cache: Path) -> int:
     return len(list((cache / "episodes").rglob("*.pkl"))) if cache.exists() else 0
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_two_node_cluster_survives_losing_a_node(tmp_path, netns):
     """The sweep's jobs run on the head; their episode actors spread over both nodes. The worker node
     is killed midway: its actors' episodes run again on the head, and the sweep ends as if nothing happened."""

@@ -80,6 +80,7 @@ def test_sweeps_record_nothing_by_default(tmp_path):
     assert list(tmp_path.rglob("*.rrd")) == []
 
 
+@pytest.mark.slow
 def test_ui_command_serves_the_store_on_loopback(short_run):
     _, db, _ = short_run
     port = free_port()

@@ -43,6 +43,7 @@ def test_help_says_how_to_start_and_lists_the_experiments():
     assert "powered by Hydra" not in proc.stdout
 
 
+@pytest.mark.slow
 def test_same_command_twice_gives_identical_episodes(tmp_path):
     args = ("eval.n_envs=3", "ensemble.size=3", "eval.workers=2", "task.uncertainty=0.1")
     first, out1, _ = run_py(tmp_path / "a", *args)  # separate caches: both really run

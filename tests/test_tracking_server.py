@@ -60,6 +60,7 @@ def runs(client, experiment):
     return client.search_runs([client.get_experiment_by_name(experiment).experiment_id])
 
 
+@pytest.mark.slow
 def test_sweep_training_and_the_registered_model_go_through_the_server(server, tmp_path):
     http = f"tracking.uri={server.uri}"
     sweep, out, _ = run_py(tmp_path / "sweep", "name=http", "ensemble.size=1,2", "eval.n_envs=2", "eval.workers=1",
@@ -107,6 +108,7 @@ def wait_for_config_of_second_job(client, experiment: str, proc: subprocess.Pope
     raise AssertionError(f"the sweep's second job never logged its config (sweep exit status {proc.poll()})")
 
 
+@pytest.mark.slow
 def test_server_lost_mid_sweep_ends_with_one_line_and_the_same_command_resumes(server, tmp_path):
     cmd, out, _ = run_command(tmp_path, "name=lost", "ensemble.size=1,2", "eval.n_envs=3", "eval.workers=1",
                               f"tracking.uri={server.uri}", multirun=True)
