@@ -37,12 +37,6 @@ def pytest_xdist_auto_num_workers(config: pytest.Config) -> int | None:
     return max(1, min(len(os.sched_getaffinity(0)), MAX_TEST_WORKERS))
 
 
-def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Tests marked ``slow`` first: pytest's workers take the next test as they finish one, so with
-    the long ones started early they end together, not with one of them still running one."""
-    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
-
-
 def compose_config(*overrides: str) -> DictConfig:
     with initialize_config_dir(str(CONF), version_base="1.3"):
         return compose("config", overrides=[f"cache.dir={TEST_CACHE}", f"tracking.uri=sqlite:///{TEST_CACHE}/mlflow.db",
