@@ -24,15 +24,16 @@ TEST_CACHE = tempfile.mkdtemp(prefix="mpl-test-cache-")
 
 
 #: Most pytest workers ``-n auto`` starts: a worker's test may run ``run.py`` with workers of its own
-#: (a pipeline: three processes of up to 1 GB), so more than this would trade cores for memory.
+#: (a pipeline: three processes of about 1 GB each), so more than this would trade cores for memory.
 MAX_TEST_WORKERS = 8
 
 
 def pytest_xdist_auto_num_workers(config: pytest.Config) -> int | None:
     """``-n auto``: one worker per core this process may use (its CPU affinity, which a container's
-    CPU set limits), not xdist's count of physical cores, which is half the vCPUs where each core
-    runs two threads. ``PYTEST_XDIST_AUTO_NUM_WORKERS`` still wins (None: xdist reads it)."""
-    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
+    CPU set limits). xdist counts with psutil instead: physical cores (half the vCPUs where each
+    core runs two threads), or with ``-n logical`` every CPU of the host, whatever the affinity.
+    None (xdist's own count) where ``PYTEST_XDIST_AUTO_NUM_WORKERS`` is set or the OS has no affinity."""
+    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS") or not hasattr(os, "sched_getaffinity"):
         return None
     return max(1, min(len(os.sched_getaffinity(0)), MAX_TEST_WORKERS))
 
