@@ -7,6 +7,9 @@ from pathlib import Path
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
+from mpl.method.learning import ProgressRegressor
+from plugins.features import F2
+
 ROOT = Path(__file__).resolve().parents[1]
 #: Validation environments (never the test split), nothing cached or recorded: each run does
 #: the work it measures.
@@ -17,3 +20,9 @@ def config(*overrides: str) -> DictConfig:
     """The project's config with :data:`BENCHMARK_OVERRIDES`, then ``overrides``."""
     with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
         return compose("config", overrides=[*BENCHMARK_OVERRIDES, *overrides])
+
+
+def untrained_f2(folder: Path) -> Path:
+    """An untrained LearnedF2 model saved in ``folder``: the trained one's architecture, so it costs the same."""
+    f2 = F2()
+    return ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(folder / "f2.pt")

@@ -30,14 +30,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from common import ROOT, config
+from common import ROOT, config, untrained_f2
 from throughput import sweep_time
 
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_components
 from mpl.method.ensemble import create_ensemble
-from mpl.method.learning import ProgressRegressor
-from plugins.features import F2
 
 
 def ensemble_row(cfg, size: int, envs: int) -> tuple[float, float]:
@@ -79,8 +77,7 @@ def main() -> None:
     rows = ["| measurement | time |", "| --- | --- |"]
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        f2 = F2()
-        model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
+        model = untrained_f2(tmp)
         cfg = config("method=learned_f2", f"models.f2={model}", "tracking.enabled=false", *args.overrides)
         for size in (int(s) for s in args.sizes.split(",")):
             build, select = ensemble_row(cfg, size, args.envs)

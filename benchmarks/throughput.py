@@ -31,14 +31,14 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from common import ROOT, config
+from common import ROOT, config, untrained_f2
 
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_components
 from mpl.jobs.evaluation import run_one
 from mpl.method.ensemble import create_ensemble
 from mpl.method.learning import ProgressRegressor
-from plugins.features import F2, F3
+from plugins.features import F3
 
 
 def bare_step(sim) -> Callable[[], None]:
@@ -185,8 +185,8 @@ def image_episodes(simulator: str, n: int, tmp: Path, overrides: list[str]) -> N
     common = [f"simulator={simulator}", "cache.plans=true", f"cache.dir={tmp}/cache", "tracking.enabled=false",
               *(o for o in overrides if not o.startswith("models."))]
     camera = config("sensors=depth", *common).sensors
-    f2, f3 = F2(), F3()
-    untrained = {"f2": lambda: ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt"),
+    f3 = F3()
+    untrained = {"f2": lambda: untrained_f2(tmp),
                  "f3": lambda: ProgressRegressor(f3.dim, feature_set="F3", history=f3.history,
                                                  image_shape=[camera.height, camera.width]).save(tmp / "f3.pt")}
     given = {o.split("=", 1)[0].removeprefix("models."): o for o in overrides if o.startswith("models.")}
@@ -214,8 +214,7 @@ def main() -> None:
         return
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        f2 = F2()
-        model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
+        model = untrained_f2(tmp)
         cfg = config("method=learned_f2", f"models.f2={model}", f"tracking.uri=sqlite:///{tmp}/b.db", *args.overrides)
         rate = raw_physics(cfg)
         print(f"1. raw physics: {rate:7.0f} steps/s (the scene stepped bare: no controller, nothing moving)")

@@ -26,15 +26,13 @@ import time
 from pathlib import Path
 
 import torch
-from common import config
+from common import config, untrained_f2
 from throughput import Clock, clocks
 
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_components
 from mpl.jobs.evaluation import run_one
 from mpl.method.ensemble import create_ensemble
-from mpl.method.learning import ProgressRegressor
-from plugins.features import F2
 
 
 def call_clocks(cfg, components) -> dict[str, Clock]:
@@ -57,9 +55,8 @@ def main() -> None:
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        f2 = F2()
         torch.manual_seed(0)  # the same untrained model, so the same episodes, in every run
-        model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(tmp / "f2.pt")
+        model = untrained_f2(tmp)
         cfg = config("method=learned_f2", f"models.f2={model}", "cache.plans=true", f"cache.dir={tmp}/cache",
                      *args.overrides)
         components = build_components(cfg)
@@ -72,18 +69,22 @@ def main() -> None:
         start = time.perf_counter()
         steps = sum(run_one(components, cfg, i)[0].steps for i in range(args.episodes))
         wall = time.perf_counter() - start
-    per_step = {name: 1e6 * clock.seconds / steps for name, clock in calls.items()}
-    per_step["execute"] -= 1e6 * physics.seconds / steps
-    rows = {"physics (the engine's steps)": 1e6 * physics.seconds / steps,
-            "execute, beside its physics": per_step.pop("execute"), **per_step}
-    rows["the rest (the episode loop, the job's bookkeeping)"] = 1e6 * wall / steps - sum(rows.values())
-    print(f"{args.episodes} episodes, {steps} timesteps, {1e6 * wall / steps:.0f} us each "
-          f"(planning inside them: {1e6 * planning.seconds / steps:.0f} us, in best and the policies' first act):")
+
+    def us(seconds: float) -> float:
+        """Microseconds per timestep."""
+        return 1e6 * seconds / steps
+
+    rows = {"physics (the engine's steps)": us(physics.seconds),
+            "execute, beside its physics": us(calls.pop("execute").seconds - physics.seconds),
+            **{name: us(clock.seconds) for name, clock in calls.items()}}
+    rows["the rest (the episode loop, the job's bookkeeping)"] = us(wall) - sum(rows.values())
+    print(f"{args.episodes} episodes, {steps} timesteps, {us(wall):.0f} us each "
+          f"(planning inside them: {us(planning.seconds):.0f} us, in best and the policies' first act):")
     for name, value in rows.items():
         print(f"  {name:52s} {value:7.1f} us")
     physics_us = rows["physics (the engine's steps)"]
     print(f"physics at 85% of what is not planning leaves {physics_us * 15 / 85:.0f} us a timestep for all but the "
-          f"physics; here they take {1e6 * (wall - planning.seconds) / steps - physics_us:.0f} us")
+          f"physics; here they take {us(wall - planning.seconds) - physics_us:.0f} us")
 
 
 if __name__ == "__main__":
