@@ -108,6 +108,10 @@ def wait_for_config_of_second_job(client, experiment: str, proc: subprocess.Pope
     raise AssertionError(f"the sweep's second job never logged its config (sweep exit status {proc.poll()})")
 
 
+#: A tqdm progress bar's line: its rate is in episodes a second, or seconds an episode below one a second.
+PROGRESS_BAR = re.compile(r"(ep/s|s/ep)\]")
+
+
 @pytest.mark.slow
 def test_server_lost_mid_sweep_ends_with_one_line_and_the_same_command_resumes(server, tmp_path):
     cmd, out, _ = run_command(tmp_path, "name=lost", "ensemble.size=1,2", "eval.n_envs=3", "eval.workers=1",
@@ -124,7 +128,7 @@ def test_server_lost_mid_sweep_ends_with_one_line_and_the_same_command_resumes(s
     waited = time.time() - start
     assert proc.returncode == 1, stderr
     assert "Traceback" not in stdout + stderr
-    lines = [line for line in re.split(r"[\r\n]", stderr) if line.strip() and "ep/s]" not in line]  # no progress bars
+    lines = [line for line in re.split(r"[\r\n]", stderr) if line.strip() and not PROGRESS_BAR.search(line)]
     assert len(lines) == 1, stdout + stderr
     line = lines[0]
     assert line.startswith(f"mpl: the MLflow tracking server at {server.uri} stopped answering") and "resume" in line
