@@ -7,6 +7,7 @@ import pinocchio as pin
 import pytest
 
 from mpl.core.rng import stream
+from mpl.method.ensemble import create_ensemble
 from mpl.method.interfaces import PlanningError
 from plugins.panda import solve_damped
 from plugins.push.planner import Contact
@@ -216,3 +217,40 @@ def test_world_placements_follow_the_placed_cabinet(components, planned):
     assert all(np.allclose(b + offset, a) for b, a in zip(before, after))
     twin = moved.translated(np.zeros(3))  # equal to the placed cabinet but not it: placed afresh, the same
     assert all(np.allclose(m.translation, a) for m, a in zip(collision.world_placements(twin, 0.7), after))
+
+
+def _moved(estimate, offset):
+    return type(estimate)(estimate.joints, estimate.object_joints, estimate.objects.translated(offset))
+
+
+def test_an_object_out_of_reach_says_why_no_plan_was_found_and_what_to_try(components):
+    """The ensemble's error counts the planner's failed contact samples by cause and names the keys to change."""
+    sim, planner = components.simulator, components.planner
+    sim.reset(0)
+    far = _moved(sim.estimate(), [0.9, 0, 0])
+    with pytest.raises(PlanningError) as err:
+        list(create_ensemble(planner, far, components.task.goal, size=1, seed=(0,), max_hypotheses=2))
+    message, causes = str(err.value), err.value.causes
+    assert message.startswith("no feasible plan for 2 world hypotheses")
+    assert sum(causes.values()) == 2 * planner.max_attempts and all(c.startswith("no IK solution") for c in causes)
+    for cause, n in causes.items():
+        assert f"{cause} ({n})" in message
+    for key in ("task.nominal_position=[0.6, -0.4, 0]", "planner.contact_distance=[0.08, 0.26]", "planner.contact_height",
+                "planner.max_attempts, now 20", "ensemble.max_hypotheses, now 2"):
+        assert key in message
+
+
+def test_a_planning_error_counts_joint_jumps_and_collisions(components, monkeypatch):
+    sim, planner, goal = components.simulator, components.planner, components.task.goal
+    sim.reset(0)
+    monkeypatch.setattr(planner, "max_joint_jump", 1e-3)
+    with pytest.raises(PlanningError) as err:
+        planner.plan(sim.estimate(), goal, stream(0))
+    assert set(err.value.causes) == {"a joint jump over planner.max_joint_jump on the insert"}
+    assert "a larger planner.max_joint_jump (now 0.001)" in str(err.value)
+    assert pickle.loads(pickle.dumps(err.value)).causes == err.value.causes  # what a worker sends back
+    monkeypatch.undo()
+    with pytest.raises(PlanningError) as err:
+        planner.plan(_moved(sim.estimate(), [-0.4, 0.4, 0]), goal, stream(0))  # so near that the arm sweeps the cabinet
+    assert err.value.causes["a collision on the approach"] > 0
+    assert "planner.approach_offset=0.08" in str(err.value) and "task.nominal_position" in str(err.value)

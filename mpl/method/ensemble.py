@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from typing import Protocol, overload
 
@@ -84,7 +85,8 @@ def create_ensemble(
 
     Plan ``i`` uses its own random stream, so an ensemble of one is the first plan of an
     ensemble of ten. A hypothesis for which the planner finds no path is replaced by a fresh
-    draw, up to ``max_hypotheses`` per plan. With a ``cache``, a plan made before from the same
+    draw, up to ``max_hypotheses`` per plan; beyond that, the :class:`PlanningError` adds up the
+    causes the planner's errors counted and lists their tips. With a ``cache``, a plan made before from the same
     estimate, stream and settings is loaded instead of planned again. ``size`` and
     ``max_hypotheses`` must be what the config's ``ensemble`` allows (ConfigError otherwise).
     """
@@ -115,10 +117,15 @@ def save_plans(cache: PlanCache, estimate: WorldState, seed: tuple[int | str, ..
 def _plan_one(
     planner: Planner, estimate: WorldState, goal: Goal, rng: np.random.Generator, max_hypotheses: int
 ) -> PlanPolicy:
+    causes: Counter[str] = Counter()
+    tips: dict[str, None] = {}  # the planner's tips in the order they came, each once
     for _ in range(max_hypotheses):
         hypothesis = planner.sample_world(estimate, rng)
         try:
             return planner.make_policy(planner.plan(hypothesis, goal, rng))
-        except PlanningError:
-            continue
-    raise PlanningError(f"no feasible plan for {max_hypotheses} world hypotheses (ensemble.max_hypotheses)")
+        except PlanningError as error:
+            causes.update(error.causes or {str(error): 1})
+            tips.update(dict.fromkeys(error.tips))
+    raise PlanningError.explained(f"no feasible plan for {max_hypotheses} world hypotheses (ensemble.max_hypotheses) "
+                                  "after the planner's failures", causes,
+                                  [*tips, f"more hypotheses (ensemble.max_hypotheses, now {max_hypotheses})"])

@@ -9,7 +9,7 @@ Names follow Algorithm 1 of the paper: ``observe``, ``execute``, ``sample_world`
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Protocol, runtime_checkable
@@ -311,7 +311,27 @@ class Planner(Protocol):
 
 
 class PlanningError(RuntimeError):
-    """No feasible path was found for a hypothesis."""
+    """No feasible path was found for a hypothesis.
+
+    ``causes`` counts the planner's failed attempts (its contact samples, say) by cause, in its
+    own words ("no IK solution", "a collision on the approach"); ``tips`` say what to try, in
+    config keys. An ensemble that gives up on a plan names the causes of every hypothesis it
+    tried, added up, and their tips (:func:`mpl.method.ensemble.create_ensemble`).
+    """
+
+    def __init__(self, message: str, causes: Mapping[str, int] | None = None, tips: Sequence[str] = ()) -> None:
+        super().__init__(message)
+        self.causes = dict(causes or {})
+        self.tips = tuple(tips)
+
+    @classmethod
+    def explained(cls, what: str, causes: Mapping[str, int], tips: Sequence[str] = ()) -> PlanningError:
+        """``what`` failed, then the count of each cause (most frequent first) and the tips."""
+        counts = ", ".join(f"{cause} ({n})" for cause, n in sorted(causes.items(), key=lambda item: -item[1]))
+        return cls(f"{what}: {counts}" + (f"; try: {'; '.join(tips)}" if tips else ""), causes, tips)
+
+    def __reduce__(self) -> tuple:
+        return type(self), (str(self), self.causes, self.tips)  # causes and tips survive a worker's pickle
 
 
 class SimulationError(RuntimeError):

@@ -25,12 +25,16 @@ fingers stay closed. IK is
 Pinocchio damped least squares, warm-started along the path, within joint limits; a waypoint
 whose joints jump more than ``max_joint_jump`` rad from the last, or any waypoint in collision
 with the hypothesised cabinet (the ``contact_links`` may touch the leaf), rejects the contact
-sample and another is drawn, up to ``max_attempts``.
+sample and another is drawn, up to ``max_attempts``. A hypothesis none of whose samples gives a path
+raises a :class:`PlanningError` that counts them by cause (:class:`Failure`: no IK solution, one
+that stops at a joint's range, a joint jump, a collision, and on which segment) and names the keys
+to try (the object's pose, the contact ranges, ...).
 """
 
 from __future__ import annotations
 
 import itertools
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
@@ -61,6 +65,21 @@ class Contact:
 
     distance: float
     height: float
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Why a contact sample gave no path: ``what`` went wrong, where (``segment``: "on the push")."""
+
+    what: str
+    segment: str
+
+    def __str__(self) -> str:
+        return f"{self.what} {self.segment}"
+
+
+#: How near (rad) a joint that the IK left at the end of its range stands to it.
+_AT_LIMIT = 1e-6
 
 
 @dataclass(frozen=True)
@@ -143,25 +162,36 @@ class PushPlanner:
 
     # -- Algorithm 1, line 5 ------------------------------------------------------------
     def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
+        causes: Counter[Failure] = Counter()
         for _ in range(self.max_attempts):
             contact = Contact(
                 distance=float(rng.uniform(*self.contact_distance)),
                 height=float(rng.uniform(*self.contact_height)),
             )
-            path = self.plan_contact(hypothesis, goal, contact)
-            if path is not None:
+            path = self._plan_contact(hypothesis, goal, contact)
+            if isinstance(path, Path):
                 return path
-        raise PlanningError(f"no feasible push found in {self.max_attempts} contact samples")
+            causes[path] += 1
+        raise PlanningError.explained(f"no feasible push found in {self.max_attempts} contact samples",
+                                      {str(cause): n for cause, n in causes.items()}, self._tips(causes))
 
     def plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | None:
         """The path for one contact sample, or None where it is infeasible."""
+        path = self._plan_contact(hypothesis, goal, contact)
+        return path if isinstance(path, Path) else None
+
+    def _plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | Failure:
+        """The path for one contact sample, or why it is infeasible."""
         cabinet: Cabinet = hypothesis.objects
         self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
         first, *targets = self._line_targets(cabinet, start_angle, contact)
+        entry = 0 if self.entry_offset is None else self.n_entry  # the lines' first waypoints that are the entry's
+        segments = ["on the approach"] * (self.n_approach + 1) + [f"on the {'entry' if j + 1 < entry else 'insert'}"
+                                                                  for j in range(len(targets))]
         solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300)
         if not solved.success:
-            return None
+            return self._ik_failure(solved.q, f"at the {'pre-entry' if entry else 'pre-contact'} pose")
         joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
                   for t in np.linspace(0, 1, self.n_approach + 1)]
         angles = [start_angle] * (len(joints) + len(targets))
@@ -172,13 +202,17 @@ class PushPlanner:
         # The push's targets are made as the IK reaches them: a sample rejected early makes no more.
         pushes = (self._hand_target(cabinet, a, contact, 0.0) for a in push_angles)
         angles += list(push_angles)
+        segments += ["on the push"] * self.n_push
         for target in itertools.chain(targets, pushes):
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
-            if not solved.success or np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
-                return None
+            if not solved.success:
+                return self._ik_failure(solved.q, segments[len(joints)])
+            if np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
+                return Failure("a joint jump over planner.max_joint_jump", segments[len(joints)])
             joints.append(solved.q)
-        if any(self.collision.collides(q, a) for q, a in zip(joints, angles)):
-            return None
+        hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
+        if hit is not None:
+            return Failure("a collision", segments[hit])
         joints_arr = np.array(joints)
         return Path(
             joints=joints_arr,
@@ -186,6 +220,30 @@ class PushPlanner:
             ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
+
+    def _ik_failure(self, q: np.ndarray, segment: str) -> Failure:
+        """Why the IK found no solution: a joint it left at the end of its range, if any."""
+        ends = np.flatnonzero((q <= self.robot.lower + _AT_LIMIT) | (q >= self.robot.upper - _AT_LIMIT))
+        if ends.size:
+            return Failure(f"no IK solution within {self.robot.model.names[1 + int(ends[0])]}'s range", segment)
+        return Failure("no IK solution", segment)
+
+    def _tips(self, causes: Counter[Failure]) -> list[str]:
+        """What to try for these failures, in config keys with their values now."""
+        reach = any(cause.what.startswith("no IK") for cause in causes)
+        jump = any(cause.what.startswith("a joint jump") for cause in causes)
+        approach = any(cause.what == "a collision" and cause.segment == "on the approach" for cause in causes)
+        estimate = self.task.estimate.pose
+        position = ", ".join(f"{x:g}" for x in estimate.position)
+        tips = [f"move the object (task.nominal_position=[{position}], task.nominal_yaw={estimate.yaw:g})"] if reach or approach else []
+        tips += [f"another part of the face (planner.contact_distance={list(self.contact_distance)}, "
+                 f"planner.contact_height={list(self.contact_height)})"]
+        if jump:
+            tips.append(f"a larger planner.max_joint_jump (now {self.max_joint_jump:g}) or more waypoints "
+                        f"(planner.insert_waypoints={self.n_insert}, planner.push_waypoints={self.n_push})")
+        if approach:
+            tips.append(f"a longer stand-off (planner.approach_offset={self.approach_offset:g}) or an entry line (planner.entry_offset)")
+        return [*tips, f"more contact samples (planner.max_attempts, now {self.max_attempts})"]
 
     def distance(self, hypothesis: WorldState, truth: WorldState) -> float:
         """The furthest (m) that a corner of the pushed face stands from where ``hypothesis`` put
