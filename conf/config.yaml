@@ -155,7 +155,7 @@ hydra:
       Experiments (+experiment=NAME) and the other config groups (group=option):
       $APP_CONFIG_GROUPS
       Every key and its default: python run.py --cfg job   (one experiment's: add +experiment=NAME)
-      Documentation of each option: the YAML files under conf/, and README.md.
+      Documentation of each option: the YAML files under conf/ (and installed plugin packages' conf/), and README.md.
   callbacks:
     check_config:
       _target_: mpl.jobs.schema.CheckConfig

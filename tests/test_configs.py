@@ -1,27 +1,29 @@
 """Every option of every config group composes and instantiates; unknown options fail clearly."""
 
 import pytest
-import yaml
+from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException, MissingConfigException
 
+from mpl.core.options import group_options
 from mpl.jobs.components import build_components
 from mpl.method.learning import ProgressRegressor
 from plugins.mujoco_world.world import rendering_error
 from tests.conftest import CONF, compose_config
 
 GROUPS = sorted(p.name for p in CONF.iterdir() if p.is_dir() and p.name != "experiment")
-OPTIONS = [(g, f.stem) for g in GROUPS for f in sorted((CONF / g).glob("*.yaml"))]
-EXPERIMENTS = sorted(f.stem for f in (CONF / "experiment").glob("*.yaml"))
+#: Every option on Hydra's search path (conf/ and installed plugin packages'), as run.py finds them.
+OPTIONS = [(g, option) for g in GROUPS for option in group_options(g)]
+EXPERIMENTS = group_options("experiment")
 
 
 def _skill_of() -> dict[tuple[str, str], str]:
-    """The skill preset (conf/skill/) that sets each (group, option) it names: a task or planner
+    """The skill preset (``skill=NAME``) that chooses each task and planner: a task or planner
     made for one skill composes with that skill's other parts."""
     out = {}
-    for f in sorted((CONF / "skill").glob("*.yaml")):
-        for entry in yaml.safe_load(f.read_text())["defaults"]:
-            (key, option), = entry.items()
-            out[(key.removeprefix("override /"), option)] = f.stem
+    with initialize_config_dir(str(CONF), version_base="1.3"):
+        for skill in group_options("skill"):
+            choices = compose("config", [f"skill={skill}"], return_hydra_config=True).hydra.runtime.choices
+            out.update({("task", choices.task): skill, ("planner", choices.planner): skill})
     return out
 
 

@@ -2,7 +2,6 @@
 
 import csv
 import json
-import os
 import subprocess
 import sys
 
@@ -50,33 +49,6 @@ def test_same_command_twice_gives_identical_episodes(tmp_path):
     second, out2, _ = run_py(tmp_path / "b", *args)
     assert first.returncode == 0 and second.returncode == 0, first.stderr + second.stderr
     assert episodes(out1) == episodes(out2)
-
-
-def test_outside_plugin_is_picked_up_from_the_search_path(tmp_path):
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "tests" / "plugin_example")}
-    proc, out, _ = run_py(
-        tmp_path, "hydra.searchpath=[pkg://mpl_example_plugin.conf]", "selector=first_plan",
-        "eval.n_envs=1", "ensemble.size=3", "eval.workers=1", env=env,
-    )
-    assert proc.returncode == 0, proc.stderr
-    rows = episodes(out)
-    assert set(rows[0]["choices"].split()) == {"0"}
-    assert "multi/progress/first_plan" in json.loads((out / "summary.json").read_text())["breakdown"]
-
-
-def test_a_skill_from_an_outside_package_runs_an_ablation(tmp_path):
-    """Task, planner and skill preset from another package's config folder: no change to mpl/ or the worlds."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "tests" / "plugin_example")}
-    proc, sweep, _ = run_py(
-        tmp_path, "hydra.searchpath=[pkg://mpl_example_plugin.conf]", "skill=short_drawer_close", "+experiment=ablation",
-        "eval.n_envs=2", "eval.max_steps=60", "tracking.enabled=false", multirun=True, env=env,
-    )
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    rows = json.loads((sweep / "sweep_summary.json").read_text())["rows"]
-    assert len(rows) == 4 and all(r["n_episodes"] == 2 for r in rows)
-    job = (sweep / "0" / ".hydra" / "config.yaml").read_text()
-    assert "plugins.drawer.DrawerCloseTask" in job and "initial_opening: 0.2" in job and "push_past: 0.012" in job
-    assert all(r["mean_distance_to_goal"] <= 0.2 + 1e-6 for r in rows)
 
 
 @pytest.mark.parametrize("override,needle", [

@@ -32,6 +32,7 @@ from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError, number
+from mpl.core.options import group_options
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_simulator, build_task
 from mpl.jobs.evaluation import split_root
@@ -178,8 +179,8 @@ def compose_config(overrides: Sequence[str] = ()) -> DictConfig:
 
 
 def skills() -> list[str]:
-    """The skills (``conf/skill/*.yaml``), by option name."""
-    return sorted(p.stem for p in (PROJECT_ROOT / "conf" / "skill").glob("*.yaml"))
+    """The skills (the ``skill`` group's options: ``conf/skill/`` and installed packages'), by option name."""
+    return group_options("skill")
 
 
 def env_id(skill: str) -> str:

@@ -6,10 +6,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hydra.utils import get_class, instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
+from mpl.core.options import option_configs
 from mpl.jobs.store import PlanCache, plan_key_base
 from mpl.method.interfaces import Planner, Privileged, Selector, Simulator, SwitchingRule, Task
 
@@ -40,9 +40,8 @@ def axis_values(cfg: DictConfig, task: Task) -> dict[str, float]:
 
 
 def _options(group: str) -> dict[str, str]:
-    """The options of a config group in ``conf/`` and their ``_target_``s, by option name."""
-    paths = sorted((PROJECT_ROOT / "conf" / group).glob("*.yaml"))
-    return {p.stem: str(target) for p in paths if (target := OmegaConf.load(p).get("_target_"))}
+    """The options of a config group on Hydra's search path and their ``_target_``s, by option name."""
+    return {name: str(target) for name, config in option_configs(group).items() if (target := config.get("_target_"))}
 
 
 def _option(group: str, target: str) -> str:
