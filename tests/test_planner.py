@@ -7,10 +7,12 @@ import pinocchio as pin
 import pytest
 
 from mpl.core.rng import stream
+from mpl.jobs.components import build_components
 from mpl.method.ensemble import create_ensemble
 from mpl.method.interfaces import PlanningError
 from plugins.panda import solve_damped
 from plugins.push.planner import Contact
+from tests.conftest import compose_config
 
 
 @pytest.fixture(scope="module")
@@ -223,19 +225,19 @@ def _moved(estimate, offset):
     return type(estimate)(estimate.joints, estimate.object_joints, estimate.objects.translated(offset))
 
 
-def test_an_object_out_of_reach_says_why_no_plan_was_found_and_what_to_try(components):
+def test_an_object_out_of_reach_says_why_no_plan_was_found_and_what_to_try():
     """The ensemble's error counts the planner's failed contact samples by cause and names the keys to change."""
-    sim, planner = components.simulator, components.planner
+    far = build_components(compose_config("task.nominal_position=[1.5,-0.4,0.0]"))
+    sim, planner = far.simulator, far.planner
     sim.reset(0)
-    far = _moved(sim.estimate(), [0.9, 0, 0])
     with pytest.raises(PlanningError) as err:
-        list(create_ensemble(planner, far, components.task.goal, size=1, seed=(0,), max_hypotheses=2))
+        list(create_ensemble(planner, sim.estimate(), far.task.goal, size=1, seed=(0,), max_hypotheses=2))
     message, causes = str(err.value), err.value.causes
     assert message.startswith("no feasible plan for 2 world hypotheses")
     assert sum(causes.values()) == 2 * planner.max_attempts and all(c.startswith("no IK solution") for c in causes)
     for cause, n in causes.items():
         assert f"{cause} ({n})" in message
-    for key in ("task.nominal_position=[0.6, -0.4, 0]", "planner.contact_distance=[0.08, 0.26]", "planner.contact_height",
+    for key in ("task.nominal_position=[1.5, -0.4, 0]", "planner.contact_distance=[0.08, 0.26]", "planner.contact_height",
                 "planner.max_attempts, now 20", "ensemble.max_hypotheses, now 2"):
         assert key in message
 
