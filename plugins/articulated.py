@@ -7,9 +7,10 @@ its geometry, or a user's file is taken as it is; either way the acted joint's `
 carry the environment's friction and damping (:func:`with_dynamics`) and the text is stored in a
 file named by its content (:func:`write_urdf`), so equal descriptions share one file.
 
-Only what every consumer (SAPIEN, MuJoCo, Pinocchio/coal) loads alike is accepted: collision
-geometry made of ``<box>`` elements, and an acted joint that is revolute or prismatic;
-:func:`check_urdf` raises one :class:`~mpl.core.checks.ConfigError` naming anything else.
+Only what every consumer (SAPIEN, MuJoCo, PyBullet, Pinocchio/coal) loads alike is accepted:
+collision geometry of :data:`plugins.shapes.SHAPES` (meshes become convex pieces), and an acted
+joint that is revolute or prismatic; :func:`check_urdf` raises one
+:class:`~mpl.core.checks.ConfigError` naming anything else.
 """
 
 from __future__ import annotations
@@ -26,11 +27,10 @@ import numpy as np
 
 from mpl.core.atomic import atomic_path
 from mpl.core.checks import ConfigError
+from plugins.shapes import prepare_collisions
 
 #: Joint types whose position the task can drive to a goal.
 ACTED_TYPES = ("revolute", "prismatic")
-#: Collision geometry every consumer loads identically.
-GEOMETRY_TYPES = ("box",)
 
 
 @dataclass(frozen=True)
@@ -158,8 +158,9 @@ def acted_limits(obj: ArticulatedObject) -> tuple[float, float]:
         raise ConfigError(f"task.object.joint: {obj.joint!r} in {obj.urdf} has no <limit upper=...>") from None
 
 
-def check_urdf(text: str, joint: str, source: str) -> ET.Element:
-    """The parsed URDF if every consumer can load it with ``joint`` acted on; else one ConfigError."""
+def check_urdf(text: str, joint: str, source: str, folder: Path) -> ET.Element:
+    """The parsed URDF if every consumer can load it with ``joint`` acted on (its meshes, found
+    from ``folder``, made convex pieces: :func:`plugins.shapes.prepare_collisions`); else one ConfigError."""
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
@@ -172,15 +173,9 @@ def check_urdf(text: str, joint: str, source: str) -> ET.Element:
     kind = joints[joint].get("type")
     if kind not in ACTED_TYPES:
         raise ConfigError(f"task.object.joint: {joint!r} in {source} is {kind!r}; the acted joint must be one of {list(ACTED_TYPES)}")
-    for link in root.findall("link"):
-        for geometry in link.findall("collision/geometry"):
-            for shape in geometry:
-                if shape.tag not in GEOMETRY_TYPES:
-                    raise ConfigError(f"{source}: link {link.get('name')!r} has <{shape.tag}> collision geometry; "
-                                      f"supported: {list(GEOMETRY_TYPES)}")
     if not root.findall("link/collision"):
         raise ConfigError(f"{source}: no link has collision geometry")
-    return root
+    return prepare_collisions(root, folder, source)
 
 
 def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:

@@ -149,7 +149,7 @@ def _user_urdf(spec: dict):
     joint = spec.get("joint")
     if not isinstance(joint, str):
         raise ConfigError(f"task.object.joint must name the URDF's acted joint, got {joint!r}")
-    return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}"), joint
+    return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}", path.parent), joint
 
 
 class CabinetTask(ABC):

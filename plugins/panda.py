@@ -49,7 +49,7 @@ def package_dir() -> Path:
     return description_dir().parents[2]
 
 
-def _use_convex_hulls(geom: pin.GeometryModel) -> None:
+def use_convex_hulls(geom: pin.GeometryModel) -> None:
     """Replace each collision mesh by its convex hull: the shape SAPIEN's physics collides with,
     so the planner's model is never more permissive than the simulated robot."""
     for obj in geom.geometryObjects:
@@ -93,7 +93,7 @@ class PandaModel:
                 full, str(urdf_path()), pin.GeometryType.COLLISION, package_dirs=[str(package_dir())]
             )
             self.model, self.geom = pin.buildReducedModel(full, geom, locked, q_lock)
-            _use_convex_hulls(self.geom)
+            use_convex_hulls(self.geom)
             self.geom.addAllCollisionPairs()
             pin.removeCollisionPairs(self.model, self.geom, str(srdf_path()))
         else:

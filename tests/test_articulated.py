@@ -55,9 +55,9 @@ def _task(urdf: Path, joint: str) -> CabinetDoorTask:
     (None, "nope", "task.object.joint: no joint 'nope' in task.object.urdf"),
     (('type="revolute"', 'type="fixed"'), "hinge", "'hinge' in task.object.urdf .* is 'fixed'; the acted joint must be one of"),
     (('<box size="0.025 0.32 0.46"/>', '<mesh filename="leaf.stl"/>'), "hinge",
-     "link 'leaf' has <mesh> collision geometry; supported: \\['box'\\]"),
+     "link 'leaf' <collision> #0: mesh file '.*leaf.stl' does not exist"),
     (("</robot>", ""), "hinge", "not a readable URDF"),
-], ids=["no such joint", "fixed joint", "mesh", "broken xml"])
+], ids=["no such joint", "fixed joint", "missing mesh", "broken xml"])
 def test_unsupported_urdfs_get_one_clear_error(tmp_path, edit, joint, message):
     text = FIXTURE.read_text()
     if edit is not None:

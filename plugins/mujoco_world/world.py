@@ -32,10 +32,14 @@ from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
 from plugins.sensors import DepthCamera
+from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text, without_visuals
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
 _ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
+#: MuJoCo's round geoms (along their z-axis; size: radius, half-length), as :func:`plugins.shapes.tessellate` names them.
+_ROUND = {int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder", int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule",
+          int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere"}
 #: The name of the sensor's camera in the model.
 _CAMERA = "sensor_camera"
 
@@ -197,6 +201,9 @@ class MujocoWorld(ArticulatedObjectWorld):
                 f0, nf = m.mesh_faceadr[mesh], m.mesh_facenum[mesh]
                 out.append(Shape(body, local, vertices=m.mesh_vert[v0 : v0 + nv].astype(float),
                                  triangles=m.mesh_face[f0 : f0 + nf].copy()))
+            elif int(m.geom_type[gid]) in _ROUND:
+                vertices, triangles = tessellate(_ROUND[int(m.geom_type[gid])], *m.geom_size[gid][:2])
+                out.append(Shape(body, local, vertices=vertices, triangles=triangles))
         return out
 
     def body_poses(self) -> dict[str, np.ndarray]:

@@ -1,13 +1,15 @@
 """The planner's collision model: the Panda's meshes against a hypothesised articulated object.
 
 The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
-collision geometry; its acted joint (revolute: an angle, prismatic: an opening in metres) is
-set from the planner's value, every other joint at 0.
+collision geometry (its meshes as convex hulls, its capsules added apart); its acted joint
+(revolute: an angle, prismatic: an opening in metres) is set from the planner's value, every
+other joint at 0.
 """
 
 from __future__ import annotations
 
 import functools
+import xml.etree.ElementTree as ET
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -18,7 +20,8 @@ import pinocchio as pin
 from mpl.core.checks import ConfigError
 from plugins.articulated import ArticulatedObject, acted_type
 from plugins.cabinet import Cabinet, CabinetTask
-from plugins.panda import PandaModel
+from plugins.panda import PandaModel, use_convex_hulls
+from plugins.shapes import capsules, without_capsules
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,15 @@ class ObjectModel:
         signs[[normal, width, height]] = np.sign([rot[0, normal], away, up])
         signs[signs == 0] = 1.0  # a slide's origin on the face's centre line: measure from either edge
         return Leaf(index, normal, width, height, signs, np.asarray(self.geom.geometryObjects[index].geometry.halfSide))
+
+
+def bounding_box(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, np.ndarray]:
+    """A shape's box (centre, half-sizes) in its own frame: a box itself, any other its local AABB."""
+    if isinstance(geometry, coal.Box):
+        return np.zeros(3), np.asarray(geometry.halfSide)
+    geometry.computeLocalAABB()
+    box = geometry.aabb_local
+    return np.asarray(box.center()), (np.asarray(box.max_) - np.asarray(box.min_)) / 2
 
 
 def _joint_axis(joint: pin.JointModel) -> np.ndarray:
@@ -129,10 +141,26 @@ class Leaf:
         return self._along
 
 
+def _object_geometry(model: pin.Model, text: str, capsules: list) -> pin.GeometryModel:
+    """The URDF ``text``'s collision geometry in coal: Pinocchio's, its meshes (convex pieces, see
+    :mod:`plugins.shapes`) as convex hulls, and ``capsules`` (:func:`plugins.shapes.capsules`),
+    which Pinocchio's parser drops, added here."""
+    geom = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.COLLISION)
+    use_convex_hulls(geom)
+    for k, (link, origin, radius, length) in enumerate(capsules):
+        frame_id = model.getFrameId(link, pin.FrameType.BODY)
+        frame = model.frames[frame_id]
+        placement = frame.placement * pin.SE3(origin[:3, :3], origin[:3, 3])
+        geom.addGeometryObject(pin.GeometryObject(f"{link}_capsule_{k}", frame.parentJoint, frame_id, placement,
+                                                  coal.Capsule(radius, length)))
+    return geom
+
+
 @functools.lru_cache(maxsize=64)
 def load_object(obj: ArticulatedObject) -> ObjectModel:
-    model = pin.buildModelFromUrdf(str(obj.urdf))
-    geom = pin.buildGeomFromUrdf(model, str(obj.urdf), pin.GeometryType.COLLISION)
+    text = without_capsules(obj.text())  # Pinocchio's parser drops every collision of a link with one
+    model = pin.buildModelFromXML(text)
+    geom = _object_geometry(model, text, capsules(ET.fromstring(obj.text())))
     for g in geom.geometryObjects:
         g.name = f"{obj.name}/{g.name}"
     joint = model.getJointId(obj.joint)

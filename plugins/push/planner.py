@@ -42,7 +42,7 @@ from mpl.core.geometry import hemisphere, quat_from_matrix
 from mpl.method.interfaces import Goal, Path, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.panda import PandaModel
-from plugins.push.collision import CabinetCollisionModel
+from plugins.push.collision import CabinetCollisionModel, bounding_box
 from plugins.push.policy import (
     PANDA_ACCELERATION_LIMIT,
     TimeParameterisation,
@@ -224,10 +224,11 @@ class PushPlanner:
         return pin.SE3(rot, position)
 
     def _ghost(self, cabinet: Cabinet, angle: float) -> list[dict]:
-        """The hypothesised object's boxes (for recordings), its acted joint at ``angle``."""
+        """The hypothesised object's boxes (for recordings; a shape other than a box as its
+        bounding box), its acted joint at ``angle``."""
         shapes = self.collision.model_of(cabinet).geom.geometryObjects
-        return [{"center": m.translation, "half_size": np.asarray(g.geometry.halfSide), "quaternion": quat_from_matrix(m.rotation)}
-                for g, m in zip(shapes, self.collision.world_placements(cabinet, angle))]
+        boxes = [(m, *bounding_box(g.geometry)) for g, m in zip(shapes, self.collision.world_placements(cabinet, angle))]
+        return [{"center": m.act(center), "half_size": half, "quaternion": quat_from_matrix(m.rotation)} for m, center, half in boxes]
 
     def _ee_poses(self, joints: np.ndarray) -> np.ndarray:
         """The end-effector pose of each row of ``joints``, (N, 7), quaternions in the task's hemisphere."""

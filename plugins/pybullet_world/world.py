@@ -34,6 +34,7 @@ from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
 from plugins.sensors import DepthCamera
+from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text
 
 _LIBC = ctypes.CDLL(None)
@@ -64,6 +65,8 @@ with _quiet(1, 2):
 
 
 _MOVABLE = (p.JOINT_REVOLUTE, p.JOINT_PRISMATIC)
+#: PyBullet's round shapes (along their z-axis), as :func:`plugins.shapes.tessellate` names them.
+_ROUND = {p.GEOM_CYLINDER: "cylinder", p.GEOM_CAPSULE: "capsule", p.GEOM_SPHERE: "sphere"}
 #: Contact friction of every link: SAPIEN's default material (static = dynamic = 0.3); PyBullet's own is 0.5.
 CONTACT_FRICTION = 0.3
 
@@ -115,9 +118,10 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     def _load(self, path: str, **pose: list[float]) -> int:
         """A fixed-base URDF, its links with :data:`CONTACT_FRICTION` and without PyBullet's default
-        velocity damping (the other simulators have none)."""
+        velocity damping (the other simulators have none); its cylinders as cylinders (PyBullet's
+        default is a tessellated hull)."""
         with _quiet(1):
-            body = self._call(p.loadURDF, path, useFixedBase=True, **pose)
+            body = self._call(p.loadURDF, path, useFixedBase=True, flags=p.URDF_USE_IMPLICIT_CYLINDER, **pose)
         for link in range(-1, self._call(p.getNumJoints, body)):
             self._call(p.changeDynamics, body, link, linearDamping=0.0, angularDamping=0.0)
             # A separate call: with the damping keys in the same call, pybullet 3.2.7 ignores the friction.
@@ -177,16 +181,18 @@ class PybulletWorld(ArticulatedObjectWorld):
         out = []
         for name, (body, link) in self._bodies().items():
             inertial = self._inertial(body, link)
-            meshes = 0
-            for data in self._call(p.getCollisionShapeData, body, link):
+            for index, data in enumerate(self._call(p.getCollisionShapeData, body, link)):
                 position, quat = p.multiplyTransforms(*inertial, data[5], data[6])
                 local = _pose(position, quat)
                 if data[2] == p.GEOM_BOX:
                     out.append(Shape(name, local, half_size=np.asarray(data[3], dtype=float) / 2))
-                elif data[2] == p.GEOM_MESH:
-                    vertices = np.array(self._call(p.getMeshData, body, link, collisionShapeIndex=meshes)[1], dtype=float)
-                    meshes += 1
-                    out.append(Shape(name, local, vertices=vertices, triangles=ConvexHull(vertices).simplices))
+                elif data[2] == p.GEOM_MESH:  # its vertices come placed in the inertial frame already
+                    vertices = np.array(self._call(p.getMeshData, body, link, collisionShapeIndex=index)[1], dtype=float)
+                    out.append(Shape(name, _pose(*inertial), vertices=vertices, triangles=ConvexHull(vertices).simplices))
+                elif data[2] in _ROUND:  # dimensions: (length, radius) or, a sphere's, (radius,) * 3
+                    length, radius = (0.0, data[3][0]) if data[2] == p.GEOM_SPHERE else data[3][:2]
+                    vertices, triangles = tessellate(_ROUND[data[2]], radius, length / 2)
+                    out.append(Shape(name, local, vertices=vertices, triangles=triangles))
         return out
 
     def _link_pose(self, body: int, link: int) -> tuple:

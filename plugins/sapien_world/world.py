@@ -26,6 +26,7 @@ from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld
 
 sapien.set_log_level("off")
@@ -34,6 +35,10 @@ sapien.set_log_level("off")
 def _pose(position: np.ndarray, rot: np.ndarray) -> sapien.Pose:
     return sapien.Pose(np.asarray(position, dtype=np.float32), quat_from_matrix(rot).astype(np.float32))
 
+
+#: PhysX's round shapes (cylinders and capsules along their x-axis), as :func:`plugins.shapes.tessellate` names them.
+_ROUND = {sapien.physx.PhysxCollisionShapeCylinder: "cylinder", sapien.physx.PhysxCollisionShapeCapsule: "capsule",
+          sapien.physx.PhysxCollisionShapeSphere: "sphere"}
 
 #: Collision-group bit shared by all robot links (shapes sharing a bit in group 2 never collide).
 _ROBOT_GROUP = 1 << 30
@@ -145,6 +150,9 @@ class SapienWorld(ArticulatedObjectWorld):
                 elif isinstance(shape, sapien.physx.PhysxCollisionShapeConvexMesh):
                     vertices = np.asarray(shape.vertices, dtype=float) * np.asarray(shape.scale, dtype=float)
                     out.append(Shape(name, local, vertices=vertices, triangles=np.asarray(shape.triangles)))
+                elif isinstance(shape, tuple(_ROUND)):
+                    vertices, triangles = tessellate(_ROUND[type(shape)], shape.radius, getattr(shape, "half_length", 0.0), axis=0)
+                    out.append(Shape(name, local, vertices=vertices, triangles=triangles))
         return out
 
     def body_poses(self) -> dict[str, np.ndarray]:
