@@ -14,6 +14,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from mpl.core.checks import ConfigError
+from mpl.core.rng import stream
 from plugins import shapes
 from plugins.articulated import rot_z
 from plugins.cabinet import CabinetDoorTask
@@ -117,23 +118,37 @@ def _coal_boxes(components) -> dict[str, list[np.ndarray]]:
 
 
 @pytest.fixture(scope="module")
-def loaded():
-    """Per simulator (and ``coal``, the planner's model), built once: the loaded object shapes'
-    world boxes by link, the file's by element, and how many shapes the prepared URDF has."""
+def built():
+    """Per simulator, built once: the components, and its world reset to environment 4."""
     from mpl.jobs.components import build_components
 
-    built = {}
+    worlds = {}
 
-    def get(consumer: str):
-        simulator = "sapien" if consumer == "coal" else consumer
-        if simulator not in built:
+    def get(simulator: str):
+        if simulator not in worlds:
             c = build_components(compose_config(f"simulator={simulator}", f"task.object.urdf={FIXTURE}",
                                                 "task.object.joint=hinge", "task.uncertainty=0"))
             c.simulator.reset(4)
+            worlds[simulator] = c
+        return worlds[simulator]
+
+    return get
+
+
+@pytest.fixture(scope="module")
+def loaded(built):
+    """Per consumer (a simulator, or ``coal``: the planner's model), found once at the start of
+    environment 4: the loaded object shapes' world boxes by link, the file's boxes by element,
+    and how many shapes the prepared URDF has."""
+    found = {}
+
+    def get(consumer: str):
+        if consumer not in found:
+            c = built("sapien" if consumer == "coal" else consumer)
             prepared = ET.fromstring(c.simulator.env.object.text())
-            built[simulator] = (c, _files_boxes(c.task), len(prepared.findall("link/collision")))
-        c, files, count = built[simulator]
-        return (_coal_boxes(c) if consumer == "coal" else _simulated_boxes(c.simulator)), files, count
+            boxes = _coal_boxes(c) if consumer == "coal" else _simulated_boxes(c.simulator)
+            found[consumer] = boxes, _files_boxes(c.task), len(prepared.findall("link/collision"))
+        return found[consumer]
 
     return get
 
@@ -153,6 +168,19 @@ def test_a_loaded_shapes_bounding_box_is_the_files(loaded, consumer, link, index
         assert len(inside) > 1  # decomposed into convex pieces
     else:
         assert len(inside) == 1
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_a_plan_for_the_true_pose_closes_a_door_carrying_every_shape(built, loaded, simulator):
+    loaded(simulator)  # the shapes at the start, before this test moves the door
+    c = built(simulator)
+    sim, planner, task = c.simulator, c.planner, c.task
+    sim.reset(4)
+    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
+    reference, _ = planner.parameterise(path)
+    for q in [*reference, *[reference[-1]] * 10]:
+        sim.execute(q)
+    assert sim.observe().object_joints[0] < task.success_threshold
 
 
 def test_the_fixtures_u_handle_is_decomposed_into_convex_pieces_of_its_volume():
