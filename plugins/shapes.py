@@ -164,12 +164,13 @@ def prepare_collisions(root: ET.Element, folder: Path, source: str) -> ET.Elemen
         name = link.get("name")
         for i, collision in enumerate(list(link.findall("collision"))):
             where = _element(name, i)
-            shapes = list(collision.find("geometry") if collision.find("geometry") is not None else [])
-            if len(shapes) != 1 or shapes[0].tag not in SHAPES:
-                found = [s.tag for s in shapes]
-                raise ConfigError(f"{source}: {where} has collision geometry {found}; expected one of {list(SHAPES)}")
-            if shapes[0].tag == "mesh":
-                _replace_mesh(link, collision, shapes[0], folder, source, where)
+            geometry = collision.find("geometry")
+            found = [] if geometry is None else list(geometry)
+            if len(found) != 1 or found[0].tag not in SHAPES:
+                raise ConfigError(f"{source}: {where} has collision geometry {[s.tag for s in found]}; "
+                                  f"expected one of {list(SHAPES)}")
+            if found[0].tag == "mesh":
+                _replace_mesh(link, collision, found[0], folder, source, where)
     return root
 
 

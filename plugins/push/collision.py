@@ -141,26 +141,26 @@ class Leaf:
         return self._along
 
 
-def _object_geometry(model: pin.Model, text: str, capsules: list) -> pin.GeometryModel:
-    """The URDF ``text``'s collision geometry in coal: Pinocchio's, its meshes (convex pieces, see
-    :mod:`plugins.shapes`) as convex hulls, and ``capsules`` (:func:`plugins.shapes.capsules`),
-    which Pinocchio's parser drops, added here."""
-    geom = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.COLLISION)
+def _object_model(text: str) -> tuple[pin.Model, pin.GeometryModel]:
+    """The URDF ``text``'s kinematics and collision geometry in coal: Pinocchio's, its meshes
+    (convex pieces, see :mod:`plugins.shapes`) as convex hulls, and its capsules added here:
+    Pinocchio's parser drops every collision of a link that has one, so it reads the text without them."""
+    readable = without_capsules(text)
+    model = pin.buildModelFromXML(readable)
+    geom = pin.buildGeomFromUrdfString(model, readable, pin.GeometryType.COLLISION)
     use_convex_hulls(geom)
-    for k, (link, origin, radius, length) in enumerate(capsules):
+    for k, (link, origin, radius, length) in enumerate(capsules(ET.fromstring(text))):
         frame_id = model.getFrameId(link, pin.FrameType.BODY)
         frame = model.frames[frame_id]
         placement = frame.placement * pin.SE3(origin[:3, :3], origin[:3, 3])
         geom.addGeometryObject(pin.GeometryObject(f"{link}_capsule_{k}", frame.parentJoint, frame_id, placement,
                                                   coal.Capsule(radius, length)))
-    return geom
+    return model, geom
 
 
 @functools.lru_cache(maxsize=64)
 def load_object(obj: ArticulatedObject) -> ObjectModel:
-    text = without_capsules(obj.text())  # Pinocchio's parser drops every collision of a link with one
-    model = pin.buildModelFromXML(text)
-    geom = _object_geometry(model, text, capsules(ET.fromstring(obj.text())))
+    model, geom = _object_model(obj.text())
     for g in geom.geometryObjects:
         g.name = f"{obj.name}/{g.name}"
     joint = model.getJointId(obj.joint)
