@@ -20,7 +20,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -60,7 +60,7 @@ class ObjectEnvironment(Protocol):
     seed: int
     object: ArticulatedObject
     object_pose: ObjectPose
-    objects: object
+    objects: Any  # (the attribute ``object`` above would shadow the builtin in an annotation)
 
 
 class ArticulatedTask(Protocol):
@@ -132,7 +132,7 @@ def drawer_urdf(geometry, drawer_mass: float, friction: float, damping: float, j
     return (
         '<?xml version="1.0"?>\n<robot name="cabinet">\n'
         + _box_link("body", g.body_center, g.body_size)
-        + _box_link("drawer", *front, box_inertial(drawer_mass, *front), more=(tray,))
+        + _box_link("drawer", front[0], front[1], box_inertial(drawer_mass, *front), more=(tray,))
         + f'  <joint name="{joint}" type="prismatic">\n    <parent link="body"/><child link="drawer"/>\n'
         f'    <origin xyz="{_vec(g.slide_origin)}"/><axis xyz="1 0 0"/>\n'
         f'    <limit lower="0" upper="{_num(g.drawer_depth)}" effort="0" velocity="0"/>\n'
@@ -146,15 +146,16 @@ def _acted_joint(obj: ArticulatedObject) -> ET.Element:
 
 def acted_type(obj: ArticulatedObject) -> str:
     """The acted joint's URDF type (one of :data:`ACTED_TYPES`)."""
-    return _acted_joint(obj).get("type")
+    return _acted_joint(obj).get("type", "")
 
 
 def acted_limits(obj: ArticulatedObject) -> tuple[float, float]:
     """The acted joint's ``<limit>`` (lower, upper); one ConfigError if it has none."""
     limit = _acted_joint(obj).find("limit")
+    lower, upper = ("", "") if limit is None else (limit.get("lower", "0"), limit.get("upper", ""))
     try:
-        return float(limit.get("lower", 0.0)), float(limit.get("upper"))
-    except (AttributeError, TypeError, ValueError):
+        return float(lower), float(upper)
+    except ValueError:
         raise ConfigError(f"task.object.joint: {obj.joint!r} in {obj.urdf} has no <limit upper=...>") from None
 
 
@@ -166,7 +167,7 @@ def check_urdf(text: str, joint: str, source: str) -> ET.Element:
         raise ConfigError(f"{source}: not a readable URDF ({exc})") from None
     if root.tag != "robot":
         raise ConfigError(f"{source}: not a URDF (root element <{root.tag}>, expected <robot>)")
-    joints = {j.get("name"): j for j in root.findall("joint")}
+    joints = {j.get("name", ""): j for j in root.findall("joint")}
     if joint not in joints:
         raise ConfigError(f"task.object.joint: no joint {joint!r} in {source}; its joints: {sorted(joints)}")
     kind = joints[joint].get("type")

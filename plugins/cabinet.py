@@ -13,11 +13,12 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, interval, number, vector
-from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
+from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, Task, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, rot_z, with_dynamics, write_urdf
 
 
@@ -161,7 +162,7 @@ class CabinetTask(ABC):
     """
 
     observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
-    geometry: object
+    geometry: Any  # this task's geometry (CabinetGeometry, plugins.drawer.DrawerGeometry)
     success_threshold: float
 
     def _set_common(self, nominal_position: Sequence[float], nominal_yaw: float, uncertainty: float,
@@ -308,3 +309,7 @@ class CabinetDoorTask(CabinetTask):
     def initial_object_joints(self) -> np.ndarray:
         """The door angle at the start (an untouched door's, a failed episode's distance)."""
         return np.array([self.initial_door_angle])
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)
+    _tasks: list[type[Task]] = [CabinetDoorTask]

@@ -9,11 +9,12 @@ top, that the hand enters to press on the inner face.
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, number
-from mpl.method.interfaces import Goal, ProgressVariable
+from mpl.method.interfaces import Goal, ProgressVariable, Task
 from plugins.articulated import acted_limits
 from plugins.cabinet import CabinetDoorTask
 
@@ -66,3 +67,7 @@ class DoorOpenTask(CabinetDoorTask):
     @property
     def progress(self) -> ProgressVariable:
         return ProgressVariable("door angle", "rad", bounds=(0.0, self.open_angle))
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)
+    _tasks: list[type[Task]] = [DoorOpenTask]

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, number
-from mpl.method.interfaces import ProgressVariable, UncertaintyAxis
+from mpl.method.interfaces import ProgressVariable, Task, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, drawer_urdf, robot_name, write_urdf
 from plugins.cabinet import CabinetBody, CabinetTask
 
@@ -118,3 +119,7 @@ class DrawerCloseTask(CabinetTask):
     @property
     def progress(self) -> ProgressVariable:
         return ProgressVariable("drawer opening", "m", bounds=(0.0, self.initial_opening))
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)
+    _tasks: list[type[Task]] = [DrawerCloseTask]

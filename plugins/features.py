@@ -8,28 +8,41 @@ final one (7:14), as ``mpl.method.execution.plan_context`` gives them.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from mpl.core.geometry import interpolate_pose
 from mpl.method.dataset import IMAGE_DTYPE
+from mpl.method.interfaces import FeatureSet
 
 EE = slice(0, 7)
 EE_POSITION = slice(0, 3)
 JOINTS = slice(7, 14)
 
 
-class F1:
+class _Features:
+    """What the feature sets here share: the image input of one that reads images (``images``)."""
+
+    images = False
+
+    def image(self, depth: np.ndarray) -> np.ndarray:
+        """The network's image input: float32 metres, rounded through float16 as datasets store
+        images, so a model sees at selection exactly what it was trained on."""
+        return np.asarray(depth, dtype=IMAGE_DTYPE).astype(np.float32)
+
+
+class F1(_Features):
     """F1 (29): the current observation (15), the next (7) and the final (7) end-effector waypoint."""
 
     dim = 29
     history = 1
-    images = False
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         return np.concatenate([window[..., -1, :], context], axis=-1)
 
 
-class F2:
+class F2(_Features):
     """F2 (175) = F1 (29) + plan-relative terms (21) + the 5 previous observations (5 x 25).
 
     The paper lists F2's parts but not a layout that gives 175. This one:
@@ -51,7 +64,6 @@ class F2:
     dim = 175
     history = 6
     previous = 5
-    images = False
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         current, next_ee, final_ee = window[..., -1, :], context[..., EE], context[..., 7:]
@@ -79,7 +91,6 @@ class F3(F2):
 
     images = True
 
-    def image(self, depth: np.ndarray) -> np.ndarray:
-        """The network's image input: float32 metres, rounded through float16 as datasets store
-        images, so a model sees at selection exactly what it was trained on."""
-        return np.asarray(depth, dtype=IMAGE_DTYPE).astype(np.float32)
+
+if TYPE_CHECKING:  # the type checker holds them to the Protocol (mpl.method.interfaces.FeatureSet)
+    _featuresets: list[type[FeatureSet]] = [F1, F2, F3]

@@ -3,22 +3,23 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from mpl.method.execution import plan_context
 from mpl.method.features import observation_window
-from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy, WorldState
+from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy, Selector, WorldState
 
 
 class RandomSelector:
     """``selector=random``: every plan equally likely, the paper's non-learning baseline."""
 
+    privileged: ClassVar[bool] = False
     history = 1
     predicts_progress = False
     fingerprint = ""
-    image_shape = None
+    image_shape: tuple[int, ...] | None = None
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
@@ -33,6 +34,7 @@ class LearnedSelector:
     It must have been trained on ``features``; otherwise loading fails with a clear error.
     """
 
+    privileged: ClassVar[bool] = False
     predicts_progress = True
 
     def __init__(self, model: str, features: FeatureSet, tracking_uri: str | None = None) -> None:
@@ -55,7 +57,11 @@ class LearnedSelector:
         window = observation_window(history, self.history)
         contexts = np.stack([plan_context(history[-1], policy) for policy in ensemble])
         windows = np.broadcast_to(window, (len(ensemble), *window.shape))
-        image = self.features.image(history[-1].depth[None]) if self.image_shape else None
+        image = None
+        if self.image_shape:
+            depth = history[-1].depth
+            assert depth is not None, "a selector that reads images is built with a camera (check_images)"
+            image = self.features.image(depth[None])
         return self.model.predict(self.features(windows, contexts), image)
 
 
@@ -78,7 +84,7 @@ class OracleSelector:
     history = 2
     predicts_progress = False
     fingerprint = ""
-    image_shape = None
+    image_shape: tuple[int, ...] | None = None
 
     def __init__(self, truth: Callable[[], WorldState], distance: Callable[[WorldState, WorldState], float]) -> None:
         self.truth = truth
@@ -95,3 +101,7 @@ class OracleSelector:
         scores[list(self._chosen)] = -np.inf
         self._chosen.add(int(np.argmax(scores)))
         return scores
+
+
+if TYPE_CHECKING:  # the type checker holds them to the Protocol (mpl.method.interfaces.Selector)
+    _selectors: list[type[Selector]] = [RandomSelector, LearnedSelector, OracleSelector]

@@ -16,10 +16,12 @@ on its world, see :class:`plugins.world_base.ArticulatedObjectWorld`) gets the c
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, integer, number, vector
+from mpl.method.interfaces import Camera
 
 #: Image sides (pixels) a camera may have.
 MAX_SIDE = 4096
@@ -72,7 +74,11 @@ def _look_rotation(position: np.ndarray, target: np.ndarray, up: np.ndarray) -> 
         raise ConfigError(f"sensors.look_at must differ from sensors.position, got {target.tolist()} for both")
     forward = forward / np.linalg.norm(forward)
     right = np.cross(forward, up)
-    if np.linalg.norm(right) < 1e-6 * max(np.linalg.norm(up), 1e-12):
+    if np.linalg.norm(right) < 1e-6 * max(float(np.linalg.norm(up)), 1e-12):
         raise ConfigError(f"sensors.up must not be parallel to the line of sight (look_at - position), got {up.tolist()}")
     right = right / np.linalg.norm(right)
     return np.column_stack([right, np.cross(right, forward), -forward])
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Camera)
+    _cameras: list[type[Camera]] = [DepthCamera]

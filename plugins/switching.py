@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from collections import deque
+from typing import TYPE_CHECKING
 
 from mpl.core.checks import integer, number
-from mpl.method.interfaces import Goal, Observation, PlanPolicy
+from mpl.method.interfaces import Goal, Observation, PlanPolicy, SwitchingRule
 
 
 class FixedInterval:
@@ -56,3 +57,7 @@ class ProgressRule:
             return True
         (distance_then, phase_then), (distance_now, phase_now) = self._history[0], self._history[-1]
         return distance_then - distance_now >= self.min_object_progress or phase_now - phase_then >= self.min_phase_progress
+
+
+if TYPE_CHECKING:  # the type checker holds them to the Protocol (mpl.method.interfaces.SwitchingRule)
+    _switchingrules: list[type[SwitchingRule]] = [FixedInterval, ProgressRule]

@@ -151,6 +151,7 @@ class ArticulatedObjectWorld(ABC):
         if state_id != self._state_id:
             raise RuntimeError("an observation's depth image is rendered when first read, which must be before the "
                                "world's next execute() or reset(): read it then")
+        assert self.camera is not None, "only a world with a camera renders"
         return self.camera.clip(self._render_depth())
 
     @abstractmethod

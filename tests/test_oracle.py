@@ -24,9 +24,11 @@ SELECTORS = sorted(f.stem for f in (CONF / "selector").glob("*.yaml"))
 class KeywordSelector:
     """A selector that keeps whatever build_components hands it."""
 
+    privileged = False
     history = 1
     predicts_progress = False
     fingerprint = ""
+    image_shape = None
 
     def __init__(self, **handed) -> None:
         self.handed = handed
@@ -36,9 +38,24 @@ class PrivilegedKeywordSelector(KeywordSelector):
     privileged = True
 
 
+class Undeclared:
+    """A selector and a simulator plugin that leave out the class attributes their Protocols
+    declare (``privileged``; ``renders``), which build_components reads off the class."""
+
+    history = 1
+    predicts_progress = False
+    fingerprint = ""
+    image_shape = None
+
+    def __init__(self, *args, **settings) -> None:
+        pass
+
+
 class WorldWithoutTruth:
     """A simulator plugin that offers no privileged channel (only what build_components reads of it)."""
 
+    renders = False
+    no_render_reason = "it is a test's stand-in"
     control_dt = 0.05
     camera = None
 
@@ -115,6 +132,14 @@ def test_no_configured_selector_but_the_oracle_holds_anything_of_the_simulator(o
     sim = components.simulator
     held = list(vars(components.selector).values())
     assert not any(v is sim or getattr(v, "__self__", None) is sim for v in held)
+
+
+def test_a_plugin_that_leaves_out_a_declared_class_attribute_is_refused_by_name():
+    target = "tests.test_oracle.Undeclared"
+    with pytest.raises(ConfigError, match=rf"selector={target}: {target} does not declare 'privileged', which every selector"):
+        build_components(compose_config(f"selector._target_={target}"))
+    with pytest.raises(ConfigError, match=rf"simulator={target}: {target} does not declare 'renders', which every simulator"):
+        build_components(compose_config("sensors=depth", f"simulator._target_={target}"))
 
 
 def test_a_simulator_without_the_channel_is_refused_the_oracle():

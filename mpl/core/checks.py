@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, Literal, overload
 
 
 class ConfigError(ValueError):
@@ -46,6 +46,10 @@ def number(key: str, value: Any, low: float | None = None, high: float | None = 
     return float(value)
 
 
+@overload
+def integer(key: str, value: Any, low: int | None = None, high: int | None = None, optional: Literal[False] = False) -> int: ...
+@overload
+def integer(key: str, value: Any, low: int | None = None, high: int | None = None, *, optional: bool) -> int | None: ...
 def integer(key: str, value: Any, low: int | None = None, high: int | None = None, optional: bool = False) -> int | None:
     """An integer within ``low``..``high`` (both included); with ``optional``, None too."""
     if value is None and optional:

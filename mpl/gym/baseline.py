@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import torch
@@ -66,7 +66,7 @@ def training_config(cfg: DictConfig) -> DictConfig:
 
 def hyperparameters(cfg: DictConfig) -> dict[str, Any]:
     """``rl.hyperparameters.<algorithm>``: keyword arguments of the algorithm over its defaults."""
-    return OmegaConf.to_container(cfg.rl.hyperparameters.get(str(cfg.rl.algorithm)) or OmegaConf.create({}), resolve=True)
+    return cast(dict, OmegaConf.to_container(cfg.rl.hyperparameters.get(str(cfg.rl.algorithm)) or OmegaConf.create({}), resolve=True))
 
 
 def policy_key(cfg: DictConfig) -> str:
@@ -143,7 +143,7 @@ def run_episode(agent: BaseAlgorithm, env: MplEnv, split: str, index: int) -> Ep
 
 
 def rl_params(cfg: DictConfig) -> dict[str, object]:
-    return {f"rl.{k}": v for k, v in flatten(OmegaConf.to_container(cfg.rl, resolve=True)).items()}
+    return {f"rl.{k}": v for k, v in flatten(cast(dict, OmegaConf.to_container(cfg.rl, resolve=True))).items()}
 
 
 def rl_job(cfg: DictConfig, out: Path) -> Mapping[str, Any]:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import torch
@@ -45,6 +45,8 @@ class BCPolicy(nn.Module):
     inputs, no image ``encoder``), and what :func:`mpl.gym.baseline.run_episode` calls (``predict``)."""
 
     encoder = None
+    mean: torch.Tensor  # buffers (register_buffer)
+    std: torch.Tensor
 
     def __init__(self, obs_dim: int, action_dim: int, hidden: Sequence[int]) -> None:
         super().__init__()
@@ -107,7 +109,8 @@ def trained_policy(cfg: DictConfig, out: Path, run: JobRun | None) -> tuple[BCPo
             if run:
                 run.log_metrics({"bc_train_loss": train_loss, "bc_val_loss": val_loss}, step=epoch)
 
-        result = train_regressor(x, y, train_mask, policy, seed=int(cfg.seed), epochs=int(cfg.bc.epochs),
+        # BCPolicy has what train_regressor fits (mean, std, no encoder) but is no ProgressRegressor
+        result = train_regressor(x, y, train_mask, policy, seed=int(cfg.seed), epochs=int(cfg.bc.epochs),  # type: ignore[arg-type]
                                  batch_size=int(cfg.bc.batch_size), lr=float(cfg.bc.lr), weight_decay=0.0,
                                  patience=int(cfg.bc.patience), on_epoch=on_epoch)
     stats = {"train_wall_time": time.perf_counter() - start, "train_timesteps": len(x),
@@ -125,7 +128,7 @@ def check(cfg: DictConfig) -> None:
 def bc_job(cfg: DictConfig, out: Path) -> Mapping[str, Any]:
     """Fit the policy to the demonstrations, run it on the evaluation environments, write and log the summary."""
     check(cfg)
-    settings = OmegaConf.to_container(cfg.bc, resolve=True)
+    settings = cast(dict, OmegaConf.to_container(cfg.bc, resolve=True))
     params = {f"bc.{k}": v for k, v in flatten(settings).items()}
     extra = {"bc": settings, "gym": OmegaConf.to_container(cfg.gym, resolve=True)}
     return baseline_job(cfg, out, str(cfg.label or "BC"), params, extra, trained_policy)

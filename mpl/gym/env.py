@@ -137,6 +137,7 @@ class MplEnv(gym.Env):
     def step(self, action: Any):
         if self._over:
             raise RuntimeError("the episode is over (or never began): call reset() before step()")
+        assert self._last is not None, "an episode that began has observed"
         targets = self.actions.targets(action, self._last.joints)
         self.simulator.execute(targets)
         obs = self._observe()
@@ -158,7 +159,10 @@ class MplEnv(gym.Env):
 
     def _observation(self, obs: Observation) -> np.ndarray | dict[str, np.ndarray]:
         state = obs.vector().astype(np.float32)
-        return state if self.simulator.camera is None else {"state": state, "depth": obs.depth.astype(np.float32)}
+        if self.simulator.camera is None:
+            return state
+        assert obs.depth is not None, "a simulator with a camera observes its depth image"
+        return {"state": state, "depth": obs.depth.astype(np.float32)}
 
     def _info(self, obs: Observation) -> dict[str, Any]:
         return {"distance_to_goal": self.task.goal.distance(obs), "is_success": self.task.goal.reached(obs), "steps": self._steps}

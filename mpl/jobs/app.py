@@ -6,6 +6,7 @@ from __future__ import annotations
 import shutil
 import time
 from pathlib import Path
+from typing import cast
 
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
@@ -47,7 +48,7 @@ def method_label(cfg: DictConfig) -> str:
 
 
 def job_params(cfg: DictConfig, label: str, task: Task) -> dict[str, object]:
-    flat = flatten(OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False))
+    flat = flatten(cast(dict, OmegaConf.to_container(cfg, resolve=True, throw_on_missing=False)))
     keys = (*PARAM_KEYS, *(f"task.{axis}" for axis in task.uncertainty_axes))
     params: dict[str, object] = {"method": label, "job": cfg.job.name, **{k: flat[k] for k in keys}}
     params.update(choices(cfg))

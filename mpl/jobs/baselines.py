@@ -103,4 +103,4 @@ def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wal
     return path
 
 
-BASELINES = (baseline_steps, write_baseline_report, {})
+BASELINES = (baseline_steps, write_baseline_report, dict[str, str]())

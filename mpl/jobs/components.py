@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, cast
 
 from hydra.utils import get_class, instantiate
 from omegaconf import DictConfig, OmegaConf
@@ -42,7 +43,7 @@ def axis_values(cfg: DictConfig, task: Task) -> dict[str, float]:
 def _options(group: str) -> dict[str, str]:
     """The options of a config group in ``conf/`` and their ``_target_``s, by option name."""
     paths = sorted((PROJECT_ROOT / "conf" / group).glob("*.yaml"))
-    return {p.stem: str(target) for p in paths if (target := OmegaConf.load(p).get("_target_"))}
+    return {p.stem: str(target) for p in paths if (target := cast(DictConfig, OmegaConf.load(p)).get("_target_"))}
 
 
 def _option(group: str, target: str) -> str:
@@ -50,10 +51,21 @@ def _option(group: str, target: str) -> str:
     return next((name for name, t in _options(group).items() if t == target), target)
 
 
+def _declared(group: str, target: str, name: str) -> Any:
+    """The class attribute ``name`` of the ``group`` plugin class ``target``, which the group's
+    Protocol declares (:class:`mpl.method.interfaces.Simulator`'s ``renders``, :class:`Selector`'s
+    ``privileged``): read off the class, before anything is built."""
+    try:
+        return getattr(get_class(target), name)
+    except AttributeError:
+        raise ConfigError(f"{group}={_option(group, target)}: {target} does not declare {name!r}, which every {group} "
+                          f"declares (mpl.method.interfaces)") from None
+
+
 def _renders(target: str) -> bool:
     """Whether a simulator class renders sensors: its class attribute ``renders``."""
     try:
-        return bool(getattr(get_class(target), "renders", False))
+        return bool(_declared("simulator", target, "renders"))
     except Exception:  # noqa: BLE001 - an option whose plugin cannot be imported here renders nothing here
         return False
 
@@ -70,8 +82,8 @@ def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
     if cfg.get("sensors") is None:
         return instantiate(cfg.simulator, task=task, _convert_="all")
     target = str(cfg.simulator._target_)
-    if not _renders(target):
-        reason = getattr(get_class(target), "no_render_reason", "")
+    if not _declared("simulator", target, "renders"):
+        reason = _declared("simulator", target, "no_render_reason")
         can = _renderers()
         raise ConfigError(f"simulator={_option('simulator', target)} cannot render{f' ({reason})' if reason else ''}: "
                           f"sensors={_option('sensors', str(cfg.sensors._target_))} needs simulator={' or '.join(can)}")
@@ -80,7 +92,7 @@ def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
 
 def check_images(selector: Selector, simulator: Simulator) -> None:
     """A selector that reads depth images (``selector.image_shape``) needs a camera of that size."""
-    shape = getattr(selector, "image_shape", None)
+    shape = selector.image_shape
     camera = simulator.camera
     if shape is None or (camera is not None and (camera.height, camera.width) == tuple(shape)):
         return
@@ -94,7 +106,7 @@ def check_images(selector: Selector, simulator: Simulator) -> None:
 
 def privileged(target: str) -> bool:
     """Whether a selector class reads the true world: its class attribute ``privileged``."""
-    return bool(getattr(get_class(target), "privileged", False))
+    return bool(_declared("selector", target, "privileged"))
 
 
 def build_selector(cfg: DictConfig, simulator: Simulator, planner: Planner) -> Selector:

@@ -195,4 +195,4 @@ def training_lines(folders: dict[str, Path]) -> list[str]:
 
 
 #: What :data:`mpl.jobs.paper.PIPELINES` holds for ``job=data_efficiency``: steps, report, sweep figures (none).
-EFFICIENCY = (efficiency_steps, write_efficiency_report, {})
+EFFICIENCY = (efficiency_steps, write_efficiency_report, dict[str, str]())

@@ -30,7 +30,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, Protocol, cast
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -58,7 +58,7 @@ class Job:
     inline: bool = True  # one worker may be this process (not where a fault kills workers)
 
     def plain_cfg(self) -> dict:
-        return OmegaConf.to_container(self.cfg, resolve=True)
+        return cast(dict, OmegaConf.to_container(self.cfg, resolve=True))
 
     @property
     def runs_here(self) -> bool:
@@ -268,8 +268,7 @@ class _RaySession:
         if self.started:
             ray.shutdown()
         if self.reaper:
-            self.reaper.stdin.close()  # the reaper ends whatever the shutdown left
-            self.reaper.wait()
+            self.reaper.communicate()  # closes its stdin: the reaper ends whatever the shutdown left
 
 
 _SESSION: _RaySession | None = None
@@ -278,11 +277,18 @@ _SESSION: _RaySession | None = None
 def _end_session() -> None:
     global _SESSION
     if _SESSION is not None:
-        _SESSION, session = None, _SESSION
+        session, _SESSION = _SESSION, None
         session.close()
 
 
 atexit.register(_end_session)
+
+
+def _session() -> _RaySession:
+    """The session that :meth:`RayExecutor._connect` opened."""
+    if _SESSION is None:
+        raise RuntimeError("no Ray session: a RayExecutor connects before it runs episodes")
+    return _SESSION
 
 
 class _ActorBackend:
@@ -295,10 +301,11 @@ class _ActorBackend:
         self.actor_cls = ray.remote(num_cpus=num_cpus)(EpisodeActor)
         cfg_dict = job.plain_cfg()
         self.key, self.cfg_ref = digest(cfg_dict), ray.put(cfg_dict)
-        if _SESSION.num_cpus != num_cpus:  # an earlier job's actors of another size would keep their CPUs
-            _SESSION.release()
-            _SESSION.num_cpus = num_cpus
-        self.idle = _SESSION.idle
+        session = _session()
+        if session.num_cpus != num_cpus:  # an earlier job's actors of another size would keep their CPUs
+            session.release()
+            session.num_cpus = num_cpus
+        self.idle = session.idle
         while len(self.idle) > self.slots:  # an earlier job's, beyond what this one uses: free their CPUs
             ray.kill(self.idle.pop())
         self.busy: dict[Any, Any] = {}
@@ -330,8 +337,9 @@ class _ActorBackend:
     def release_idle(self) -> None:
         """Inside a Ray job the sweep's other jobs run beside this one on the same cluster, and a
         replacement actor of theirs may wait for the CPUs these hold; elsewhere they wait for the next job."""
-        if not _SESSION.started:
-            _SESSION.release()
+        session = _session()
+        if not session.started:
+            session.release()
 
 
 class RayExecutor:

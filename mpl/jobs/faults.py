@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import os
 from dataclasses import replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from omegaconf import DictConfig
 
 from mpl.jobs.components import Components
-from mpl.method.interfaces import Observation, PlanningError
+from mpl.method.interfaces import Observation, PlanningError, Simulator
 
 #: Exit status of a worker killed by ``faults.crash``.
 CRASH_STATUS = 86
@@ -79,7 +79,7 @@ def inject(cfg: DictConfig, components: Components, index: int, attempt: int, in
     if index in faults.exception:
         raise InjectedFault(f"exception injected for episode {index}")
     if index in faults.nan:
-        components = replace(components, simulator=NaNSimulator(components.simulator))
+        components = replace(components, simulator=cast(Simulator, NaNSimulator(components.simulator)))  # a proxy of one
     if index in faults.ik:
         components = replace(components, planner=NoIKPlanner(components.planner))
     return components

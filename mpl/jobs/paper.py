@@ -25,7 +25,7 @@ import shutil
 import subprocess
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,7 +124,7 @@ def run_steps(steps: list[Step], root: Path, version: str, cores: int, workers: 
     need = {step.name: step.cores or workers for step in steps}
     if len(steps) == 1 or sum(sorted(need.values())[:2]) > cores:
         return [run_step(step, root, version) for step in steps]
-    waiting, running, ended = list(steps), {}, {}
+    waiting, running, ended = list(steps), dict[Future, Step](), dict[str, Future]()
     with ThreadPoolExecutor(len(steps)) as pool:
         while waiting or running:
             while waiting and (not running or sum(need[s.name] for s in running.values()) + need[waiting[0].name] <= cores):
@@ -250,8 +250,8 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
             folders[step.name], reused[step.name] = folder, was_reused
     report_bad_input(lambda _: check_step_names(own, folders), cfg)  # its steps are known once it has run them all
     wall = time.perf_counter() - start
-    for step, name in figures.items():  # each sweep's figure, beside the report as <step>.png
-        shutil.copy(folders[step] / name, out / f"{step}.png")
+    for sweep, name in figures.items():  # each sweep's figure, beside the report as <step>.png
+        shutil.copy(folders[sweep] / name, out / f"{sweep}.png")
     report = write(folders, reused, wall, out, build_task(cfg))
     for path in (report, *out.glob("*.png")):  # the sweeps' figures and any the report drew
         shutil.copy(path, root / path.name)
@@ -364,8 +364,8 @@ def meta_claims(rows: list[dict]) -> list[str]:
     uncertainties = sorted({r["uncertainty"] for r in rows})
     for baseline in ("RandNoProgress", "RandProgress"):
         for learned in ("LearnedF1", "LearnedF2"):
-            pairs = [(_find(rows, learned, u), _find(rows, baseline, u)) for u in uncertainties]
-            pairs = [(a, b) for a, b in pairs if a and b]
+            found = [(_find(rows, learned, u), _find(rows, baseline, u)) for u in uncertainties]
+            pairs = [(a, b) for a, b in found if a and b]
             if not pairs:
                 continue
             at = {round(b["uncertainty"], 3): (a, b) for a, b in pairs}

@@ -13,8 +13,9 @@ from __future__ import annotations
 import argparse
 import tempfile
 from pathlib import Path
+from typing import cast
 
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from mpl.core.checks import ConfigError
 from mpl.jobs.components import build_task
@@ -30,7 +31,7 @@ METRICS = ("success_rate", "success_std", "mean_steps", "std_steps", "mean_dista
 def run_task(client, run_id: str) -> Task:
     """The task a job run ran, built from its logged ``config.yaml``."""
     with tempfile.TemporaryDirectory() as tmp:
-        return build_task(OmegaConf.load(client.download_artifacts(run_id, "config.yaml", tmp)))
+        return build_task(cast(DictConfig, OmegaConf.load(client.download_artifacts(run_id, "config.yaml", tmp))))
 
 
 def sweep_rows(client, experiment: str, sweep: str | None) -> tuple[str, list[dict], Task]:

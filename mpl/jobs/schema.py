@@ -398,7 +398,15 @@ class CheckConfig(Callback):
     """``hydra.callbacks.check_config``: validate before Hydra creates any output folder."""
 
     def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
-        report_bad_input(lambda c: (_writable("hydra.run.dir", c.hydra.run.dir), check_everything(c)), config)
+        def check(c: DictConfig) -> None:
+            _writable("hydra.run.dir", c.hydra.run.dir)
+            check_everything(c)
+
+        report_bad_input(check, config)
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        report_bad_input(lambda c: (_writable("hydra.sweep.dir", c.hydra.sweep.dir), validate(c)), config)
+        def check(c: DictConfig) -> None:
+            _writable("hydra.sweep.dir", c.hydra.sweep.dir)
+            validate(c)
+
+        report_bad_input(check, config)

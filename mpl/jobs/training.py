@@ -11,10 +11,12 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from mpl.method.dataset import Dataset
+from mpl.method.interfaces import FeatureSet
 from mpl.method.learning import (
     MODEL_ARTIFACT,
     MODEL_FILE,
     AveragedRegressor,
+    ProgressRegressor,
     TrainResult,
     featurize,
     split_by_episode,
@@ -24,10 +26,11 @@ from mpl.records.plots import pyplot, save_figure
 from mpl.records.tracking import JobRun, already_exists
 
 
-def build_model(cfg: DictConfig, features, dataset: Dataset) -> object:
+def build_model(cfg: DictConfig, features: FeatureSet, dataset: Dataset) -> ProgressRegressor:
     """Instantiate ``cfg.model`` with its ``???`` input size filled from the feature set, and its
     image size from the dataset's images where the feature set reads them."""
-    filled = {"input_dim": features.dim, "image_shape": list(dataset.image_shape) if features.images else None}
+    shape = dataset.image_shape if features.images else None
+    filled = {"input_dim": features.dim, "image_shape": None if shape is None else list(shape)}
     return instantiate(OmegaConf.merge(cfg.model, filled), feature_set=type(features).__name__, history=features.history)
 
 

@@ -34,6 +34,7 @@ import os
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeGuard
 
 import numpy as np
 
@@ -62,7 +63,7 @@ def layout_metadata(layout: ObservationLayout, image: tuple[int, int] | None = N
 
 def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]:
     """Each array's shape (None: the number of samples) and kind, for a metadata ``layout``."""
-    shapes = {
+    shapes: dict[str, tuple[tuple[int | None, ...], type]] = {
         "window": ((None, WINDOW, sum(layout["observation"].values())), np.floating),
         "context": ((None, layout["context"]), np.floating),
         "progress": ((None,), np.floating),
@@ -123,7 +124,8 @@ class Dataset:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         with atomic_path(path) as tmp, tmp.open("wb") as f:
-            np.savez(f, metadata=np.array(json.dumps(self.metadata, sort_keys=True)), **self.arrays)
+            # numpy's stub types its keyword allow_pickle, which an array name never is
+            np.savez(f, metadata=np.array(json.dumps(self.metadata, sort_keys=True)), **self.arrays)  # type: ignore[arg-type]
             f.flush()
             os.fsync(f.fileno())
         return path
@@ -182,7 +184,7 @@ def _validate(arrays: dict[str, np.ndarray], metadata: dict, where: str) -> None
         raise DatasetError(f"dataset {where}: metadata says {metadata.get('n_samples')} samples, arrays hold {n}")
 
 
-def _is_layout(layout: object) -> bool:
+def _is_layout(layout: object) -> TypeGuard[dict]:
     if not (isinstance(layout, dict) and set(layout) == {"observation", "context", "image"}
             and isinstance(layout["observation"], dict)):
         return False

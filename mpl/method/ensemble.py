@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Hashable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Protocol, overload
 
 import numpy as np
@@ -21,11 +21,11 @@ class PlanCache(Protocol):
     """Where plans made before are kept, by a key of the estimate and the plan's random stream
     (the run machinery's :class:`mpl.jobs.store.PlanCache`)."""
 
-    def key(self, estimate: WorldState, stream_keys: tuple) -> Hashable: ...
+    def key(self, estimate: WorldState, stream_keys: tuple) -> str: ...
 
-    def get(self, key: Hashable) -> PlanPolicy | None: ...
+    def get(self, key: str) -> PlanPolicy | None: ...
 
-    def put(self, key: Hashable, policy: PlanPolicy) -> None: ...
+    def put(self, key: str, policy: PlanPolicy) -> None: ...
 
 
 def check_planning(size: int, max_hypotheses: int) -> None:
@@ -63,11 +63,12 @@ class Ensemble(Sequence[PlanPolicy]):
         if isinstance(index, slice):
             return [self[i] for i in range(len(self))[index]]
         index = range(len(self))[index]  # IndexError beyond the ends, as a list's
-        if self._plans[index] is None:
+        plan = self._plans[index]
+        if plan is None:
             start = time.perf_counter()
-            self._plans[index] = self._make(index)
+            plan = self._plans[index] = self._make(index)
             self.planning_time += time.perf_counter() - start
-        return self._plans[index]
+        return plan
 
 
 def create_ensemble(
@@ -91,7 +92,7 @@ def create_ensemble(
     check_planning(size, max_hypotheses)
 
     def make(i: int) -> PlanPolicy:
-        key = cache.key(estimate, (*seed, i)) if cache else None
+        key = cache.key(estimate, (*seed, i)) if cache else ""
         policy = cache.get(key) if cache else None
         if policy is None:
             policy = _plan_one(planner, estimate, goal, stream(*seed, i), max_hypotheses)

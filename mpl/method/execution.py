@@ -102,10 +102,7 @@ def run_episode(
     also keeps a :class:`Probe` of every k-th state after its choice while its plan runs on
     (reading the state only: the episode is the same).
     """
-    base_path = None
-    if len(ensemble) == 1:  # a copy, whose plan unsticking replaces; a larger ensemble is not copied:
-        ensemble = list(ensemble)  # its plans may be made when first used (mpl.method.ensemble.Ensemble)
-        base_path = ensemble[0].path
+    base_path = ensemble[0].path if len(ensemble) == 1 else None  # the plan that unsticking perturbs
     obs = sim.observe()
     if observer:
         observer(0, obs)
@@ -115,8 +112,8 @@ def run_episode(
     policy: PlanPolicy | None = None
     t = 0
     while t < max_steps and not goal.reached(obs):
-        if segments and len(ensemble) == 1 and unstick_noise > 0 and planner is not None:
-            ensemble[0] = planner.make_policy(planner.perturb(base_path, unstick_noise, rng))
+        if segments and base_path is not None and unstick_noise > 0 and planner is not None:
+            ensemble = [planner.make_policy(planner.perturb(base_path, unstick_noise, rng))]
         scores = np.asarray(selector.best(list(history), ensemble, rng), dtype=float)
         choice = int(np.argmax(scores))
         if ensemble[choice] is not policy:  # re-choosing the running plan keeps tracking it

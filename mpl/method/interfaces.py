@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -87,7 +87,8 @@ class ObservationLayout:
         """The observation whose :meth:`Observation.vector` is ``vector``."""
         if len(vector) != self.dim:
             raise ValueError(f"an observation of this task holds {self.dim} numbers {self.sizes}, got {len(vector)}")
-        return Observation(*(np.asarray(vector[s]) for s in self.slices.values()))
+        ee_pose, joints, object_joints = (np.asarray(vector[s]) for s in self.slices.values())
+        return Observation(ee_pose, joints, object_joints)
 
 
 @dataclass(frozen=True)
@@ -224,11 +225,21 @@ class Task(Protocol):
     (``sweep_plot``).
     """
 
-    goal: Goal
-    observation_layout: ObservationLayout
-    progress: ProgressVariable
-    initial_distance: float
-    uncertainty_axes: dict[str, UncertaintyAxis]
+    # Read-only (properties): a task may compute them from its config.
+    @property
+    def goal(self) -> Goal: ...
+
+    @property
+    def observation_layout(self) -> ObservationLayout: ...
+
+    @property
+    def progress(self) -> ProgressVariable: ...
+
+    @property
+    def initial_distance(self) -> float: ...
+
+    @property
+    def uncertainty_axes(self) -> dict[str, UncertaintyAxis]: ...
 
 
 class Camera(Protocol):
@@ -253,11 +264,19 @@ class Simulator(Protocol):
     ``estimate()`` is what the robot believes about that world before acting. ``camera`` is the
     configured sensor whose images ``observe()`` adds (None: observations hold no image). The
     true world is not part of this interface: a simulator may offer it apart, through
-    :class:`Privileged`, to ceilings only.
+    :class:`Privileged`, to ceilings only. Its class says whether it can render a camera
+    (``renders``) and, where it cannot, why (``no_render_reason``, ``""`` when it can): read off the
+    class before one is built, to refuse a sensor to a simulator that cannot render it.
     """
 
-    control_dt: float
-    camera: Camera | None
+    renders: ClassVar[bool]
+    no_render_reason: ClassVar[str]
+
+    @property
+    def control_dt(self) -> float: ...
+
+    @property
+    def camera(self) -> Camera | None: ...
 
     def reset(self, seed: int) -> None: ...
 
@@ -333,13 +352,16 @@ class FeatureSet(Protocol):
 
     ``history`` is how many observations it reads (the current one and those before it).
     Inputs may carry leading batch dimensions. ``images`` says whether ``best`` also reads the
-    depth image at the selection (:attr:`Observation.depth`); such a set has ``image(depth)``,
-    which turns depth images ((..., height, width) metres) into the model's image input.
+    depth image at the selection (:attr:`Observation.depth`); :meth:`image` is then its image input.
     """
 
     dim: int
     history: int
     images: bool
+
+    def image(self, depth: np.ndarray) -> np.ndarray:
+        """The model's image input for depth images ((..., height, width) metres); only called
+        on a set whose ``images`` is true."""
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's
@@ -355,14 +377,18 @@ class Selector(Protocol):
     ``predicts_progress`` says whether its scores are predicted progress (the distance to goal a
     plan will cover), which recordings then plot against the progress realised; ``fingerprint`` is a
     digest of whatever decides its scores beyond its config (a learned model's weights, ``""``
-    when the config decides everything), which the episode cache keys on. A ceiling's class
-    declares ``privileged = True``: only such a selector is built with the simulator's
-    :meth:`Privileged.truth` and the planner's :meth:`Planner.distance` (``truth=``, ``distance=``).
+    when the config decides everything), which the episode cache keys on; ``image_shape`` is the
+    (height, width) of the depth images ``best`` reads (None: it reads none), which the configured
+    camera must give. A ceiling's class declares ``privileged = True`` (every other ``False``): only
+    such a selector is built with the simulator's :meth:`Privileged.truth` and the planner's
+    :meth:`Planner.distance` (``truth=``, ``distance=``).
     """
 
+    privileged: ClassVar[bool]
     history: int
     predicts_progress: bool
     fingerprint: str
+    image_shape: tuple[int, ...] | None
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator

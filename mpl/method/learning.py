@@ -18,6 +18,7 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import torch
@@ -47,6 +48,8 @@ class DepthEncoder(nn.Module):
     normalised by the training images' mean and standard deviation."""
 
     GRID = (6, 8)
+    mean: torch.Tensor  # buffers (register_buffer)
+    std: torch.Tensor
 
     def __init__(self, channels: tuple[int, ...], embedding: int):
         super().__init__()
@@ -80,8 +83,8 @@ class Regressor(nn.Module):
     def predict(self, x: np.ndarray, image: np.ndarray | None = None) -> np.ndarray:
         if self.training:  # batch norm's running statistics, not the batch's
             self.eval()
-        image = None if image is None else torch.as_tensor(image, dtype=torch.float32)
-        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), image).numpy()
+        pixels = None if image is None else torch.as_tensor(image, dtype=torch.float32)
+        return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), pixels).numpy()
 
     def digest(self) -> str:
         """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
@@ -100,6 +103,9 @@ class Regressor(nn.Module):
 class ProgressRegressor(Regressor):
     """``layers`` fully connected layers (the last one linear), batch norm and ReLU between; with
     ``image_shape`` (height, width), a :class:`DepthEncoder` of ``channels`` and ``embedding`` too."""
+
+    mean: torch.Tensor  # buffers (register_buffer)
+    std: torch.Tensor
 
     def __init__(self, input_dim: int, hidden: int = 64, layers: int = 3, feature_set: str = "", history: int = 1,
                  image_shape: list[int] | None = None, channels: Sequence[int] = (8, 16, 16), embedding: int = 32):
@@ -156,7 +162,7 @@ class AveragedRegressor(Regressor):
         return torch.stack([member(x, image) for member in self.members]).mean(0)
 
     def spec(self) -> dict:
-        return {**self.members[0].spec(), "format": AVERAGED_FORMAT, "members": len(self.members)}
+        return {**cast(ProgressRegressor, self.members[0]).spec(), "format": AVERAGED_FORMAT, "members": len(self.members)}
 
 
 def read_regressor(path: Path, source: str) -> Regressor:
@@ -248,6 +254,8 @@ def train_regressor(
     xv, yv = torch.as_tensor(x[val_mask], dtype=torch.float32), torch.as_tensor(y[val_mask], dtype=torch.float32)
     it = iv = None
     if model.encoder is not None:
+        if images is None:
+            raise ValueError("a model with an image branch (image_shape) trains on images: pass images=")
         it, iv = torch.as_tensor(images[train_mask]), torch.as_tensor(images[val_mask])
         model.encoder.mean.copy_(it.mean())
         model.encoder.std.copy_(it.std().clamp_min(1e-6))

@@ -84,7 +84,7 @@ def _merge(meshes: Sequence[Shape]) -> tuple[np.ndarray, np.ndarray]:
     for mesh in meshes:
         vertices.append(mesh.vertices @ matrix_from_quat(mesh.local_pose[3:]).T + mesh.local_pose[:3])
         triangles.append(np.asarray(mesh.triangles) + offset)
-        offset += len(mesh.vertices)
+        offset += len(vertices[-1])
     return np.concatenate(vertices), np.concatenate(triangles)
 
 
@@ -122,7 +122,7 @@ class EpisodeRecorder:
             rec.send_recording_name(title)
             rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
             self._log_bodies(rec, rr, control_dt)
-            if self.depths:
+            if self.depths and self.sim.camera is not None:
                 self._log_camera(rec, rr, self.sim.camera, control_dt)
             self._log_plans(rec, rr, episode, ensemble, task.progress.unit, control_dt)
             log_scalars(rec, rr, episode, task, control_dt, predicts_progress)

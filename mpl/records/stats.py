@@ -131,7 +131,7 @@ def paired_bootstrap(a: Sample, b: Sample, *, relative: bool = False, resamples:
     values = aligned([a, b])
     means = _resampled_means(values, resamples, seed)
     if relative:
-        return _interval(_relative(*values.mean(axis=1)), _relative(means[0], means[1]), level)
+        return _interval(float(_relative(*values.mean(axis=1))), _relative(means[0], means[1]), level)
     return _interval(values[0].mean() - values[1].mean(), means[0] - means[1], level)
 
 

@@ -22,13 +22,14 @@ from __future__ import annotations
 import functools
 import os
 import re
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from mpl.core.checks import ConfigError
 from mpl.core.geometry import quat_from_matrix
-from mpl.method.interfaces import Observation, Shape
+from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
 from plugins.sensors import DepthCamera
@@ -78,14 +79,15 @@ class MujocoWorld(ArticulatedObjectWorld):
         if camera is not None and (error := rendering_error()):
             raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
         super().__init__(task, home, camera=camera, **settings)
-        self._renderer: mujoco.Renderer | None = None
+        # The built world's model, data and renderer: None until reset (mujoco's types are Any to the type checker)
+        self._renderer: mujoco.Renderer = None
         integrators = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
         if integrator not in integrators:
             raise ValueError(f"simulator.integrator must be one of {sorted(integrators)}, got {integrator!r}")
         self.integrator = integrators[integrator]
-        self.model: mujoco.MjModel | None = None
-        self.data: mujoco.MjData | None = None
+        self.model: mujoco.MjModel = None
+        self.data: mujoco.MjData = None
         self._panda: mujoco.MjSpec | None = None
 
     def _robot_spec(self) -> mujoco.MjSpec:
@@ -215,3 +217,7 @@ class MujocoWorld(ArticulatedObjectWorld):
     def _substep(self, targets: list[float]) -> None:
         self.data.ctrl[: len(targets)] = targets
         mujoco.mj_step(self.model, self.data)
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Simulator)
+    _simulators: list[type[Simulator]] = [MujocoWorld]

@@ -227,6 +227,7 @@ class CabinetCollisionModel:
                 placement.rotation @ leaf.along())
 
     def _place(self, angle: float) -> None:
+        assert self._cabinet is not None, "set_cabinet() first"
         for oid, placement in zip(self._ids, self.world_placements(self._cabinet, angle)):
             self.geom.geometryObjects[oid].placement = placement
 

@@ -33,13 +33,14 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from mpl.core.checks import ConfigError, integer, interval, number, vector
 from mpl.core.geometry import hemisphere, quat_from_matrix
-from mpl.method.interfaces import Goal, Path, PlanningError, WorldState
+from mpl.method.interfaces import Goal, Path, Planner, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.panda import PandaModel
 from plugins.push.collision import CabinetCollisionModel
@@ -254,3 +255,7 @@ class PushPlanner:
             if new is not None:
                 return new
         return path
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Planner)
+    _planners: list[type[Planner]] = [PushPlanner]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import toppra
@@ -11,7 +12,7 @@ import toppra.algorithm
 import toppra.constraint
 
 from mpl.core.checks import integer, number
-from mpl.method.interfaces import Observation, Path, PlanningError
+from mpl.method.interfaces import Observation, Path, PlanningError, PlanPolicy
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 
@@ -161,3 +162,7 @@ class TrackingPolicy:
     @property
     def phase(self) -> float:
         return self._k_loc / max(1, len(self.reference[0]) - 1)
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.PlanPolicy)
+    _planpolicys: list[type[PlanPolicy]] = [TrackingPolicy]

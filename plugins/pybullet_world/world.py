@@ -25,12 +25,13 @@ import functools
 import os
 import sys
 import weakref
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import ConvexHull
 
 from mpl.core.geometry import quat_from_matrix
-from mpl.method.interfaces import Observation, Shape
+from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
 from plugins.sensors import DepthCamera
@@ -161,7 +162,7 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     # -- for recordings -----------------------------------------------------------------
     def _find_bodies(self) -> dict[str, tuple[int, int]]:
-        out = {}
+        out: dict[str, tuple[int, int]] = {}
         for body, prefix in ((self._robot, "robot"), (self._object, self._object_name)):
             links = [(-1, self._call(p.getBodyInfo, body)[0].decode())]
             links += [(j, self._call(p.getJointInfo, body, j)[12].decode()) for j in range(self._call(p.getNumJoints, body))]
@@ -211,8 +212,9 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     def _render_depth(self) -> np.ndarray:
         """TinyRenderer's depth buffer (non-linear in [0, 1]) as metres along the optical axis."""
-        c = self.camera
-        _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, *self._camera_matrices, renderer=p.ER_TINY_RENDERER)
+        c, matrices = self.camera, self._camera_matrices
+        assert c is not None and matrices is not None, "only a world with a camera renders"
+        _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, *matrices, renderer=p.ER_TINY_RENDERER)
         return c.linearize(np.reshape(buffer, (c.height, c.width)))
 
     def _substep(self, targets: list[float]) -> None:
@@ -228,3 +230,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         torque = np.minimum(np.maximum(stiffness * (error - dt * v_next) - damping * v_next, -force_limit), force_limit) + gravity
         self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.TORQUE_CONTROL, forces=torque.tolist())
         self._call(p.stepSimulation)
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Simulator)
+    _simulators: list[type[Simulator]] = [PybulletWorld]

@@ -15,6 +15,7 @@ Control: see :class:`plugins.world_base.ArticulatedObjectWorld`.
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,7 +24,7 @@ with warnings.catch_warnings():
     import sapien
 
 from mpl.core.geometry import quat_from_matrix
-from mpl.method.interfaces import Observation, Shape
+from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
 from plugins.world_base import ArticulatedObjectWorld
@@ -45,10 +46,10 @@ class SapienWorld(ArticulatedObjectWorld):
     no_render_reason = ("no rendering device: SAPIEN renders through Vulkan, and its renderer finds no device on "
                         "the CPU machines this world is built for, so it simulates physics only")
 
-    def __init__(self, task: ArticulatedTask, home: list[float], **settings: float) -> None:
+    def __init__(self, task: ArticulatedTask, home: list[float], **settings: Any) -> None:
         super().__init__(task, home, **settings)
         self._scene: sapien.Scene | None = None
-        self._builder = None
+        self._builder: Any = None  # sapien's ArticulationBuilder, once made
 
     # -- building -----------------------------------------------------------------------
     def _build(self, env: ObjectEnvironment) -> None:
@@ -164,3 +165,7 @@ class SapienWorld(ArticulatedObjectWorld):
         for set_target, value in zip(self._drive_setters, targets):  # Python floats: cheapest for SAPIEN
             set_target(value)
         self._step()
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Simulator)
+    _simulators: list[type[Simulator]] = [SapienWorld]

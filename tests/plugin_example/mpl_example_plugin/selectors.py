@@ -6,6 +6,7 @@ import numpy as np
 class FirstPlan:
     """Always prefers plan 0 (a deliberately simple selector)."""
 
+    privileged = False
     history = 1
     predicts_progress = False
     fingerprint = ""
