@@ -161,7 +161,7 @@ def prepare_collisions(root: ET.Element, folder: Path, source: str) -> ET.Elemen
     convex piece (same origin, an absolute path, no scale); one ConfigError otherwise."""
     root = ET.fromstring(ET.tostring(root))
     for link in root.findall("link"):
-        name = link.get("name")
+        name = link.get("name", "")
         for i, collision in enumerate(list(link.findall("collision"))):
             where = _element(name, i)
             geometry = collision.find("geometry")
@@ -184,6 +184,7 @@ def _replace_mesh(link: ET.Element, collision: ET.Element, mesh: ET.Element, fol
         if collision.get("name"):
             copy.set("name", f"{collision.get('name')}_{k}")
         shape = copy.find("geometry/mesh")
+        assert shape is not None  # the copy of a <collision> whose geometry is a <mesh>
         shape.attrib.clear()
         shape.set("filename", str(piece))
         link.insert(position + k, copy)
@@ -196,8 +197,8 @@ def capsules(root: ET.Element) -> list[tuple[str, np.ndarray, float, float]]:
         for collision in link.findall("collision"):
             capsule = collision.find("geometry/capsule")
             if capsule is not None:
-                out.append((link.get("name"), origin_matrix(collision.find("origin")),
-                            float(capsule.get("radius")), float(capsule.get("length"))))
+                out.append((link.attrib["name"], origin_matrix(collision.find("origin")),
+                            float(capsule.attrib["radius"]), float(capsule.attrib["length"])))
     return out
 
 

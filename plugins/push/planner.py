@@ -37,13 +37,14 @@ import itertools
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from mpl.core.checks import ConfigError, integer, interval, number, vector
 from mpl.core.geometry import hemisphere, quat_from_matrix
-from mpl.method.interfaces import Goal, Path, PlanningError, WorldState
+from mpl.method.interfaces import Goal, Path, Planner, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.panda import PandaModel
 from plugins.push.collision import CabinetCollisionModel, bounding_box
@@ -313,3 +314,7 @@ class PushPlanner:
             if new is not None:
                 return new
         return path
+
+
+if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Planner)
+    _planners: list[type[Planner]] = [PushPlanner]
