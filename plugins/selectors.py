@@ -1,4 +1,5 @@
-"""Selectors: the ``best`` scores of a plan ensemble, random or learned, and the oracle's ceiling."""
+"""Selectors: the ``best`` scores of a plan ensemble, random or learned; and two that read the
+true world: the nearest hypothesis (``selector=oracle``) and the hindsight ceiling."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from mpl.method.execution import plan_context
+from mpl.method.execution import Rollouts, plan_context
 from mpl.method.features import observation_window
 from mpl.method.interfaces import FeatureSet, Observation, PlanPolicy, WorldState
 
@@ -60,7 +61,9 @@ class LearnedSelector:
 
 
 class OracleSelector:
-    """``selector=oracle``: a ceiling, not a method. Each plan scores minus the distance of the
+    """``selector=oracle``, the nearest hypothesis: not a method, and no ceiling either (the plan
+    whose hypothesis lies nearest the truth is not always one that succeeds: a learned ``best``
+    can beat it; :class:`HindsightSelector` is the ceiling). Each plan scores minus the distance of the
     world it was planned for (``path.info["hypothesis"]``) from the true world, so the plan whose
     hypothesis lies nearest the truth is followed first; each re-selection (once the switching
     rule sees no progress) passes to the nearest plan not yet chosen in the episode (the plans
@@ -94,4 +97,53 @@ class OracleSelector:
         scores = -np.array([self.distance(policy.path.info["hypothesis"], truth) for policy in ensemble])
         scores[list(self._chosen)] = -np.inf
         self._chosen.add(int(np.argmax(scores)))
+        return scores
+
+
+class HindsightSelector:
+    """``selector=hindsight``: the ceiling. At an episode's first selection and at each
+    re-selection it rolls every plan forward from the true current state in a scratch copy of the
+    world (``rollouts``, :class:`mpl.method.execution.Rollouts`: as the episode would follow it,
+    under the switching rule) and scores each by how its rollout ended: a plan that reaches the
+    goal scores minus its timesteps to the goal (the soonest wins), one that does not scores
+    below every such plan, minus its final distance to the goal (the nearest wins). Since the
+    scratch world steps exactly as the real one, the episode then does what the chosen rollout did.
+
+    Branch and bound: once a plan has reached the goal in k timesteps, the later ones are rolled
+    forward for at most k - 1 (only a sooner one could win). ``any_plan_succeeds``
+    (:class:`mpl.method.interfaces.PlanOutcomes`) says whether some plan reached the goal at the
+    episode's first selection, run alone from the start. ``history`` is 2 so that the first
+    selection, made from the first observation alone, is told from the re-selections.
+    """
+
+    privileged: ClassVar[bool] = True
+    history = 2
+    predicts_progress = False
+    fingerprint = ""
+    image_shape = None
+
+    def __init__(self, rollouts: Rollouts) -> None:
+        self.rollouts = rollouts
+        self.any_plan_succeeds: bool | None = None
+        self._running: int | None = None  # the plan the episode follows since the last selection
+
+    def best(
+        self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
+    ) -> np.ndarray:
+        if len(history) == 1:
+            self._running = None
+        start = self.rollouts.snapshot()
+        remaining = self.rollouts.max_steps - start.steps
+        scores, bound = np.full(len(ensemble), -np.inf), remaining
+        for i, policy in enumerate(ensemble):
+            if bound < 1:
+                break
+            outcome = self.rollouts(start, policy, running=i == self._running, steps=bound)
+            if outcome.reached:
+                scores[i], bound = -outcome.steps, outcome.steps - 1
+            else:
+                scores[i] = -(remaining + 1) - outcome.distance
+        if len(history) == 1:
+            self.any_plan_succeeds = bool(scores.max() > -(remaining + 1))
+        self._running = int(np.argmax(scores))
         return scores

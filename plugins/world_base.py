@@ -30,7 +30,7 @@ import numpy as np
 
 from mpl.core.checks import ConfigError, number, vector
 from mpl.core.geometry import hemisphere
-from mpl.method.interfaces import Observation, Shape, WorldState
+from mpl.method.interfaces import Observation, Shape, WorldSnapshot, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
 from plugins.sensors import DepthCamera
@@ -81,6 +81,8 @@ class ArticulatedObjectWorld(ABC):
         self._target = self.home.copy()
         self._recorded: dict | None = None
         self._state_id = 0  # counts the states the world has been in (executes and resets)
+        self._seed: int | None = None
+        self._actions: list[np.ndarray] = []  # executed since the reset: what a replay repeats
 
     def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
         """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
@@ -95,6 +97,7 @@ class ArticulatedObjectWorld(ABC):
         self._target = self.home.copy()
         self._recorded = None
         self._state_id += 1
+        self._seed, self._actions = seed, []
 
     @property
     def initial_joint(self) -> float:
@@ -131,6 +134,39 @@ class ArticulatedObjectWorld(ABC):
             self._substep(row)
         self._target = action.copy()
         self._state_id += 1
+        self._actions.append(self._target)
+
+    # -- the hindsight ceiling's scratch copies (mpl.method.interfaces.Rewindable) -----------------
+    def snapshot(self) -> WorldSnapshot:
+        """The true current state, as the environment's seed and the actions executed since its
+        reset: a fresh build of an environment that executes the same actions steps bitwise the
+        same in each engine here (an engine that restores its state exactly does it faster:
+        :meth:`_engine_state`)."""
+        if self.env is None:
+            raise RuntimeError("the world holds no environment yet: reset(seed) first")
+        return WorldSnapshot(len(self._actions), (self._seed, tuple(self._actions), self._engine_state()))
+
+    def restore(self, snapshot: WorldSnapshot) -> None:
+        """Into the state ``snapshot`` (of a world of this class and settings): rebuilt and replayed,
+        or where the engine saved its state, that state set (:meth:`_set_engine_state`)."""
+        seed, actions, engine = snapshot.state
+        if engine is None or seed != self._seed or self.env is None:
+            self.reset(seed)
+        if engine is None:
+            for action in actions:
+                self.execute(action)
+            return
+        self._set_engine_state(engine)
+        self._target, self._actions = actions[-1] if actions else self.home.copy(), list(actions)
+        self._state_id += 1
+
+    def _engine_state(self) -> object | None:
+        """The engine's full state, which :meth:`_set_engine_state` restores bitwise in another
+        world of the same environment; None (the default): the engine cannot, a restore replays."""
+        return None
+
+    def _set_engine_state(self, state: object) -> None:
+        raise NotImplementedError
 
     @abstractmethod
     def _build(self, env: ObjectEnvironment) -> None:

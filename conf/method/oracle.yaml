@@ -1,9 +1,9 @@
 # @package _global_
-# A ceiling, not one of the paper's methods: oracle selection (the plan whose hypothesis is
-# nearest the true world, read through the simulator's privileged channel), progress switching.
-# Its label marks it as a ceiling in every table and figure.
+# Not one of the paper's methods, and no ceiling: follow the plan whose hypothesis is nearest the
+# true world (read through the simulator's privileged channel), progress switching. The plan nearest
+# the truth is not always one that succeeds; the ceiling is method=hindsight.
 defaults:
   - override /switching: progress
   - override /selector: oracle
   - override /features: f1
-label: Oracle (ceiling)
+label: Nearest hypothesis

@@ -24,7 +24,7 @@ from mpl.method.interfaces import Task
 from mpl.records.stats import read_sample
 
 #: The table's rows, in order: a ceiling first, then the method, then what one would use instead.
-METHODS = ("Oracle (ceiling)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC")
+METHODS = ("Hindsight (ceiling)", "Nearest hypothesis", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC")
 UNCERTAINTIES = (0.0, 0.1)
 SWEEPS = ("methods", "rl", "bc")
 

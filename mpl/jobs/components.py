@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -11,7 +12,8 @@ from omegaconf import DictConfig, OmegaConf
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
 from mpl.jobs.store import PlanCache, plan_key_base
-from mpl.method.interfaces import Planner, Privileged, Selector, Simulator, SwitchingRule, Task
+from mpl.method.execution import Rollouts
+from mpl.method.interfaces import Planner, Privileged, Rewindable, Selector, Simulator, SwitchingRule, Task
 
 
 @dataclass
@@ -97,17 +99,34 @@ def privileged(target: str) -> bool:
     return bool(getattr(get_class(target), "privileged", False))
 
 
-def build_selector(cfg: DictConfig, simulator: Simulator, planner: Planner) -> Selector:
-    """The configured selector. One that declares ``privileged`` (a ceiling, ``selector=oracle``)
-    is handed the simulator's privileged channel (``truth``: that bound method alone) and the
-    planner's ``distance``; no other selector is handed anything of the simulator."""
+def build_selector(cfg: DictConfig, simulator: Simulator, planner: Planner, task: Task | None = None) -> Selector:
+    """The configured selector. One that declares ``privileged`` (a ceiling, ``selector=hindsight``,
+    or ``selector=oracle``) is handed, of the privileged channel, what its constructor names:
+    the simulator's ``truth`` (that bound method alone) and the planner's ``distance``, or
+    ``rollouts`` (:func:`rollouts`); no other selector is handed anything of the simulator."""
     target = str(cfg.selector._target_)
     if not privileged(target):
         return instantiate(cfg.selector, _convert_="all")
     if not isinstance(simulator, Privileged):
         raise ConfigError(f"selector={_option('selector', target)} reads the true world through the simulator's truth(), which "
                           f"simulator={_option('simulator', str(cfg.simulator._target_))} does not offer")
-    return instantiate(cfg.selector, truth=simulator.truth, distance=planner.distance, _convert_="all")
+    channel = {"truth": lambda: simulator.truth, "distance": lambda: planner.distance,
+               "rollouts": lambda: rollouts(cfg, simulator, task or build_task(cfg))}
+    wanted = inspect.signature(get_class(target)).parameters.values()
+    names = set(channel) if any(p.kind is p.VAR_KEYWORD for p in wanted) else {p.name for p in wanted} & set(channel)
+    return instantiate(cfg.selector, **{name: channel[name]() for name in sorted(names)}, _convert_="all")
+
+
+def rollouts(cfg: DictConfig, simulator: Simulator, task: Task) -> Rollouts:
+    """The hindsight ceiling's part of the privileged channel: plans rolled forward in a scratch
+    copy of ``simulator`` (a second instance of the configured one, without sensors, built when
+    first used) under the configured switching rule, within the episode's ``eval.max_steps``."""
+    if not isinstance(simulator, Rewindable):
+        raise ConfigError(f"selector={_option('selector', str(cfg.selector._target_))} rolls plans forward in a copy of the "
+                          f"world, which simulator={_option('simulator', str(cfg.simulator._target_))} cannot make "
+                          "(no snapshot() and restore())")
+    return Rollouts(simulator, lambda: instantiate(cfg.simulator, task=task, _convert_="all"),
+                    instantiate(cfg.switching, _convert_="all"), task.goal, int(cfg.eval.max_steps))
 
 
 def build_components(cfg: DictConfig) -> Components:
@@ -115,7 +134,7 @@ def build_components(cfg: DictConfig) -> Components:
     task = build_task(cfg)
     simulator = build_simulator(cfg, task)
     planner = instantiate(cfg.planner, task=task, control_dt=simulator.control_dt, _convert_="all")
-    selector = build_selector(cfg, simulator, planner)
+    selector = build_selector(cfg, simulator, planner, task)
     check_images(selector, simulator)
     return Components(
         task=task,

@@ -22,7 +22,7 @@ from mpl.jobs.schema import Split
 from mpl.jobs.store import EpisodeStore, episode_key
 from mpl.method.ensemble import create_ensemble, save_plans
 from mpl.method.execution import Episode, FailedEpisode, run_episode
-from mpl.method.interfaces import Task
+from mpl.method.interfaces import PlanOutcomes, Task
 from mpl.records.recording import EpisodeRecorder
 from mpl.records.summary import EpisodeRecord
 
@@ -90,6 +90,7 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         planning_time=ensemble.planning_time,  # plans are made when first used, mostly in the episode
         wall_time=time.perf_counter() - start,
         recording=recording,
+        any_plan_succeeds=components.selector.any_plan_succeeds if isinstance(components.selector, PlanOutcomes) else None,
     )
     episode.info["unreadable_plans"] = _unreadable_plans(components) - unreadable
     return record, episode

@@ -2,13 +2,26 @@
 
 from __future__ import annotations
 
+import copy
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from mpl.method.interfaces import Goal, Observation, Planner, PlanPolicy, Selector, SimulationError, Simulator, SwitchingRule
+from mpl.method.interfaces import (
+    Goal,
+    Observation,
+    Outcome,
+    Planner,
+    PlanPolicy,
+    Rewindable,
+    Selector,
+    SimulationError,
+    Simulator,
+    SwitchingRule,
+    WorldSnapshot,
+)
 
 
 def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
@@ -79,6 +92,82 @@ class FailedEpisode:
     traceback: str
 
 
+def follow(
+    sim: Simulator,
+    policy: PlanPolicy,
+    rule: SwitchingRule,
+    goal: Goal,
+    obs: Observation,
+    t: int,
+    until: int,
+    seen: Callable[[int, Observation, np.ndarray, np.ndarray], None] | None = None,
+) -> tuple[Observation, int]:
+    """Algorithm 1, lines 9-12: execute ``policy`` from ``obs`` (at timestep ``t``) while ``rule``
+    sees progress, until the goal is reached or timestep ``until``; returns the last observation
+    and its timestep. ``seen(t, obs, obs.vector(), action)`` sees each timestep's action and the
+    observation after it. The episode's loop and the hindsight ceiling's rollouts both run plans so."""
+    while t < until:
+        action = policy.act(obs)
+        sim.execute(action)
+        t += 1
+        obs = sim.observe()
+        vector = obs.vector()
+        if not np.isfinite(vector).all():
+            raise SimulationError(f"the simulator returned a non-finite observation at timestep {t}")
+        if seen:
+            seen(t, obs, vector, action)
+        if goal.reached(obs) or not rule.progress(obs, policy, goal):
+            break
+    return obs, t
+
+
+class Rollouts:
+    """The hindsight ceiling's privileged channel: plans rolled forward from the true current state
+    in a scratch copy of the world, the real episode untouched.
+
+    ``world`` is the episode's simulator, ``scratch`` a second instance of it (same class and
+    settings; built when first needed by ``make_scratch``), both :class:`Rewindable`. A rollout
+    restores the scratch world to a :meth:`snapshot` of the real one and follows one plan there as
+    the episode would (:func:`follow`, a copy of the plan and of the switching ``rule``): entered
+    at the state unless it is the plan running there, then until the goal, until the rule sees no
+    progress, or until the episode's ``max_steps``, whichever comes first.
+    """
+
+    def __init__(self, world: Simulator, make_scratch: Callable[[], Simulator], rule: SwitchingRule, goal: Goal,
+                 max_steps: int) -> None:
+        if not isinstance(world, Rewindable):
+            raise TypeError(f"{type(world).__name__} offers no snapshot() and restore(): no scratch copy of it can be made")
+        self.world: Rewindable = world
+        self.rule, self.goal, self.max_steps = rule, goal, max_steps
+        self._make_scratch = make_scratch
+        self._scratch: Rewindable | None = None
+
+    def snapshot(self) -> WorldSnapshot:
+        """The real world's true current state."""
+        return self.world.snapshot()
+
+    def __call__(self, start: WorldSnapshot, policy: PlanPolicy, running: bool, steps: int) -> Outcome:
+        """Roll ``policy`` forward from ``start`` for at most ``steps`` timesteps (and no further
+        than the episode's end); ``running``: it is the plan the episode is executing at ``start``,
+        which a re-selection of it keeps tracking, not re-entering."""
+        scratch = self._scratch or self._made()
+        scratch.restore(start)
+        obs = scratch.observe()
+        policy, rule = copy.deepcopy(policy), copy.deepcopy(self.rule)
+        if not running:
+            policy.enter(obs)
+        rule.reset(obs, policy, self.goal)
+        obs, t = follow(scratch, policy, rule, self.goal, obs, start.steps, min(start.steps + steps, self.max_steps))
+        return Outcome(self.goal.reached(obs), t - start.steps, self.goal.distance(obs))
+
+    def _made(self) -> Rewindable:
+        scratch = self._make_scratch()
+        if not isinstance(scratch, Rewindable) or type(scratch) is not type(self.world):
+            raise TypeError(f"a scratch copy of a {type(self.world).__name__} must be another, not {type(scratch).__name__}")
+        self._scratch = scratch
+        return scratch
+
+
 def run_episode(
     sim: Simulator,
     ensemble: Sequence[PlanPolicy],
@@ -113,7 +202,18 @@ def run_episode(
     history: deque[Observation] = deque([obs], maxlen=max(1, selector.history))
     segments: list[Segment] = []
     policy: PlanPolicy | None = None
-    t = 0
+    t = start = 0
+    passed: list[tuple[int, np.ndarray, float, np.ndarray | None]] = []  # the running segment's probes
+
+    def seen(step: int, new: Observation, vector: np.ndarray, action: np.ndarray) -> None:
+        actions.append(action)
+        if observer:
+            observer(step, new)
+        trace.append(vector)
+        history.append(new)
+        if probe_every and (step - start) % probe_every == 0 and step < max_steps and policy is not None:
+            passed.append((step, plan_context(new, policy), goal.distance(new), new.depth))
+
     while t < max_steps and not goal.reached(obs):
         if segments and len(ensemble) == 1 and unstick_noise > 0 and planner is not None:
             ensemble[0] = planner.make_policy(planner.perturb(base_path, unstick_noise, rng))
@@ -124,25 +224,11 @@ def run_episode(
             policy.enter(obs)
         rule.reset(obs, policy, goal)
         start, start_distance, context, image = t, goal.distance(obs), plan_context(obs, policy), obs.depth
-        passed: list[tuple[int, np.ndarray, float, np.ndarray | None]] = []
-        while t < max_steps:
-            actions.append(policy.act(obs))
-            sim.execute(actions[-1])
-            t += 1
-            obs = sim.observe()
-            vector = obs.vector()
-            if not np.isfinite(vector).all():
-                raise SimulationError(f"the simulator returned a non-finite observation at timestep {t}")
-            if observer:
-                observer(t, obs)
-            trace.append(vector)
-            history.append(obs)
-            if goal.reached(obs) or not rule.progress(obs, policy, goal):
-                break
-            if probe_every and (t - start) % probe_every == 0 and t < max_steps:
-                passed.append((t, plan_context(obs, policy), goal.distance(obs), obs.depth))
+        passed.clear()
+        obs, t = follow(sim, policy, rule, goal, obs, t, max_steps, seen)
         end_distance = goal.distance(obs)
-        probes = [Probe(step, ctx, distance - end_distance, depth) for step, ctx, distance, depth in passed]
+        probes = [Probe(step, ctx, distance - end_distance, depth) for step, ctx, distance, depth in passed
+                  if step < t]  # a probe is of a state the plan ran on from
         segments.append(Segment(choice, start, t, start_distance - end_distance, float(scores[choice]), context, image,
                                 probes))
     return Episode(

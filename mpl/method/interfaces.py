@@ -368,3 +368,51 @@ class Selector(Protocol):
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
     ) -> np.ndarray:
         """One score per plan; the plan with the highest score is executed."""
+
+
+# -- The hindsight ceiling's part of the privileged channel (``selector=hindsight``) -----------------
+# A ceiling that tries every plan before it picks one: the true world is copied into a second
+# world of the same environment (a scratch copy), each plan is rolled forward there, and the real
+# episode follows the one that did best. See :class:`mpl.method.execution.Rollouts`.
+
+
+@dataclass(frozen=True)
+class WorldSnapshot:
+    """A world's true state at one instant, as :meth:`Rewindable.snapshot` took it: ``steps``
+    timesteps after its environment's ``reset``; ``state`` is the engine's own (what ``restore`` reads)."""
+
+    steps: int
+    state: Any = field(repr=False)
+
+
+@runtime_checkable
+class Rewindable(Simulator, Protocol):
+    """A simulator whose true state can be copied into a second instance of itself (the same
+    class and settings), which then steps exactly (bitwise) as the first would have from there.
+    Only the hindsight ceiling uses it, through :class:`mpl.method.execution.Rollouts`."""
+
+    def snapshot(self) -> WorldSnapshot:
+        """The true current state of this world; taking it changes nothing of the world."""
+
+    def restore(self, snapshot: WorldSnapshot) -> None:
+        """Put this world into the state ``snapshot`` (taken of a world of the same class and
+        settings, possibly another instance): its environment, physics and last action."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How one plan's rollout ended: the goal reached after ``steps`` timesteps, or not reached
+    (the plan lost control, or the steps allowed ran out), ``distance`` from the goal at its end."""
+
+    reached: bool
+    steps: int
+    distance: float
+
+
+@runtime_checkable
+class PlanOutcomes(Protocol):
+    """A selector that knows, once an episode's first selection is made, whether at least one plan
+    of its ensemble, run alone from the start (under the switching rule), reaches the goal:
+    ``any_plan_succeeds`` (None before that). Its episodes' records carry it."""
+
+    any_plan_succeeds: bool | None

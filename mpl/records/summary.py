@@ -31,6 +31,9 @@ class EpisodeRecord:
     wall_time: float
     recording: str = ""
     error: str = ""
+    #: Whether some plan of the ensemble, run alone from the start, reached the goal: known to a
+    #: selector that tries them (:class:`mpl.method.interfaces.PlanOutcomes`); None otherwise.
+    any_plan_succeeds: bool | None = None
 
 
 def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
@@ -50,7 +53,14 @@ def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
         "std_distance_to_goal": float(distance.std()),
         "mean_switches": float(np.mean([r.n_switches for r in records])),
         "n_errors": sum(1 for r in records if r.error),
+        **_share("any_plan_succeeds", [r.any_plan_succeeds for r in records]),
     }
+
+
+def _share(name: str, values: Sequence[bool | None]) -> dict[str, float]:
+    """``{name: the share of the known values that are true}``; nothing where none is known."""
+    known = [v for v in values if v is not None]
+    return {name: float(np.mean(known))} if known else {}
 
 
 def format_table(rows: Mapping[str, Mapping[str, float]]) -> str:

@@ -19,6 +19,7 @@ with one error that says so (:func:`rendering_error`).
 
 from __future__ import annotations
 
+import copy
 import functools
 import os
 import re
@@ -215,3 +216,10 @@ class MujocoWorld(ArticulatedObjectWorld):
     def _substep(self, targets: list[float]) -> None:
         self.data.ctrl[: len(targets)] = targets
         mujoco.mj_step(self.model, self.data)
+
+    # -- the hindsight ceiling's scratch copies: MuJoCo copies its state exactly -------------------
+    def _engine_state(self) -> mujoco.MjData:
+        return copy.copy(self.data)
+
+    def _set_engine_state(self, state: mujoco.MjData) -> None:
+        mujoco.mj_copyData(self.data, self.model, state)
