@@ -1,4 +1,4 @@
-"""selector=oracle: the ceiling that reads the true world through the simulator's privileged channel."""
+"""selector=oracle: the nearest hypothesis, read of the true world through the simulator's privileged channel."""
 
 from dataclasses import replace
 
@@ -98,18 +98,20 @@ def test_the_oracle_follows_the_plans_nearest_the_truth_first(oracle):
 
 
 def test_only_a_selector_that_declares_it_is_handed_the_channel(tmp_path):
-    assert [option for option in SELECTORS if privileged(str(compose_config(f"selector={option}").selector._target_))] == ["oracle"]
+    assert [o for o in SELECTORS if privileged(str(compose_config(f"selector={o}").selector._target_))] == ["hindsight", "oracle"]
     plain = build_components(compose_config("selector._target_=tests.test_oracle.KeywordSelector"))
     assert plain.selector.handed == {}
     ceiling = build_components(compose_config("selector._target_=tests.test_oracle.PrivilegedKeywordSelector"))
     handed = ceiling.selector.handed
-    assert set(handed) == {"truth", "distance"}
+    assert set(handed) == {"truth", "distance", "rollouts"}  # all of it, to a constructor that takes any keyword
     assert handed["truth"].__self__ is ceiling.simulator and handed["truth"].__func__ is type(ceiling.simulator).truth
     assert handed["distance"].__self__ is ceiling.planner
+    assert handed["rollouts"].world is ceiling.simulator
+    assert set(vars(build_components(compose_config("method=oracle")).selector)) == {"truth", "distance", "_chosen"}
 
 
-@pytest.mark.parametrize("option", [o for o in SELECTORS if o != "oracle"])
-def test_no_configured_selector_but_the_oracle_holds_anything_of_the_simulator(option, tmp_path):
+@pytest.mark.parametrize("option", [o for o in SELECTORS if o not in ("oracle", "hindsight")])
+def test_no_configured_selector_but_the_privileged_ones_holds_anything_of_the_simulator(option, tmp_path):
     model = ProgressRegressor(29, feature_set="F1").save(tmp_path / "f1.pt")
     components = build_components(compose_config(f"selector={option}", f"models.f1={model}"))
     sim = components.simulator
@@ -122,9 +124,9 @@ def test_a_simulator_without_the_channel_is_refused_the_oracle():
         build_components(compose_config("method=oracle", "simulator._target_=tests.test_oracle.WorldWithoutTruth"))
 
 
-def test_the_preset_marks_the_oracle_a_ceiling_and_keys_its_episodes_apart():
+def test_the_preset_labels_the_oracle_the_nearest_hypothesis_and_keys_its_episodes_apart():
     cfg, baseline = compose_config("method=oracle"), compose_config("method=rand_progress")
-    assert "ceiling" in cfg.label.lower() and cfg.switching == baseline.switching
+    assert cfg.label == "Nearest hypothesis" and cfg.switching == baseline.switching
     assert OracleSelector.fingerprint == ""
     assert episode_key(cfg, OracleSelector.fingerprint) != episode_key(baseline, "")
 
@@ -151,7 +153,7 @@ def _successes(method: str, n_envs: int) -> int:
     return sum(run_one(components, cfg, index)[0].success for index in range(n_envs))
 
 
-def test_the_ceiling_closes_at_least_as_many_doors_as_rand_progress_at_10_cm():
+def test_the_nearest_hypothesis_closes_at_least_as_many_doors_as_rand_progress_at_10_cm():
     # Measured (SAPIEN, +-10 cm, the first 20 val environments): Oracle 20/20, RandProgress 17/20; an oracle
     # that always re-chose the nearest plan left a stalled plan in control and closed 15.
     oracle, baseline = _successes("oracle", 20), _successes("rand_progress", 20)

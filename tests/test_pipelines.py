@@ -19,7 +19,7 @@ from tests.conftest import run_py
 from tests.test_sensors import needs_egl
 
 TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]', "paper.cores=2", "eval.workers=2"]
-#: The paper's meta-policy sweep at two of its five uncertainties (8 jobs, not 20): ±10 cm, which
+#: The paper's meta-policy sweep at two of its five uncertainties (12 jobs, not 30): ±10 cm, which
 #: its claims single out, and one other, for the claims averaged over uncertainties.
 PAPER = [*TINY, '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]']
 
@@ -53,9 +53,11 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     folders = {f.name.rsplit("-", 1)[0]: f for f in (shared / "paper" / "cabinet_door").iterdir() if f.is_dir()}
     assert not (folders["collect"] / STEP_LOG).exists() and not (folders["ablation"] / STEP_LOG).exists()
     assert "trained best-F1" in (folders["train_f1"] / STEP_LOG).read_text() and "[train_f1] done after" in proc.stdout
-    # paper.step_overrides.meta_policy reached that step alone: 4 methods x its 2 uncertainties
+    # paper.step_overrides.meta_policy reached that step alone: 6 methods (4 and the two that read the truth) x its 2
+    # uncertainties; the hindsight ceiling's rows say how often some plan alone succeeds
     meta = [json.loads(f.read_text()) for f in folders["meta_policy"].glob("*/summary.json")]
-    assert sorted({m["uncertainty"] for m in meta}) == [0.05, 0.1] and len(meta) == 8
+    assert sorted({m["uncertainty"] for m in meta}) == [0.05, 0.1] and len(meta) == 12
+    assert {m["method"] for m in meta if "any_plan_succeeds" in m} == {"Hindsight (ceiling)"}
     assert "task.uncertainty=0.05,0.10" not in json.loads((folders["ablation"] / DONE).read_text())["cmd"]
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER)
     assert again.returncode == 0, again.stderr[-3000:]
@@ -168,7 +170,8 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
 
 def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     """``+experiment=baselines`` at a tiny size: the paper's collection and trainings, the ensemble
-    methods (the oracle marked a ceiling), SAC, PPO and BC on the same test environments at ±0 and ±10 cm."""
+    methods (the hindsight ceiling and the nearest hypothesis with them), SAC, PPO and BC on the same test environments
+    at ±0 and ±10 cm."""
     root = tmp_path / "paper"
     rl = '+paper.step_overrides.rl=["rl.timesteps=128","+rl.hyperparameters.ppo.n_steps=64","+rl.hyperparameters.ppo.batch_size=32"]'
     bc = '+paper.step_overrides.bc=["bc.episodes=6","bc.epochs=3"]'
@@ -185,8 +188,8 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
         budget = sum(int(row["steps"]) for row in csv.DictReader(f))  # the skill's own experience
     assert commands["rl"].index(f"rl.timesteps={budget}") < commands["rl"].index("rl.timesteps=128")  # which wins
     report = (root / "cabinet_door" / "baselines_report.md").read_text()
-    for method in ("Oracle \\(ceiling\\)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
+    for method in ("Hindsight \\(ceiling\\)", "Nearest hypothesis", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
         assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method
-    assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 6
+    assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 7
     assert "## Data efficiency" in report and re.search(r"^\| LearnedF2 \| 3 \| \d+ \(\d+ / \d+\) \|", report, re.M)
     assert (root / "cabinet_door" / "data_efficiency.png").stat().st_size > 1000

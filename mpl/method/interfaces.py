@@ -280,9 +280,10 @@ class Simulator(Protocol):
 class Privileged(Protocol):
     """A simulator's privileged channel: the true world, which the robot never sees.
 
-    Only a ceiling reads it (``selector=oracle``): a selector class that declares
-    ``privileged = True`` is handed :meth:`truth` (that bound method alone, not the simulator)
-    by ``mpl.jobs.components.build_components``; no other selector is.
+    Only the selectors that read the truth do (``selector=oracle``, ``selector=hindsight``): a
+    selector class that declares ``privileged = True`` is handed :meth:`truth` (that bound method
+    alone, not the simulator), or the scratch copies of :class:`Rewindable`, whichever its
+    constructor names, by ``mpl.jobs.components.build_components``; no other selector is.
     """
 
     def truth(self) -> WorldState:
@@ -357,7 +358,8 @@ class Selector(Protocol):
     digest of whatever decides its scores beyond its config (a learned model's weights, ``""``
     when the config decides everything), which the episode cache keys on. A ceiling's class
     declares ``privileged = True``: only such a selector is built with the simulator's
-    :meth:`Privileged.truth` and the planner's :meth:`Planner.distance` (``truth=``, ``distance=``).
+    :meth:`Privileged.truth` and the planner's :meth:`Planner.distance` (``truth=``, ``distance=``),
+    or with ``rollouts=`` (:class:`mpl.method.execution.Rollouts`), whichever its constructor names.
     """
 
     history: int
