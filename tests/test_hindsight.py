@@ -12,9 +12,10 @@ from mpl.method.ensemble import create_ensemble
 from mpl.method.execution import run_episode
 from mpl.records.summary import summarize
 from plugins.selectors import HindsightSelector, RandomSelector
-from tests.conftest import SIMULATORS, compose_config
+from tests.conftest import CONF, SIMULATORS, compose_config
 
 VAL = 2000
+SKILLS = sorted(f.stem for f in (CONF / "skill").glob("*.yaml"))
 
 
 def _setup(simulator: str, *overrides: str):
@@ -109,6 +110,20 @@ def test_the_ceiling_follows_the_plan_whose_rollout_is_best_and_does_what_it_did
             assert episode.success and episode.steps == outcomes[best].steps and len(episode.segments) == 1
         assert episode.distance_to_goal <= min(o.distance for o in outcomes) or episode.success
         assert goal.reached(components.simulator.observe()) == episode.success
+
+
+@pytest.mark.parametrize("skill", SKILLS)
+def test_the_ceiling_runs_every_skill(skill):
+    _, components, rollouts = _setup("mujoco", f"skill={skill}", "eval.max_steps=20")
+    seed = environment_seed(VAL, 0)
+    ensemble = _ensemble(components, seed, 3)
+    start = rollouts.snapshot()
+    ends = [rollouts(start, policy, running=False, steps=20) for policy in ensemble]
+    episode = _episode(components, ensemble, components.selector, seed, 20)
+    first = episode.segments[0]
+    assert first.end - first.start == ends[first.plan].steps  # the real plan ran as its rollout
+    assert not any(e.reached for e in ends) or episode.success
+    assert components.selector.any_plan_succeeds == any(e.reached for e in ends)
 
 
 def test_an_episode_record_carries_whether_any_plan_alone_succeeds():
