@@ -183,6 +183,15 @@ def check_urdf(text: str, joint: str, source: str) -> ET.Element:
     return root
 
 
+def urdf_assets(path: Path, root: ET.Element) -> tuple[str, ...]:
+    """The files a URDF at ``path`` makes a reader read: itself and every mesh it names
+    (``<mesh filename>``, relative to its folder or ``file://``; ``package://`` names, which only
+    a package map resolves, are left out)."""
+    meshes = {m.get("filename", "") for m in root.iter("mesh")}
+    local = [name.removeprefix("file://") for name in meshes if name and "://" not in name.removeprefix("file://")]
+    return tuple(sorted({str(path.resolve()), *(str((path.parent / name).resolve()) for name in local)}))
+
+
 def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:
     """The URDF text with ``joint``'s ``<dynamics>`` set to ``friction`` and ``damping`` (visuals dropped)."""
     root = ET.fromstring(ET.tostring(root))

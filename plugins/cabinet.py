@@ -18,7 +18,16 @@ import numpy as np
 
 from mpl.core.checks import ConfigError, interval, number, vector
 from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, rot_z, with_dynamics, write_urdf
+from plugins.articulated import (
+    ArticulatedObject,
+    cabinet_urdf,
+    check_urdf,
+    robot_name,
+    rot_z,
+    urdf_assets,
+    with_dynamics,
+    write_urdf,
+)
 
 
 @dataclass(frozen=True)
@@ -163,6 +172,8 @@ class CabinetTask(ABC):
     observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
     geometry: object
     success_threshold: float
+    #: The files the task reads (a user's URDF and its meshes); none for a generated cabinet.
+    assets: tuple[str, ...] = ()
 
     def _set_common(self, nominal_position: Sequence[float], nominal_yaw: float, uncertainty: float,
                     friction: Sequence[float], damping: Sequence[float], reference_orientation: Sequence[float]) -> None:
@@ -269,6 +280,8 @@ class CabinetDoorTask(CabinetTask):
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
         self._user_urdf = _user_urdf(object or {})
+        if self._user_urdf is not None:
+            self.assets = urdf_assets(Path(object["urdf"]).expanduser(), self._user_urdf[0])
         if self._user_urdf is not None and self.width_uncertainty > 0:
             raise ConfigError("task.width_uncertainty must be 0 with task.object.urdf: a user's URDF has no width to vary")
         self.initial_door_angle, self.success_threshold = self._angles(initial_door_angle, success_threshold)

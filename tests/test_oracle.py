@@ -126,7 +126,7 @@ def test_the_preset_marks_the_oracle_a_ceiling_and_keys_its_episodes_apart():
     cfg, baseline = compose_config("method=oracle"), compose_config("method=rand_progress")
     assert "ceiling" in cfg.label.lower() and cfg.switching == baseline.switching
     assert OracleSelector.fingerprint == ""
-    assert episode_key(cfg, OracleSelector.fingerprint) != episode_key(baseline, "")
+    assert episode_key(cfg, OracleSelector.fingerprint, ()) != episode_key(baseline, "", ())
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)

@@ -94,8 +94,8 @@ def test_without_an_egl_device_the_camera_is_refused_saying_so(tmp_path):
 def test_episode_keys_hold_the_sensor_and_plan_keys_do_not():
     off, on = compose_config("simulator=mujoco"), compose_config("simulator=mujoco", "sensors=depth")
     wide = compose_config("simulator=mujoco", "sensors=depth", "sensors.width=64")
-    assert len({episode_key(off, ""), episode_key(on, ""), episode_key(wide, "")}) == 3
-    assert plan_key_base(off) == plan_key_base(on) == plan_key_base(wide)
+    assert len({episode_key(off, "", ()), episode_key(on, "", ()), episode_key(wide, "", ())}) == 3
+    assert plan_key_base(off, ()) == plan_key_base(on, ()) == plan_key_base(wide, ())
 
 
 @pytest.fixture(scope="module")

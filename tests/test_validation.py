@@ -33,6 +33,8 @@ BAD_INPUTS = [
     (["seeds.val=1000"], "seeds.train, seeds.val and seeds.test must differ"),
     (["switching.window=0"], "switching.window must be an integer >= 1"),
     (["record.episodes=[-1]"], "record.episodes must be 'auto' or a list of episode indices >= 0"),
+    (["eval.n_envs=3", "record.episodes=[1,3]"],
+     "record.episodes: episode(s) [3] outside the 3 episodes of eval.n_envs=3; allowed: indices 0 to 2, or 'auto'"),
     (["sweep_plot=pie"], ("sweep_plot: 'pie' is not a sweep figure",
                           "expected one of [methods, uncertainty, yaw_uncertainty, width_uncertainty]")),
     (["planner.velocity_scale=2"], "planner.velocity_scale must be a finite number in (0, 1], got 2"),

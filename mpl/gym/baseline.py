@@ -29,11 +29,11 @@ from stable_baselines3.common.logger import CSVOutputFormat, KVWriter, Logger
 from stable_baselines3.common.monitor import Monitor
 
 from mpl.core.checks import ConfigError
-from mpl.core.version import code_version
 from mpl.gym.env import MplEnv
 from mpl.jobs.app import choices, job_params, task_point
-from mpl.jobs.components import axis_values
-from mpl.jobs.store import digest, job_key
+from mpl.jobs.components import axis_values, build_task
+from mpl.jobs.keys import result_key
+from mpl.jobs.store import job_key
 from mpl.records.summary import EpisodeRecord, format_table, summarize, write_episodes, write_summary
 from mpl.records.tracking import JobRun, flatten, job_run, log_config
 
@@ -72,10 +72,10 @@ def hyperparameters(cfg: DictConfig) -> dict[str, Any]:
 def policy_key(cfg: DictConfig) -> str:
     """What decides the trained policy: training's config (not ``task.uncertainty``, which only evaluation uses) and the code."""
     train = training_config(cfg)
-    sections = {k: OmegaConf.select(train, k) for k in ("task", "simulator", "sensors", "gym", "seeds", "seed")}
-    return digest({**{k: OmegaConf.to_container(v, resolve=True) if isinstance(v, DictConfig) else v for k, v in sections.items()},
-                   "max_steps": int(cfg.eval.max_steps), "algorithm": str(cfg.rl.algorithm), "timesteps": int(cfg.rl.timesteps),
-                   "train_envs": int(cfg.rl.train_envs), "hyperparameters": hyperparameters(cfg), "code": code_version()})
+    return result_key(train, ("task", "simulator", "sensors", "gym", "seeds", "seed"), build_task(train).assets,
+                      {"max_steps": int(cfg.eval.max_steps), "algorithm": str(cfg.rl.algorithm),
+                       "timesteps": int(cfg.rl.timesteps), "train_envs": int(cfg.rl.train_envs),
+                       "hyperparameters": hyperparameters(cfg)})
 
 
 def new_agent(cfg: DictConfig, env) -> BaseAlgorithm:
@@ -161,7 +161,7 @@ def baseline_job(cfg: DictConfig, out: Path, name: str, params: Mapping[str, obj
     torch.set_num_threads(1)  # small networks: a second thread does not help, and on shared cores it costs much
     env = MplEnv(cfg)
     task = env.task
-    with job_run(cfg, f"{cfg.name} {name} {task_point(cfg, task)}", out, job_key(cfg, "", extra)) as run:
+    with job_run(cfg, f"{cfg.name} {name} {task_point(cfg, task)}", out, job_key(cfg, "", task.assets, extra=extra)) as run:
         if run:
             run.log_params({**job_params(cfg, name, task), **params})
             log_config(run, cfg, out)

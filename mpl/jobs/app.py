@@ -94,7 +94,7 @@ def evaluate_job(cfg: DictConfig, out: Path) -> dict:
     prestart(cfg, components)
     label, task = method_label(cfg), components.task
     with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, task)}{size_suffix(cfg)}", out,
-                 job_key(cfg, components.selector.fingerprint)) as run:
+                 job_key(cfg, components.selector.fingerprint, components.task.assets)) as run:
         _start(cfg, out, label, task, run)
         start = time.perf_counter()
         records, traces = [], []
@@ -133,7 +133,7 @@ def collect_job(cfg: DictConfig, out: Path) -> dict:
     prestart(cfg, components)
     label = method_label(cfg)
     with job_run(cfg, f"{cfg.name} {label} {task_point(cfg, components.task)} n={cfg.eval.n_envs}", out,
-                 job_key(cfg, components.selector.fingerprint)) as run:
+                 job_key(cfg, components.selector.fingerprint, components.task.assets)) as run:
         _start(cfg, out, label, components.task, run)
         dataset, records = collect(cfg, components=components)
         path = dataset.save(out / "dataset.npz")
@@ -161,8 +161,7 @@ def train_job(cfg: DictConfig, out: Path) -> dict:
     featurize(dataset, features)  # a feature set the dataset cannot feed fails here too
     build_model(cfg, features, dataset)
     label = f"best-{type(features).__name__}"
-    key = job_key(cfg, "", {"dataset": dataset.digest(), "train": OmegaConf.to_container(cfg.train, resolve=True),
-                        "model": OmegaConf.to_container(cfg.model, resolve=True)})
+    key = job_key(cfg, "", task.assets, ("train", "model"), {"dataset": dataset.digest()})
     with job_run(cfg, f"{cfg.name} {label} ({len(dataset)} samples)", out, key) as run:
         _start(cfg, out, label, task, run)
         if run:

@@ -10,6 +10,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
+from mpl.jobs.keys import provenance
 from mpl.jobs.store import PlanCache, plan_key_base
 from mpl.method.interfaces import Planner, Privileged, Selector, Simulator, SwitchingRule, Task
 
@@ -123,5 +124,6 @@ def build_components(cfg: DictConfig) -> Components:
         planner=planner,
         selector=selector,
         switching=instantiate(cfg.switching, _convert_="all"),
-        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg), plugin_packages(cfg)) if cfg.cache.plans else None,
+        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg, task.assets), plugin_packages(cfg), provenance(cfg))
+        if cfg.cache.plans else None,
     )

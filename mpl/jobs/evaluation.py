@@ -18,8 +18,9 @@ from mpl.core.rng import environment_seed, stream
 from mpl.jobs.components import Components, build_components
 from mpl.jobs.executors import Job
 from mpl.jobs.faults import inject
+from mpl.jobs.keys import provenance, value_digest
 from mpl.jobs.schema import Split
-from mpl.jobs.store import EpisodeStore, episode_key
+from mpl.jobs.store import EpisodeStore, KeyConflict, episode_key
 from mpl.method.ensemble import create_ensemble, save_plans
 from mpl.method.execution import Episode, FailedEpisode, run_episode
 from mpl.method.interfaces import Task
@@ -109,6 +110,16 @@ def _holds_episode(cfg: DictConfig, index: int, value: object) -> bool:
     return record.index == index and record.env_seed == seed and isinstance(episode, (Episode, FailedEpisode))
 
 
+def episode_identity(value: tuple[EpisodeRecord, Episode | FailedEpisode]) -> str:
+    """What of a stored episode its key decides: all but its timings (planning and wall time) and
+    the unreadable cache entries it met; so a recorded episode, run again, must reproduce it."""
+    record, episode = value
+    record = dataclasses.replace(record, planning_time=0.0, wall_time=0.0, recording="")
+    if isinstance(episode, Episode):
+        episode = dataclasses.replace(episode, info={k: v for k, v in episode.info.items() if k != "unreadable_plans"})
+    return value_digest((record, episode))
+
+
 def failed_record(cfg: DictConfig, task: Task, index: int, error: str) -> EpisodeRecord:
     """A failed episode: no success, the step limit used up, the object counted as untouched
     (``task.initial_distance`` from the goal)."""
@@ -121,6 +132,8 @@ def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int
     """:func:`run_one` with the configured faults; an exception becomes a failed episode."""
     try:
         return run_one(inject(cfg, components, index, attempt, in_worker), cfg, index)
+    except KeyConflict:
+        raise  # a cache bug, not a bad episode: the job stops
     except Exception as err:  # noqa: BLE001 - one bad episode must not stop a sweep
         message = f"{type(err).__name__}: {err}"
         return failed_record(cfg, components.task, index, message), FailedEpisode(message, traceback.format_exc(limit=3))
@@ -142,7 +155,8 @@ def _episode_store(cfg: DictConfig, components: Components) -> EpisodeStore | No
     if not cfg.cache.episodes:
         return None
     valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
-    return EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint), valid)
+    return EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint, components.task.assets),
+                        valid, episode_identity, provenance(cfg))
 
 
 def prestart(cfg: DictConfig, components: Components) -> None:
@@ -168,7 +182,8 @@ def iter_episodes(
     Episodes finished by an earlier run of the same configuration (``cache.episodes``) are
     reused, and every new one is stored as soon as it finishes, so an interrupted run resumes.
     A stored episode is this run's result, never its files: its recording is made only when this
-    run's ``record.episodes`` names it (and then the episode is run, not read from the cache).
+    run's ``record.episodes`` names it (and then the episode is run, not read from the cache, and
+    must reproduce the stored one: :class:`~mpl.jobs.store.KeyConflict` otherwise).
     Unreadable cache entries are recomputed and counted in one line at the end.
     ``components`` (built from ``cfg`` if not given) run the episodes when there is one worker;
     building them first also checks every plugin's settings before any work starts.

@@ -10,7 +10,8 @@ LearnedF3 beside the paper's four methods.
 Every step runs the pipeline's skill (its ``task``, ``planner`` and ``simulator`` choices, e.g.
 from ``skill=drawer_close``: :func:`skill_args`). Each runs as its own ``run.py`` process
 (exactly the command a user would type) in a folder ``<paper.root>/<task>/<step>-<key>``, where
-the key hashes the step's command line, the config files and the code version; the report is
+the key hashes the step's command line, the files it names, the config files and the code
+(:func:`mpl.jobs.keys.step_key`); the report is
 copied beside the steps. A folder that holds a ``DONE`` marker is reused; one without it (an
 interrupted step) is cleared and run again.
 """
@@ -18,7 +19,6 @@ interrupted step) is cleared and run again.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import os
 import shutil
@@ -34,7 +34,7 @@ from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
-from mpl.core.version import code_version
+from mpl.jobs import keys
 from mpl.jobs.baselines import BASELINES
 from mpl.jobs.components import build_task
 from mpl.jobs.efficiency import EFFICIENCY
@@ -74,10 +74,13 @@ class Step:
 
 
 def step_key(step: Step, version: str) -> str:
-    h = hashlib.sha256(json.dumps([step.name, step.args, step.multirun, version]).encode())
-    for path in sorted((PROJECT_ROOT / "conf").rglob("*.yaml")):
-        h.update(path.read_bytes())
-    return h.hexdigest()[:12]
+    """The step's key (:func:`mpl.jobs.keys.step_key`) under its pipeline's (``version``: :func:`pipeline_key`)."""
+    return keys.step_key(step.name, step.args, step.multirun, version)[:12]
+
+
+def pipeline_key(cfg: DictConfig) -> str:
+    """What every step starts from: the config files of the search path, the code they name, the task's files."""
+    return keys.pipeline_key(keys.search_path_folders(HydraConfig.get().runtime.config_sources), build_task(cfg).assets)
 
 
 def run_step(step: Step, root: Path, version: str, log: bool = False) -> tuple[Path, bool]:
@@ -238,7 +241,7 @@ def run_pipeline(cfg: DictConfig, out: Path) -> dict:
     steps, write, figures = PIPELINES[cfg.job.name]
     root = Path(str(cfg.paper.root)) / HydraConfig.get().runtime.choices["task"]  # one folder per skill
     root.mkdir(parents=True, exist_ok=True)
-    version = code_version()
+    version = pipeline_key(cfg)
     folders: dict[str, Path] = {}
     reused: dict[str, bool] = {}
     start = time.perf_counter()

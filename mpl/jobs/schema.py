@@ -285,6 +285,16 @@ class MplConfig:
 
     def __post_init__(self) -> None:
         integer("seed", self.seed, 0)
+        _recorded_within(self.record.episodes, self.eval.n_envs)
+
+
+def _recorded_within(episodes: Any, n_envs: int) -> None:
+    """``record.episodes`` names episodes the job runs: indices below ``eval.n_envs``."""
+    if isinstance(episodes, str) or episodes is None:
+        return
+    if outside := [i for i in episodes if i >= n_envs]:
+        raise ConfigError(f"record.episodes: episode(s) {outside} outside the {n_envs} episodes of eval.n_envs={n_envs}; "
+                          f"allowed: indices 0 to {n_envs - 1}, or 'auto'")
 
 
 ConfigStore.instance().store(name="mpl_schema", node=MplConfig)

@@ -1,15 +1,17 @@
 """On-disk caches that make interrupted work resumable and shared work free.
 
 - :class:`EpisodeStore`: every finished episode of a job, keyed by everything that determines
-  it (the episode-relevant config and the code version) and its index. Running the same
-  command again after an interruption reuses the finished episodes, so the final numbers are
-  those of an uninterrupted run.
-- :class:`PlanCache`: every plan policy, keyed by everything that determines it (planner and
-  task config, the estimate it was planned from, its random stream, the code version). Sweep
-  points that share environments (single vs multi, fixed vs progress, the four methods) plan
-  each hypothesis once.
+  it (:func:`episode_key`) and its index. Running the same command again after an interruption
+  reuses the finished episodes, so the final numbers are those of an uninterrupted run.
+- :class:`PlanCache`: every plan policy, keyed by everything that determines it
+  (:func:`plan_key_base`, the estimate it was planned from, its random stream). Sweep points
+  that share environments (single vs multi, fixed vs progress, the four methods) plan each
+  hypothesis once.
 
-Entries are pickles written to a temporary name and renamed, so a crash never leaves a torn one.
+Keys come from :func:`mpl.jobs.keys.result_key`: config, the content of the files read, the code.
+An entry is written once (:class:`_PickleDir`): a different value under a key that holds one
+raises :class:`KeyConflict` naming both values' provenance, never overwrites it. Entries are
+written to a temporary name and linked into place, so a crash never leaves a torn one.
 They are read back by :class:`_TrustedUnpickler`, which builds only numpy arrays and classes of
 the project's own packages (and of the configured plugins' packages), so an entry from elsewhere
 cannot run code (no functions, no builtins). An entry that cannot be read, or does not hold what
@@ -19,20 +21,17 @@ its key promises, is a miss: it is deleted, recomputed and rewritten, and counte
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import inspect
-import json
+import os
 import pickle
-from collections.abc import Callable, Iterable
+import time
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from mpl.core.atomic import atomic_path
-from mpl.core.version import code_version
+from mpl.jobs.keys import digest, result_key, value_digest
 from mpl.method.interfaces import PlanPolicy
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
@@ -41,51 +40,27 @@ EPISODE_KEYS = ("task", "simulator", "sensors", "planner", "switching", "selecto
 EPISODE_EVAL_KEYS = ("split", "max_steps")
 
 
-def canonical(obj: Any) -> Any:
-    """JSON-ready form with full float precision: arrays to lists, dataclasses to dicts."""
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-    if isinstance(obj, (list, tuple)):
-        return [canonical(o) for o in obj]
-    if isinstance(obj, dict):
-        return {str(k): canonical(v) for k, v in obj.items()}
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
+def episode_key(cfg: DictConfig, selector: str, assets: Iterable[str | Path]) -> str:
+    """What decides an episode: the episode-relevant config, the files the task reads (``assets``,
+    :attr:`mpl.method.interfaces.Task.assets`), the selector's ``fingerprint`` (a model's weights,
+    which a ``models:/NAME/latest`` config does not pin) and the code (:func:`result_key`)."""
+    return result_key(cfg, EPISODE_KEYS, assets, {"eval": {k: cfg.eval[k] for k in EPISODE_EVAL_KEYS},
+                                                  "selector_fingerprint": selector})
 
 
-def digest(payload: Any) -> str:
-    return hashlib.sha256(json.dumps(canonical(payload), sort_keys=True, default=str).encode()).hexdigest()[:20]
+def job_key(cfg: DictConfig, selector: str, assets: Iterable[str | Path], sections: Iterable[str] = (),
+            extra: Any = None) -> str:
+    """What a job computes: its episodes' key, the job and its scale, its own config ``sections``
+    (and the files they name) and ``extra``."""
+    return result_key(cfg, sections, (), {"episodes": episode_key(cfg, selector, assets), "job": cfg.job.name,
+                                          "name": cfg.name, "n_envs": cfg.eval.n_envs, "label": cfg.get("label"),
+                                          "extra": extra})
 
 
-def _section(cfg: DictConfig, key: str) -> Any:
-    node = OmegaConf.select(cfg, key)
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
-
-
-def episode_key(cfg: DictConfig, selector: str) -> str:
-    """Hash of the episode-relevant config, the selector's ``fingerprint`` (a model's weights, which
-    a ``models:/NAME/latest`` config does not pin) and the code."""
-    payload = {k: _section(cfg, k) for k in EPISODE_KEYS}
-    payload["eval"] = {k: cfg.eval[k] for k in EPISODE_EVAL_KEYS}
-    payload["selector_fingerprint"] = selector
-    payload["code"] = code_version()
-    return digest(payload)
-
-
-def job_key(cfg: DictConfig, selector: str, extra: Any = None) -> str:
-    """Hash of what a job computes: its episodes' key, the job and its scale, and ``extra``."""
-    return digest({"episodes": episode_key(cfg, selector), "job": cfg.job.name, "name": cfg.name, "n_envs": cfg.eval.n_envs,
-                   "label": cfg.get("label"), "extra": extra})
-
-
-def plan_key_base(cfg: DictConfig) -> str:
-    """Hash of what, beside the estimate and the random stream, decides a plan."""
-    return digest({"planner": _section(cfg, "planner"), "task": _section(cfg, "task"),
-                   "simulator": _section(cfg, "simulator"), "max_hypotheses": cfg.ensemble.max_hypotheses,
-                   "faults": _section(cfg, "faults"), "code": code_version()})
+def plan_key_base(cfg: DictConfig, assets: Iterable[str | Path]) -> str:
+    """What, beside the estimate and the random stream, decides a plan."""
+    return result_key(cfg, ("planner", "task", "simulator", "faults"), assets,
+                      {"max_hypotheses": cfg.ensemble.max_hypotheses})
 
 
 #: Packages whose classes a cache entry may hold; the configured plugins' packages are added.
@@ -116,11 +91,33 @@ class _TrustedUnpickler(pickle.Unpickler):
         raise UntrustedEntry(f"{module}.{name} is not allowed in a cache entry")
 
 
+class KeyConflict(RuntimeError):
+    """A result computed under a key whose entry holds another: the key misses something that
+    decides the result (a bug), so the entry is kept and the job stops."""
+
+
+def _describe(meta: Mapping[str, Any]) -> str:
+    provenance = meta.get("provenance", {})
+    return f"value {meta.get('identity')} (" + ", ".join(f"{k} {v}" for k, v in provenance.items()) + ")"
+
+
 class _PickleDir:
-    def __init__(self, root: Path, valid: Callable[[str, Any], bool], packages: Iterable[str] = ()) -> None:
+    """Entries written once: an entry is the pickle of its metadata (``identity``, a digest of
+    the value's content, and ``provenance``: code, config digest, command, pid, time) followed by
+    the pickle of the value. Writing under a key that holds a value of another identity raises
+    :class:`KeyConflict`; one of the same identity is left as it is, or, with ``refresh``,
+    replaced by the new value (equal in what it decides, e.g. a plan with what running it
+    computed)."""
+
+    def __init__(self, root: Path, valid: Callable[[str, Any], bool], packages: Iterable[str] = (),
+                 identity: Callable[[Any], str] = value_digest, provenance: Mapping[str, Any] | None = None,
+                 refresh: bool = False) -> None:
         self.root = Path(root)
         self.valid = valid
         self.packages = (*TRUSTED_PACKAGES, *packages)
+        self.identity = identity
+        self.provenance = dict(provenance or {})
+        self.refresh = refresh
         self.unreadable = 0
 
     def _path(self, key: str) -> Path:
@@ -131,6 +128,7 @@ class _PickleDir:
         path = self._path(key)
         try:
             with path.open("rb") as f:
+                _TrustedUnpickler(f, self.packages).load()  # the metadata
                 value = _TrustedUnpickler(f, self.packages).load()
             if self.valid(key, value):
                 return value
@@ -142,25 +140,67 @@ class _PickleDir:
         self.unreadable += 1
         return None
 
+    def _meta(self, path: Path) -> dict | None:
+        """An entry's metadata (not its value), or None if there is no readable one."""
+        try:
+            with path.open("rb") as f:
+                meta = _TrustedUnpickler(f, ()).load()
+            return meta if isinstance(meta, dict) and "identity" in meta else None
+        except Exception:  # noqa: BLE001 - absent or unreadable: there is no value to keep
+            return None
+
     def holds(self, key: str) -> bool:
         """Whether an entry for ``key`` is there (:meth:`get` may still find it unreadable)."""
         return self._path(key).is_file()
 
+    def _keeps(self, key: str, stored: dict | None, meta: dict) -> bool:
+        """Whether the ``stored`` entry stays as it is; KeyConflict if it holds another value."""
+        if stored is None:
+            return False
+        if stored["identity"] != meta["identity"]:
+            raise KeyConflict(f"cache key {key} ({self._path(key)}) already holds another result: the stored "
+                              f"{_describe(stored)}, this run's {_describe(meta)}. The key misses something that "
+                              f"decides the result; the entry is kept (delete it to recompute)")
+        return not self.refresh
+
     def put(self, key: str, value: Any) -> None:
+        """Write ``value`` under ``key`` once (see the class docstring), atomically: a reader sees
+        a whole entry or none, and of two processes writing one key the second compares."""
         path = self._path(key)
+        provenance = {**self.provenance, "pid": os.getpid(), "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        meta = {"identity": self.identity(value), "provenance": provenance}
+        stored = self._meta(path)
+        if self._keeps(key, stored, meta):
+            return
         path.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_path(path) as tmp, tmp.open("wb") as f:
-            pickle.dump(value, f, protocol=pickle.HIGHEST_PROTOCOL)
+        tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
+        try:
+            with tmp.open("wb") as f:
+                pickle.dump(meta, f, protocol=pickle.HIGHEST_PROTOCOL)
+                pickle.dump(value, f, protocol=pickle.HIGHEST_PROTOCOL)
+            if stored is None:
+                try:
+                    os.link(tmp, path)  # fails if the key was written meanwhile
+                    return
+                except FileExistsError:
+                    if self._keeps(key, self._meta(path), meta):
+                        return
+            os.replace(tmp, path)  # an equal value refreshed, or an unreadable entry replaced
+        finally:
+            tmp.unlink(missing_ok=True)
 
 
 class EpisodeStore(_PickleDir):
     """Finished episodes of one job configuration (see the module docstring).
 
-    ``valid(index, value)`` tells whether an entry holds episode ``index``'s result.
+    ``valid(index, value)`` tells whether an entry holds episode ``index``'s result; ``identity``
+    digests what of a result is decided by its key (not its timings).
     """
 
-    def __init__(self, root: Path, key: str, valid: Callable[[int, Any], bool]) -> None:
-        super().__init__(Path(root) / "episodes", lambda k, v: valid(int(k.rsplit("-", 1)[1]), v))
+    def __init__(self, root: Path, key: str, valid: Callable[[int, Any], bool],
+                 identity: Callable[[Any], str] = value_digest, provenance: Mapping[str, Any] | None = None) -> None:
+        super().__init__(Path(root) / "episodes", lambda k, v: valid(int(k.rsplit("-", 1)[1]), v),
+                         identity=identity, provenance=provenance)
         self.key = key
 
     def get_episode(self, index: int) -> Any | None:
@@ -185,11 +225,20 @@ def is_plan_policy(value: Any) -> bool:
     return all(inspect.getattr_static(value, name, None) is not None for name in _PLAN_MEMBERS)
 
 
-class PlanCache(_PickleDir):
-    """Plan policies by the key of everything that determines them (see the module docstring)."""
+def plan_identity(value: Any) -> str:
+    """What a plan's key decides: its path (what running it computes, its reference trajectory,
+    follows from the path)."""
+    return value_digest(value.path if is_plan_policy(value) else value)
 
-    def __init__(self, root: Path, base: str, packages: Iterable[str] = ()) -> None:
-        super().__init__(Path(root) / "plans", lambda _, v: is_plan_policy(v), packages)
+
+class PlanCache(_PickleDir):
+    """Plan policies by the key of everything that determines them (see the module docstring).
+    A plan saved again after it ran (:func:`mpl.method.ensemble.save_plans`) replaces its entry
+    only if its path is the one stored."""
+
+    def __init__(self, root: Path, base: str, packages: Iterable[str] = (), provenance: Mapping[str, Any] | None = None) -> None:
+        super().__init__(Path(root) / "plans", lambda _, v: is_plan_policy(v), packages, plan_identity, provenance,
+                         refresh=True)
         self.base = base
 
     def key(self, estimate: Any, stream_keys: tuple) -> str:

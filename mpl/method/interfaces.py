@@ -221,7 +221,9 @@ class Task(Protocol):
     is the distance to goal of an untouched object (a failed episode's); ``uncertainty_axes``
     names the task's config keys (``task.<key>``, in order, the first the main one) that set its
     randomisation: logged with every job, and the axes sweep figures can draw against
-    (``sweep_plot``).
+    (``sweep_plot``). ``assets`` are the files the task reads beside its config (an object's
+    description and the files that one names, e.g. meshes): cached results are keyed by their
+    content, so editing one in place is not served the old result.
     """
 
     goal: Goal
@@ -229,6 +231,7 @@ class Task(Protocol):
     progress: ProgressVariable
     initial_distance: float
     uncertainty_axes: dict[str, UncertaintyAxis]
+    assets: tuple[str, ...]
 
 
 class Camera(Protocol):
