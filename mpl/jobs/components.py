@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,6 +125,7 @@ def build_components(cfg: DictConfig) -> Components:
         planner=planner,
         selector=selector,
         switching=instantiate(cfg.switching, _convert_="all"),
-        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg, task.assets), plugin_packages(cfg), provenance(cfg))
+        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg, task.assets), plugin_packages(cfg),
+                             functools.partial(provenance, cfg))
         if cfg.cache.plans else None,
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 import sys
 import time
@@ -156,7 +157,7 @@ def _episode_store(cfg: DictConfig, components: Components) -> EpisodeStore | No
         return None
     valid = lambda index, value: _holds_episode(cfg, index, value)  # noqa: E731
     return EpisodeStore(Path(cfg.cache.dir), episode_key(cfg, components.selector.fingerprint, components.task.assets),
-                        valid, episode_identity, provenance(cfg))
+                        valid, episode_identity, functools.partial(provenance, cfg))
 
 
 def prestart(cfg: DictConfig, components: Components) -> None:

@@ -33,7 +33,7 @@ import site
 import sys
 import sysconfig
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -168,9 +168,15 @@ def _folder_digest(folders: Iterable[Path]) -> str:
     return h.hexdigest()[:20]
 
 
+@functools.cache
+def _distributions() -> Mapping[str, list[str]]:
+    """The installed distributions by the top-level packages they install (read once per process)."""
+    return importlib.metadata.packages_distributions()
+
+
 def _distribution_digest(package: str) -> str | None:
     """``name==version`` and the hash of the file list (with hashes) of the distribution installing ``package``."""
-    for name in importlib.metadata.packages_distributions().get(package, []):
+    for name in _distributions().get(package, []):
         dist = importlib.metadata.distribution(name)
         record = dist.read_text("RECORD") or ""
         return f"{dist.metadata['Name']}=={dist.version}:{hashlib.sha256(record.encode()).hexdigest()[:20]}"

@@ -21,6 +21,7 @@ its key promises, is a miss: it is deleted, recomputed and rewritten, and counte
 
 from __future__ import annotations
 
+import functools
 import inspect
 import os
 import pickle
@@ -101,6 +102,10 @@ def _describe(meta: Mapping[str, Any]) -> str:
     return f"value {meta.get('identity')} (" + ", ".join(f"{k} {v}" for k, v in provenance.items()) + ")"
 
 
+#: Gives the provenance of the values a store writes (:func:`mpl.jobs.keys.provenance`).
+Provenance = Callable[[], Mapping[str, Any]]
+
+
 class _PickleDir:
     """Entries written once: an entry is the pickle of its metadata (``identity``, a digest of
     the value's content, and ``provenance``: code, config digest, command, pid, time) followed by
@@ -110,15 +115,21 @@ class _PickleDir:
     computed)."""
 
     def __init__(self, root: Path, valid: Callable[[str, Any], bool], packages: Iterable[str] = (),
-                 identity: Callable[[Any], str] = value_digest, provenance: Mapping[str, Any] | None = None,
+                 identity: Callable[[Any], str] = value_digest, provenance: Provenance = dict,
                  refresh: bool = False) -> None:
         self.root = Path(root)
         self.valid = valid
         self.packages = (*TRUSTED_PACKAGES, *packages)
         self.identity = identity
-        self.provenance = dict(provenance or {})
+        self._provenance = provenance
         self.refresh = refresh
         self.unreadable = 0
+
+    @functools.cached_property
+    def provenance(self) -> Mapping[str, Any]:
+        """Where this store's values come from (taken when the first is written: a run that writes
+        none pays nothing for it)."""
+        return self._provenance()
 
     def _path(self, key: str) -> Path:
         return self.root / key[:2] / f"{key}.pkl"
@@ -198,7 +209,7 @@ class EpisodeStore(_PickleDir):
     """
 
     def __init__(self, root: Path, key: str, valid: Callable[[int, Any], bool],
-                 identity: Callable[[Any], str] = value_digest, provenance: Mapping[str, Any] | None = None) -> None:
+                 identity: Callable[[Any], str] = value_digest, provenance: Provenance = dict) -> None:
         super().__init__(Path(root) / "episodes", lambda k, v: valid(int(k.rsplit("-", 1)[1]), v),
                          identity=identity, provenance=provenance)
         self.key = key
@@ -236,7 +247,7 @@ class PlanCache(_PickleDir):
     A plan saved again after it ran (:func:`mpl.method.ensemble.save_plans`) replaces its entry
     only if its path is the one stored."""
 
-    def __init__(self, root: Path, base: str, packages: Iterable[str] = (), provenance: Mapping[str, Any] | None = None) -> None:
+    def __init__(self, root: Path, base: str, packages: Iterable[str] = (), provenance: Provenance = dict) -> None:
         super().__init__(Path(root) / "plans", lambda _, v: is_plan_policy(v), packages, plan_identity, provenance,
                          refresh=True)
         self.base = base
