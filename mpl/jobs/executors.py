@@ -35,7 +35,7 @@ from typing import Any, Protocol
 from omegaconf import DictConfig, OmegaConf
 
 from mpl.core.checks import integer, number
-from mpl.jobs.store import digest
+from mpl.jobs.keys import digest
 
 log = logging.getLogger(__name__)
 

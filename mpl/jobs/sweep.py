@@ -17,10 +17,10 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from mpl.core.version import code_version, git_commit
+from mpl.core.version import git_commit
 from mpl.jobs.components import build_task
+from mpl.jobs.keys import result_key
 from mpl.jobs.schema import check_sweep_plot
-from mpl.jobs.store import digest
 from mpl.method.interfaces import Task
 from mpl.records.plots import plot_against, plot_methods
 from mpl.records.summary import format_table
@@ -81,8 +81,7 @@ def table(rows: Sequence[Mapping], task: Task) -> str:
 def sweep_key(config: DictConfig) -> str:
     """The same sweep command (overrides and grid) and code give the same parent run."""
     params = OmegaConf.to_container(config.hydra.sweeper.params, resolve=False) if config.hydra.sweeper.get("params") else {}
-    return digest({"name": config.name, "overrides": list(config.hydra.overrides.task), "grid": params,
-                   "code": code_version()})
+    return result_key(None, extra={"name": config.name, "overrides": list(config.hydra.overrides.task), "grid": params})
 
 
 def sweep_name(config: DictConfig) -> str:
