@@ -23,14 +23,14 @@ from mpl.method.ensemble import create_ensemble
 
 
 def ms(call: Callable[[], object], repeat: int) -> tuple[float, float]:
-    """The first call's time and the mean of ``repeat`` more, in milliseconds."""
-    start = time.perf_counter()
+    """The first call's CPU time and the mean of ``repeat`` more, in milliseconds (CPU time: shared cores do not inflate it)."""
+    start = time.process_time()
     call()
-    first = time.perf_counter() - start
-    start = time.perf_counter()
+    first = time.process_time() - start
+    start = time.process_time()
     for _ in range(repeat):
         call()
-    return 1e3 * first, 1e3 * (time.perf_counter() - start) / repeat
+    return 1e3 * first, 1e3 * (time.process_time() - start) / repeat
 
 
 def main() -> None:
@@ -61,9 +61,9 @@ def main() -> None:
         value = run_one(components, cfg, 0)  # a real episode: its observations and actions are hashed
         rows["episode entry, new"] = ms(lambda: store.put_episode(next(counter), value), args.repeat)
         rows["episode entry, verified"] = ms(lambda: store.put_episode(0, value), args.repeat)
-    print(f"{'':28} {'first (ms)':>11} {'then (ms)':>10}")
+    print(f"{'':28} {'first (CPU ms)':>15} {'then (CPU ms)':>14}")
     for name, (first, then) in rows.items():
-        print(f"{name:28} {first:11.3f} {then:10.3f}")
+        print(f"{name:28} {first:15.3f} {then:14.3f}")
 
 
 if __name__ == "__main__":
