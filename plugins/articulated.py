@@ -27,7 +27,7 @@ import numpy as np
 
 from mpl.core.atomic import atomic_path
 from mpl.core.checks import ConfigError
-from plugins.shapes import prepare_collisions
+from plugins.shapes import prepare_collisions, resolve_mesh
 
 #: Joint types whose position the task can drive to a goal.
 ACTED_TYPES = ("revolute", "prismatic")
@@ -177,6 +177,18 @@ def check_urdf(text: str, joint: str, source: str, folder: Path) -> ET.Element:
     if not root.findall("link/collision"):
         raise ConfigError(f"{source}: no link has collision geometry")
     return prepare_collisions(root, folder, source)
+
+
+def urdf_assets(path: Path, root: ET.Element) -> tuple[str, ...]:
+    """The files a URDF at ``path`` makes a reader read: itself and every mesh it names that is
+    there (``<mesh filename>``, found as :func:`plugins.shapes.resolve_mesh` finds it)."""
+    meshes = set()
+    for mesh in root.iter("mesh"):
+        try:
+            meshes.add(str(resolve_mesh(mesh.get("filename", ""), path.parent, str(path), "<mesh>").resolve()))
+        except ConfigError:
+            pass  # a visual mesh that is not there: nothing reads it (a collision one is refused by check_urdf)
+    return tuple(sorted({str(path.resolve()), *meshes}))
 
 
 def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:

@@ -153,7 +153,7 @@ def test_the_preset_labels_the_oracle_the_nearest_hypothesis_and_keys_its_episod
     cfg, baseline = compose_config("method=oracle"), compose_config("method=rand_progress")
     assert cfg.label == "Nearest hypothesis" and cfg.switching == baseline.switching
     assert OracleSelector.fingerprint == ""
-    assert episode_key(cfg, OracleSelector.fingerprint) != episode_key(baseline, "")
+    assert episode_key(cfg, OracleSelector.fingerprint, ()) != episode_key(baseline, "", ())
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import inspect
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,6 +13,7 @@ from omegaconf import DictConfig
 
 from mpl.core.checks import ConfigError
 from mpl.core.options import option_configs
+from mpl.jobs.keys import provenance
 from mpl.jobs.store import PlanCache, plan_key_base
 from mpl.method.execution import Rollouts
 from mpl.method.interfaces import Planner, Privileged, Rewindable, Selector, Simulator, SwitchingRule, Task
@@ -153,5 +155,7 @@ def build_components(cfg: DictConfig) -> Components:
         planner=planner,
         selector=selector,
         switching=instantiate(cfg.switching, _convert_="all"),
-        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg), plugin_packages(cfg)) if cfg.cache.plans else None,
+        plan_cache=PlanCache(Path(cfg.cache.dir), plan_key_base(cfg, task.assets), plugin_packages(cfg),
+                             functools.partial(provenance, cfg))
+        if cfg.cache.plans else None,
     )
