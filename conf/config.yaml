@@ -118,7 +118,8 @@ rl: null
 # The behaviour-cloning baseline's settings (set by +experiment=bc_baseline, documented there).
 bc: null
 
-# The paper and transfer pipelines' settings (set by +experiment=paper).
+# The settings of every pipeline (job=paper, transfer, images, data_efficiency, baselines; set by +experiment=paper,
+# on which the other pipelines' experiments build).
 paper: null
 
 # The best network (mpl.method.learning.ProgressRegressor); input_dim comes from the feature set,

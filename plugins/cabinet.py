@@ -241,9 +241,9 @@ class CabinetDoorTask(CabinetTask):
     """
 
     uncertainty_axes = {
-        "uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u"),
-        "yaw_uncertainty": UncertaintyAxis("cabinet yaw error (+- rad)", "yaw"),
-        "width_uncertainty": UncertaintyAxis("cabinet and door width error (+- m)", "width"),
+        "uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u", "cm", 100),
+        "yaw_uncertainty": UncertaintyAxis("cabinet yaw error (+- rad)", "yaw", "rad"),
+        "width_uncertainty": UncertaintyAxis("cabinet and door width error (+- m)", "width", "cm", 100),
     }
 
     def __init__(

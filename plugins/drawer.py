@@ -85,7 +85,7 @@ class DrawerCloseTask(CabinetTask):
     are taken in the hemisphere of ``reference_orientation``, as the door's.
     """
 
-    uncertainty_axes = {"uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u")}
+    uncertainty_axes = {"uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u", "cm", 100)}
 
     def __init__(
         self,

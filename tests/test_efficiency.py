@@ -53,17 +53,23 @@ def test_train_episodes_trains_on_the_first_episodes_only(tmp_path):
 
 def test_the_report_states_the_share_of_episodes_the_trainings_held_out(tmp_path):
     """The trainings' own ``train.val_fraction`` (from their summaries), not the default's 20%."""
-    from mpl.jobs.efficiency import BASELINE, training_lines
+    from mpl.jobs.efficiency import training_lines
+    from mpl.jobs.steps import Method
 
+    learned, baseline = Method("learned_f2", "LearnedF2", "f2"), Method("rand_progress", "RandProgress", "f1")
     summaries = {"collect": {"n_episodes": 8, "n_choices": 20, "n_samples": 30, "probe_every": 5},
-                 BASELINE: {"n_episodes": 4}, "train_f2_3ep": {"val_fraction": 0.4, "n_episodes": 3, "members": 1, "probes": False},
+                 "eval_rand_progress": {"n_episodes": 4, "uncertainty": 0.1},
+                 "train_f2_3ep": {"val_fraction": 0.4, "n_episodes": 3, "members": 1, "probes": False},
                  "eval_f2_3ep": {"success_rate": 0.5}}
     folders = {}
     for name, summary in summaries.items():
         (folders.setdefault(name, tmp_path / name)).mkdir()
         (folders[name] / "summary.json").write_text(json.dumps(summary))
-    text = " ".join(training_lines(folders))
+    (folders["collect"] / ".hydra").mkdir()
+    (folders["collect"] / ".hydra" / "config.yaml").write_text("task:\n  uncertainty: 0.05\n")
+    text = " ".join(training_lines(folders, learned, baseline, CabinetDoorTask.uncertainty_axes["uncertainty"]))
     assert "40% of each subset's episodes are held out" in text and "20%" not in text
+    assert "8 train-split episodes at ±5 cm" in text and "runs as LearnedF2 on the same 4 test environments at ±10 cm" in text
 
 
 @pytest.mark.parametrize("episodes,message", [

@@ -6,6 +6,7 @@ that the reproduction made, as it would after ``+experiment=paper``."""
 
 import csv
 import json
+import os
 import re
 import subprocess
 from itertools import product
@@ -13,9 +14,9 @@ from itertools import product
 import numpy as np
 import pytest
 
-from mpl.jobs.paper import DONE, STEP_LOG, Step, run_steps
+from mpl.jobs.steps import DONE, STEP_LOG, Step, run_steps
 from mpl.method.dataset import Dataset
-from tests.conftest import run_py
+from tests.conftest import ROOT, run_py
 from tests.test_sensors import needs_egl
 
 TINY = ["paper.collect_envs=8", 'paper.overrides=["eval.n_envs=2","train.epochs=5"]', "paper.cores=2", "eval.workers=2"]
@@ -190,3 +191,28 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 6
     assert "## Data efficiency" in report and re.search(r"^\| LearnedF2 \| 3 \| \d+ \(\d+ / \d+\) \|", report, re.M)
     assert (root / "cabinet_door" / "data_efficiency.png").stat().st_size > 1000
+
+
+def test_a_method_from_an_outside_package_is_named_by_its_label_in_the_meta_policy_report(tmp_path):
+    """``paper.methods=[first_plan]`` (a selector and method of tests/plugin_example, found through
+    the search path): the meta-policy sweep runs it, and the report's tables and claims name it by
+    its label, FirstPlan, against the configured ``paper.against``."""
+    root = tmp_path / "paper"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "tests" / "plugin_example")}
+    proc, _, _ = run_py(tmp_path, "+experiment=paper", "hydra.searchpath=[pkg://mpl_example_plugin.conf]", f"paper.root={root}",
+                        "paper.methods=[first_plan]", "paper.against=[rand_progress]", "paper.collect_envs=2",
+                        'paper.overrides=["eval.n_envs=2","train.epochs=2"]', "eval.workers=1",
+                        '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]', env=env)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    report = (root / "cabinet_door" / "report.md").read_text()
+    assert len(re.findall(r"^\| FirstPlan \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 2  # success, steps
+    verdict = r"\*\*(holds|does not hold|a tie)\*\*\.$"
+    assert re.search(r"^- FirstPlan beats RandProgress \(success\): at ±10 cm [0-9.]+ -> [0-9.]+, .* " + verdict, report, re.M)
+    assert "The better of FirstPlan at ±10 cm (FirstPlan) beats RandProgress" in report
+    assert "LearnedF" not in report and "RandNoProgress" not in report
+
+
+def test_a_method_the_pipeline_cannot_find_is_one_error_before_any_step(tmp_path):
+    proc, _, _ = run_py(tmp_path, "+experiment=paper", f"paper.root={tmp_path / 'paper'}", "paper.methods=[first_plan]")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "mpl: bad configuration: method=first_plan: " in proc.stderr and not (tmp_path / "paper" / "cabinet_door").exists()

@@ -8,11 +8,16 @@ import time
 import numpy as np
 import pytest
 
-from mpl.jobs.paper import _rows, ablation_claims, image_claims, meta_claims, transfer_claims
+from mpl.jobs.claims import sweep_rows
+from mpl.jobs.images import image_claims
+from mpl.jobs.paper import ablation_claims, meta_claims
+from mpl.jobs.transfer import transfer_claims
 from mpl.records.stats import Sample, average, bootstrap_mean, combine, paired_bootstrap, read_sample, verdict
 from mpl.records.summary import EpisodeRecord, summarize, write_episodes
+from plugins.cabinet import CabinetDoorTask
 
 ENVS = np.arange(1000, 1100)  # 100 environment seeds
+AXIS = CabinetDoorTask.uncertainty_axes["uncertainty"]  # printed as ±10 cm
 
 
 def sample(name: str, values, envs=ENVS) -> Sample:
@@ -140,7 +145,7 @@ def _sweep(folder, arms: list[tuple[dict, dict]]) -> list[dict]:
         write_episodes(folder / str(job) / "episodes.csv", records, fields["method"])
         rows.append(summarize(records) | fields | {"job": str(job)})
     (folder / "sweep_summary.json").write_text(json.dumps({"rows": rows}))
-    return _rows(folder)
+    return sweep_rows(folder)
 
 
 BOUNDS = r"\[[+-]\d+\.\d+, [+-]\d+\.\d+\]"
@@ -171,7 +176,7 @@ def test_meta_and_image_claims_carry_intervals(tmp_path):
     at10 = {"RandNoProgress": successes((0, 40)), "RandProgress": successes((0, 45)), "LearnedF1": successes((0, 78)),
             "LearnedF2": successes((0, 80)), "LearnedF3": np.ones(100)}
     rows = _sweep(tmp_path, [({"method": m, "uncertainty": 0.1}, {"success": s}) for m, s in at10.items()])
-    lines = meta_claims(rows)
+    lines = meta_claims(rows, ["LearnedF1", "LearnedF2"], ["RandNoProgress", "RandProgress"], 0.1, AXIS)
     assert re.fullmatch(rf"- LearnedF2 beats RandNoProgress \(success\): at ±10 cm 0\.40 -> 0\.80, \+0\.40 {BOUNDS} \(holds\); "
                         rf"mean gain over 1 uncertainties {CI} \(holds\): \*\*holds\*\*\.", lines[1])
     forty = next(line for line in lines if "40% higher" in line)
@@ -179,7 +184,7 @@ def test_meta_and_image_claims_carry_intervals(tmp_path):
     best = next(i for i, line in enumerate(lines) if line.startswith("- Best method"))
     assert lines[best] == "- Best method at ±10 cm: LearnedF3 (1.00), against each other method: **holds**."
     assert re.fullmatch(rf"  - LearnedF2: 0\.80 -> 1\.00, {CI} \(holds\)", lines[best + 4])
-    f3 = image_claims(rows)
+    f3 = image_claims(rows, "LearnedF3", "LearnedF2", {0.1: 0.99, 0.15: 0.95}, AXIS)
     assert re.fullmatch(rf"- LearnedF3 beats LearnedF2 at ±10 cm: 0\.80 -> 1\.00, {CI}: \*\*holds\*\*\.", f3[0])
     assert f3[1] == "- LearnedF3 reaches the goal 0.99 at ±10 cm: 1.00 [1.00, 1.00]: **holds**."
 
@@ -188,7 +193,7 @@ def test_transfer_claims_carry_intervals(tmp_path):
     sims = ("sapien", "mujoco", "pybullet")
     arms = [({"method": f"LearnedF2-{a}", "simulator": s}, {"success": successes((0, 90 if a == s else 85))}) for a in sims for s in sims]
     rows = _sweep(tmp_path, arms + [({"method": "RandProgress", "simulator": s}, {"success": successes((0, 50))}) for s in sims])
-    summary, gaps, against = transfer_claims({(r["method"], r["simulator"]): r for r in rows})
+    summary, gaps, against = transfer_claims({(r["method"], r["simulator"]): r for r in rows}, "LearnedF2", "F2", "RandProgress")
     assert re.fullmatch(rf"- Trained and tested in the same simulator, F2 succeeds 0\.90 on average; tested in another, 0\.85; "
                         rf"the same simulator is better: \+0\.05 {BOUNDS}: \*\*holds\*\*\.", summary[0])
     assert len(gaps) == 6 and all(re.fullmatch(rf"- In \w+, trained there beats trained in \w+: gap 0\.85 -> 0\.90, {CI}: "

@@ -20,3 +20,13 @@ paper:
                                      # keep busy (eval.workers each; a training 1) fit in this many, each with its output
                                      # in <step folder>/step.log; null: this machine's cores; 1: one after another
   step_overrides: {}                 # extra overrides for one step only, by step name: '+paper.step_overrides.rl=["rl.timesteps=128"]'
+  # What the reports compare, by method= option (conf/method/, or an outside package's): each is named
+  # by its label, and the meta-policy sweeps run paper.against then paper.methods (then paper.image_method).
+  methods: [learned_f1, learned_f2]           # the paper's method, its learned selection (the meta-policy claims) ...
+  against: [rand_no_progress, rand_progress]  # ... set against these: the first is the paper's non-learning baseline
+                                              # (its "about 40%" claim), the last the one the better method must beat
+  method: learned_f2        # the method of the transfer, data-efficiency and baselines pipelines (they train its features)
+  baseline: rand_progress   # their reference without learning
+  image_method: learned_f3  # the image pipeline's method (features f3), set against paper.method
+  image_goals: [[0.10, 0.99], [0.15, 0.95]]   # its goals: [uncertainty, success] pairs
+  compare_at: 0.10          # the task.uncertainty where the reports make their single comparisons (the paper's +-10 cm)

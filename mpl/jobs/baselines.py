@@ -1,50 +1,47 @@
 """``+experiment=baselines``: what a researcher would pick instead of a learned ``best``, beside it,
 on the same test environments at ±0 and ±10 cm: the oracle's ceiling, LearnedF2, LearnedF1 and
-RandProgress (plan ensembles), and policies learnt end to end from the same experience: SAC and
-PPO (``+experiment=rl_baseline``) and behaviour cloning (``+experiment=bc_baseline``); and how
-LearnedF2 grows with its data (the steps of ``+experiment=data_efficiency``).
+RandProgress (plan ensembles, ``+experiment=baselines_eval``), and policies learnt end to end from
+the same experience: SAC and PPO (``+experiment=rl_baseline``) and behaviour cloning
+(``+experiment=bc_baseline``); and how the method grows with its data (the data-efficiency
+steps, which :data:`mpl.jobs.pipelines.PIPELINES` adds to these).
 
 Steps: the paper's collection and F1/F2 trainings (the same steps as ``+experiment=paper``'s, so
 their folders serve both), one sweep of the ensemble methods with those models, the RL sweep (its
-``rl.timesteps`` the collection's timesteps: the skill's own experience budget), the BC sweep, and
-the data-efficiency steps (:mod:`mpl.jobs.efficiency`) for ``paper.episodes``.
+``rl.timesteps`` the collection's timesteps: the skill's own experience budget), the BC sweep.
 ``paper.step_overrides.<step>`` adds overrides to one step only, as in every pipeline (e.g. a tiny
-``rl.timesteps`` for ``rl``). The report has one table, each method against LearnedF2 at ±10 cm with its paired
-interval, and the data-efficiency table and figure. :mod:`mpl.jobs.paper` registers this pipeline and holds the helpers its
-steps are made with; they are imported where used, since that module imports this one.
+``rl.timesteps`` for ``rl``). The report has one table (a row per method the sweeps ran, by its
+label), ``paper.method`` (LearnedF2) against each other method at ``paper.compare_at`` with its
+paired interval, and the section a registry gives it (the data-efficiency table and figure).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from omegaconf import DictConfig
 
-from mpl.method.interfaces import Task
+from mpl.jobs.claims import claim, compare, find, labels, sweep_rows, uncertainties
+from mpl.jobs.steps import Results, Step, collect_step, common_args, method, skill_args, skill_line, steps_table, train_step
+from mpl.method.interfaces import UncertaintyAxis
 from mpl.records.stats import read_sample
 
-#: The table's rows, in order: a ceiling first, then the method, then what one would use instead.
-METHODS = ("Oracle (ceiling)", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC")
-UNCERTAINTIES = (0.0, 0.1)
 SWEEPS = ("methods", "rl", "bc")
+FEATURES = ("f1", "f2")
 
 
-def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list:
+def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """Collect and train as the paper does, then the three sweeps."""
-    from mpl.jobs.efficiency import efficiency_steps
-    from mpl.jobs.paper import Step, _collect, _common, _train, skill_args
-
-    shared = [*skill_args(), *_common(cfg)]
-    pipeline = [_collect("collect", cfg), Step("bc", ["+experiment=bc_baseline", *shared], multirun=True)]
+    shared = [*skill_args(), *common_args(cfg)]
+    pipeline = [collect_step("collect", cfg), Step("bc", ["+experiment=bc_baseline", *shared], multirun=True)]
     if "collect" in folders:
-        pipeline += [_train(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in ("f1", "f2")]
+        pipeline += [train_step(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in FEATURES]
         budget = f"rl.timesteps={experience(folders['collect'])}"  # before paper.step_overrides.rl, which win
         pipeline.append(Step("rl", ["+experiment=rl_baseline", budget, *shared], multirun=True))
-    if "train_f1" in folders and "train_f2" in folders:
-        models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in ("f1", "f2")]
+    if all(f"train_{f}" in folders for f in FEATURES):
+        models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in FEATURES]
         pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *shared], multirun=True))
-    names = {step.name for step in pipeline}
-    return pipeline + [step for step in efficiency_steps(cfg, folders) if step.name not in names]  # "collect" is shared
+    return pipeline
 
 
 def experience(collection: Path) -> int:
@@ -52,55 +49,46 @@ def experience(collection: Path) -> int:
     return int(read_sample(collection / "episodes.csv", "steps").values.sum())
 
 
-def baseline_table(rows: list[dict]) -> list[str]:
-    """Success ± std and distance to goal of each method at each uncertainty."""
-    from mpl.jobs.paper import _find
-
-    head = "| method | " + " | ".join(f"±{u * 100:.0f} cm: success / distance" for u in UNCERTAINTIES) + " |"
-    lines = [head, "|" + " --- |" * (len(UNCERTAINTIES) + 1)]
-    for method in METHODS:
-        cells = [(r := _find(rows, method, u)) and f"{r['success_rate']:.2f} ± {r['success_std']:.2f} / "
-                 f"{r['mean_distance_to_goal']:.3f}" or "-" for u in UNCERTAINTIES]
-        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+def baseline_table(rows: list[dict], axis: UncertaintyAxis) -> list[str]:
+    """Success ± std and distance to goal of each method (in the rows' order) at each uncertainty."""
+    us = uncertainties(rows)
+    head = "| method | " + " | ".join(f"{axis.format(u)}: success / distance" for u in us) + " |"
+    lines = [head, "|" + " --- |" * (len(us) + 1)]
+    for m in labels(rows):
+        cells = [(r := find(rows, m, u)) and f"{r['success_rate']:.2f} ± {r['success_std']:.2f} / "
+                 f"{r['mean_distance_to_goal']:.3f}" or "-" for u in us]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
     return lines
 
 
-def baseline_claims(rows: list[dict]) -> list[str]:
-    """LearnedF2 against each other row at ±10 cm, paired over the test environments."""
-    from mpl.jobs.paper import _claim, _compare, _find
-
-    learned = _find(rows, "LearnedF2", 0.1)
-    return [line for method in METHODS if method != "LearnedF2" and learned and (other := _find(rows, method, 0.1))
-            for line in _claim(f"LearnedF2 beats {method} at ±10 cm", [_compare("", learned, other)])]
+def baseline_claims(rows: list[dict], learned: str, at: float, axis: UncertaintyAxis) -> list[str]:
+    """The method labelled ``learned`` against each other row at ``at``, paired over the test environments."""
+    ours = find(rows, learned, at)
+    return [line for m in labels(rows) if m != learned and ours and (other := find(rows, m, at))
+            for line in claim(f"{learned} beats {m} at {axis.format(at)}", [compare("", ours, other)])]
 
 
-def write_baseline_report(folders: dict[str, Path], reused: dict[str, bool], wall: float, out: Path, task: Task) -> Path:
-    """``out/baselines_report.md``: the table, the comparisons, and the end-to-end policies' training."""
-    from mpl.jobs.efficiency import efficiency_section, training_lines
-    from mpl.jobs.paper import _describe, _rows, _steps_table, skill_args
-
-    rows = [r for step in SWEEPS for r in _rows(folders[step])]
-    trained = {r["method"]: r for r in rows if "train_wall_time" in r and abs(r["uncertainty"] - 0.1) < 1e-9}
+def write_baseline_report(results: Results, appendix: Callable[[Results], list[str]] = lambda _: []) -> Path:
+    """``out/baselines_report.md``: the table, the comparisons, the end-to-end policies' training,
+    then ``appendix``'s lines."""
+    rows = [r for step in SWEEPS for r in sweep_rows(results.folders[step])]
+    learned, at, axis = method(results.cfg.paper.method).label, results.compare_at, results.axis
+    trained = {r["method"]: r for r in rows if "train_wall_time" in r and abs(r["uncertainty"] - at) < 1e-9}
     lines = [
         "# What one would use instead: the oracle, and policies learnt end to end",
-        "", f"Skill: {_describe(task)} (`{' '.join(skill_args())}`).",
-        "", f"Generated by `python run.py +experiment=baselines` in {wall:.0f} s. Every method runs on the same 100",
+        "", skill_line(results.task),
+        "", f"Generated by `python run.py +experiment=baselines` in {results.wall:.0f} s. Every method runs on the same 100",
         "test environments per point. The oracle reads the true world (a ceiling, not a method); SAC and PPO train",
         "on the meta-policy's experience budget (the timesteps of its 1000 training episodes), BC on the",
         "(observation, action) pairs of that collection's successful episodes.",
-        "", *_steps_table(folders, reused), "", *baseline_table(rows), "",
-        "LearnedF2 against each (success at ±10 cm; verdicts from the paired bootstrap interval, see the README):", "",
-        *baseline_claims(rows), "",
+        "", *steps_table(results), "", *baseline_table(rows, axis), "",
+        f"{learned} against each (success at {axis.format(at)}; verdicts from the paired bootstrap interval, see the README):", "",
+        *baseline_claims(rows, learned, at, axis), "",
         "| policy learnt end to end | training timesteps | training episodes | training wall time (s) |",
         "| --- | --- | --- | --- |",
         *[f"| {m} | {r['train_timesteps']} | {r['train_episodes']} | {r['train_wall_time']:.0f} |" for m, r in trained.items()],
-        "", "## Data efficiency (LearnedF2, ±10 cm)", "",
-        *training_lines(folders),
-        "", *efficiency_section(folders, out, task),
+        "", *appendix(results),
     ]
-    path = out / "baselines_report.md"
+    path = results.out / "baselines_report.md"
     path.write_text("\n".join(lines))
     return path
-
-
-BASELINES = (baseline_steps, write_baseline_report, {})

@@ -51,7 +51,7 @@ class ActionMode(StrEnum):
 
 
 @dataclass
-class Job:
+class JobConfig:
     """``job=NAME`` (``conf/job/NAME.yaml``): ``_target_(cfg, output_dir)`` is what ``run.py`` runs;
     ``check(cfg)``, if named, checks the job's own settings before anything is written (raising ValueError)."""
 
@@ -73,7 +73,7 @@ class Seeds:
 
 
 @dataclass
-class Ensemble:
+class EnsembleConfig:
     size: int = MISSING
     max_hypotheses: int = MISSING
     unstick_noise: float = MISSING  # set by the switching option
@@ -180,10 +180,23 @@ class Paper:
     probes: list[bool] = MISSING
     step_overrides: Optional[dict[str, list[str]]] = MISSING
     cores: Optional[int] = MISSING
+    methods: list[str] = MISSING
+    against: list[str] = MISSING
+    method: str = MISSING
+    baseline: str = MISSING
+    image_method: str = MISSING
+    image_goals: list[list[float]] = MISSING
+    compare_at: float = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
         integer("paper.cores", self.cores, 1, optional=True)
+        number("paper.compare_at", self.compare_at, 0)
+        if not self.methods:
+            raise ConfigError("paper.methods must name at least one method= option, got []")
+        for goal in self.image_goals:
+            if len(goal) != 2:
+                raise ConfigError(f"paper.image_goals must be [uncertainty, success] pairs, got {list(goal)}")
         counts = list(self.members)
         if not counts or counts != sorted(set(counts)) or counts[0] < 1:
             raise ConfigError(f"paper.members must be an increasing list of train.members values (1 or more); got {counts}")
@@ -253,12 +266,12 @@ class BC:
 
 @dataclass
 class MplConfig:
-    job: Job = MISSING
+    job: JobConfig = MISSING
     label: Optional[str] = MISSING
     name: str = MISSING
     seed: int = MISSING
     seeds: Seeds = MISSING
-    ensemble: Ensemble = MISSING
+    ensemble: EnsembleConfig = MISSING
     eval: Eval = MISSING
     collect: Collect = MISSING
     record: Record = MISSING

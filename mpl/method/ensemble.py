@@ -17,7 +17,7 @@ from mpl.method.interfaces import Goal, Planner, PlanningError, PlanPolicy, Worl
 MAX_SIZE = 1000
 
 
-class PlanCache(Protocol):
+class PlanStore(Protocol):
     """Where plans made before are kept, by a key of the estimate and the plan's random stream
     (the run machinery's :class:`mpl.jobs.store.PlanCache`)."""
 
@@ -77,7 +77,7 @@ def create_ensemble(
     size: int,
     seed: tuple[int | str, ...],
     max_hypotheses: int = 20,
-    cache: PlanCache | None = None,
+    cache: PlanStore | None = None,
 ) -> Ensemble:
     """``size`` plans, each for its own world hypothesis drawn around ``estimate``, each made
     when first used (:class:`Ensemble`; ``list()`` makes them all).
@@ -102,7 +102,7 @@ def create_ensemble(
     return Ensemble(size, make)
 
 
-def save_plans(cache: PlanCache, estimate: WorldState, seed: tuple[int | str, ...], ensemble: Sequence[PlanPolicy],
+def save_plans(cache: PlanStore, estimate: WorldState, seed: tuple[int | str, ...], ensemble: Sequence[PlanPolicy],
                indices: Iterable[int]) -> None:
     """Save plans ``indices`` of an ``ensemble`` that :func:`create_ensemble` made or loaded from
     ``estimate`` and ``seed`` once more: a plan that has run carries what running it computed (the

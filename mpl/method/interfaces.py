@@ -121,10 +121,17 @@ class ProgressVariable:
 @dataclass(frozen=True)
 class UncertaintyAxis:
     """One of a task's randomisations, set by a config key ``task.<key>``: how figures label it
-    (``label``, with its unit) and how run and row names abbreviate it (``short``)."""
+    (``label``, with its unit) and how run and row names abbreviate it (``short``); reports print
+    a value ``v`` of it as ``±(v * scale) unit`` (:meth:`format`: 0.1 m as "±10 cm" for
+    ``unit="cm", scale=100``)."""
 
     label: str
     short: str
+    unit: str = ""
+    scale: float = 1.0
+
+    def format(self, value: float) -> str:
+        return f"±{value * self.scale:g} {self.unit}".rstrip()
 
 
 @dataclass(frozen=True)
