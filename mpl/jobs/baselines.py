@@ -72,7 +72,7 @@ def write_baseline_report(results: Results, appendix: Callable[[Results], list[s
     """``out/baselines_report.md``: the table, the comparisons, the end-to-end policies' training,
     then ``appendix``'s lines."""
     rows = [r for step in SWEEPS for r in sweep_rows(results.folders[step])]
-    learned, at, axis = method(results.cfg.paper.method).label, results.compare_at, results.axis
+    learned, at, axis = method(results.cfg, "method").label, results.compare_at, results.axis
     trained = {r["method"]: r for r in rows if "train_wall_time" in r and abs(r["uncertainty"] - at) < 1e-9}
     lines = [
         "# What one would use instead: the oracle, and policies learnt end to end",

@@ -68,7 +68,7 @@ def method_name(learned: Method, members: int, probes: bool) -> str:
 
 def efficiency_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """Collect (the paper's step), train on each size once that exists, evaluate each model once trained."""
-    learned, baseline = method(cfg.paper.method), method(cfg.paper.baseline)
+    learned, baseline = method(cfg, "method"), method(cfg, "baseline")
     evaluate = ["+experiment=data_efficiency_eval", *skill_args(), *common_args(cfg)]
     pipeline = [collect_step("collect", cfg), Step(baseline_name(baseline), [f"method={baseline.option}", *evaluate])]
     for probes, members, n in product(cfg.paper.probes, cfg.paper.members, cfg.paper.episodes):
@@ -160,7 +160,7 @@ class Efficiency:
 
     def __init__(self, results: Results) -> None:
         self.results, self.folders = results, results.folders
-        self.learned, self.baseline = method(results.cfg.paper.method), method(results.cfg.paper.baseline)
+        self.learned, self.baseline = method(results.cfg, "method"), method(results.cfg, "baseline")
         self.rows = efficiency_rows(self.folders, self.learned)
         self.reference = {**summary(self.folders[baseline_name(self.baseline)]), "method": self.baseline.label}
         self.at = results.axis.format(self.reference["uncertainty"])

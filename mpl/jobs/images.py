@@ -37,14 +37,14 @@ FEATURES = ("f1", "f2", "f3")
 
 
 def swept(cfg: DictConfig) -> list[str]:
-    """The sweep's ``method=`` options: the paper's, then ``paper.image_method``."""
-    return [*cfg.paper.against, *cfg.paper.methods, cfg.paper.image_method]
+    """The sweep's ``method=`` options: the paper's, then ``paper.image_method`` (each checked)."""
+    return [m.option for key in ("against", "methods", "image_method") for m in methods(cfg, key)]
 
 
 def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """In each simulator that renders: collect with the camera, train F1, F2 and F3 on that
     data, then the meta-policy sweep with the image method."""
-    methods(swept(cfg))  # each option exists and has a label, before any step runs
+    options = swept(cfg)  # checked before any step runs
     pipeline = []
     for sim in SIMULATORS:
         # no probes: F3 would need an image at each, rendered and stored (25 kB at 128 x 96 float16)
@@ -54,7 +54,7 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
             pipeline += [train_step(f"train_{f}_{sim}", cfg, f, data) for f in FEATURES]
         if all(f"train_{f}_{sim}" in folders for f in FEATURES):
             models = [f"models.{f}={folders[f'train_{f}_{sim}'] / 'model.pt'}" for f in FEATURES]
-            pipeline.append(Step(f"meta_policy_{sim}", ["+experiment=meta_policy_images", f"method={','.join(swept(cfg))}",
+            pipeline.append(Step(f"meta_policy_{sim}", ["+experiment=meta_policy_images", f"method={','.join(options)}",
                                                         *skill_args(sim), *models, *common_args(cfg)], multirun=True))
     return pipeline
 
@@ -79,7 +79,7 @@ def image_claims(rows: list[dict], image: str, other: str, goals: dict[float, fl
 def write_image_report(results: Results) -> Path:
     """``out/images_report.md``: per simulator, the trainings and the sweep, the image method against the method."""
     folders, paper = results.folders, results.cfg.paper
-    image, other = method(paper.image_method), method(paper.method)
+    image, other = method(results.cfg, "image_method"), method(results.cfg, "method")
     goals = {float(at): float(goal) for at, goal in paper.image_goals}
     collected_at = results.axis.format(uncertainty_of(folders[f"collect_{SIMULATORS[0]}"]))
     lines = [

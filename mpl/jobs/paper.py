@@ -48,20 +48,20 @@ FEATURES = ("f1", "f2")
 
 
 def compared(cfg: DictConfig) -> list[str]:
-    """The meta-policy sweep's ``method=`` options: ``paper.against``, then ``paper.methods``."""
-    return [*cfg.paper.against, *cfg.paper.methods]
+    """The meta-policy sweep's ``method=`` options: ``paper.against``, then ``paper.methods`` (each checked)."""
+    return [m.option for key in ("against", "methods") for m in methods(cfg, key)]
 
 
 def paper_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """The reproduction; later steps name the files earlier ones produced."""
-    methods(compared(cfg))  # each option exists and has a label, before any step runs
+    swept = compared(cfg)  # checked before any step runs
     pipeline = [Step("ablation", ["+experiment=ablation", *skill_args(), *common_args(cfg)], multirun=True),
                 collect_step("collect", cfg)]
     if "collect" in folders:
         pipeline += [train_step(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in FEATURES]
     if all(f"train_{f}" in folders for f in FEATURES):
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in FEATURES]
-        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", f"method={','.join(compared(cfg))}", *skill_args(),
+        pipeline.append(Step("meta_policy", ["+experiment=meta_policy", f"method={','.join(swept)}", *skill_args(),
                                              *models, *common_args(cfg)], multirun=True))
     return pipeline
 
@@ -127,7 +127,7 @@ def write_report(results: Results) -> Path:
     ablation, meta = sweep_rows(folders["ablation"]), sweep_rows(folders["meta_policy"])
     collect = summary(folders["collect"])
     trains = [summary(folders[f"train_{f}"]) for f in FEATURES]
-    learned, against = ([m.label for m in methods(results.cfg.paper[key])] for key in ("methods", "against"))
+    learned, against = ([m.label for m in methods(results.cfg, key)] for key in ("methods", "against"))
     collected_at = axis.format(uncertainty_of(folders["collect"]))
     lines = [
         "# mpl: reproduction of *Meta-Policy Learning over Plan Ensembles*",

@@ -216,23 +216,30 @@ class Method:
 def _method(option: str, search: tuple[str, ...]) -> Method:
     cfg = compose("config", overrides=[*search, f"method={option}"], return_hydra_config=True)
     if not cfg.get("label"):
-        raise ConfigError(f"method={option}: a method the pipelines compare needs a label (conf/method/{option}.yaml: label: ...)")
+        raise ConfigError(f"method={option} has no label, which the reports would name it by (label: ... in its file)")
     return Method(option, str(cfg.label), str(cfg.hydra.runtime.choices.features))
 
 
-def method(option: str) -> Method:
-    """``method=option`` composed as a step would (with the pipeline's search path: an outside
-    package's method too); an option that does not exist is a ConfigError naming the choices."""
-    from hydra.errors import MissingConfigException
-
-    try:
-        return _method(option, tuple(search_path()))
-    except MissingConfigException as err:
-        raise ConfigError(f"method={option}: {str(err).splitlines()[0]}") from None
+def method(cfg: DictConfig, key: str) -> Method:
+    """The ``method=`` option that ``paper.<key>`` names, composed as a step would (with the
+    pipeline's search path: an outside package's method too); one it cannot find or compose is a
+    ConfigError naming the key and the choices."""
+    return methods(cfg, key)[0]
 
 
-def methods(options) -> list[Method]:
-    return [method(str(option)) for option in options]
+def methods(cfg: DictConfig, key: str) -> list[Method]:
+    """The ``method=`` options of ``paper.<key>`` (one, or a list), as :func:`method`."""
+    from hydra.errors import HydraException
+
+    options = cfg.paper[key]
+    out = []
+    for option in [options] if isinstance(options, str) else options:
+        try:
+            out.append(_method(str(option), tuple(search_path())))
+        except (HydraException, ConfigError) as err:  # an option it cannot find, or one that does not compose
+            message = " ".join(str(err).split()).split(" Config search path:")[0]
+            raise ConfigError(f"paper.{key}: {message}") from None
+    return out
 
 
 # -- running a pipeline ---------------------------------------------------------------------

@@ -25,7 +25,7 @@ def _suffix(sim: str) -> str:
 
 def transfer_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """Collect and train in each simulator, then evaluate each model (and the baseline) in each."""
-    learned, baseline = method(cfg.paper.method), method(cfg.paper.baseline)
+    learned, baseline = method(cfg, "method"), method(cfg, "baseline")
     train = {sim: f"train_{learned.features}{_suffix(sim)}" for sim in SIMULATORS}
     pipeline = [collect_step(f"collect{_suffix(sim)}", cfg, sim) for sim in SIMULATORS]
     pipeline += [train_step(train[sim], cfg, learned.features, folders[f"collect{_suffix(sim)}"] / "dataset.npz")
@@ -64,7 +64,7 @@ def transfer_claims(cell: dict[tuple[str, str], dict], learned: str, features: s
 
 def write_transfer_report(results: Results) -> Path:
     """``out/transfer_report.md``: every policy in every simulator, and the sim-to-sim gaps."""
-    learned, baseline = method(results.cfg.paper.method), method(results.cfg.paper.baseline)
+    learned, baseline = method(results.cfg, "method"), method(results.cfg, "baseline")
     rows = [r for step in ("eval_baseline", *FIGURES) for r in sweep_rows(results.folders[step])]
     sims = list(SIMULATORS)
     policies = labels(rows)
