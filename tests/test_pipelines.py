@@ -205,10 +205,11 @@ def test_a_method_from_an_outside_package_is_named_by_its_label_in_the_meta_poli
                         '+paper.step_overrides.meta_policy=["task.uncertainty=0.05,0.10"]', env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]
     report = (root / "cabinet_door" / "report.md").read_text()
-    assert len(re.findall(r"^\| FirstPlan \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 2  # success, steps
+    assert len(re.findall(r"^\| FirstPlan \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 3  # success, steps, distance
     verdict = r"\*\*(holds|does not hold|a tie)\*\*\.$"
     assert re.search(r"^- FirstPlan beats RandProgress \(success\): at ±10 cm [0-9.]+ -> [0-9.]+, .* " + verdict, report, re.M)
-    assert "The better of FirstPlan at ±10 cm (FirstPlan) beats RandProgress" in report
+    assert "about 40% higher success than the non-learning baseline\" (FirstPlan against RandProgress at ±10 cm" in report
+    assert "- Best method at ±10 cm: FirstPlan (" in report or "- Best method at ±10 cm: RandProgress (" in report
     assert "LearnedF" not in report and "RandNoProgress" not in report
 
 

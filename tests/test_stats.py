@@ -172,6 +172,15 @@ def test_ablation_claims_carry_intervals_and_take_their_verdicts_from_them(tmp_p
     assert parts[3] == "  - distance to goal against single/fixed/random: 0.100 -> 0.200, +0.100 [+0.100, +0.100] (does not hold)"
 
 
+def test_the_ablation_arms_are_found_whatever_their_selector(tmp_path):
+    """An ablation run with a selector of one's own (``single/fixed/first_plan``...) gets the same claims."""
+    rows = _sweep(tmp_path, [({"method": f"{arm}/first_plan"}, {"success": successes((0, 50 + 10 * i))})
+                             for i, arm in enumerate(("single/fixed", "single/progress", "multi/fixed", "multi/progress"))])
+    lines = ablation_claims(rows)
+    assert lines[0].startswith("- Multi beats single (success): fixed 0.50 -> 0.70") and len(lines) == 3 + 9
+    assert lines[3].startswith("  - success against single/fixed/first_plan: 0.50 -> 0.80")
+
+
 def test_meta_and_image_claims_carry_intervals(tmp_path):
     at10 = {"RandNoProgress": successes((0, 40)), "RandProgress": successes((0, 45)), "LearnedF1": successes((0, 78)),
             "LearnedF2": successes((0, 80)), "LearnedF3": np.ones(100)}

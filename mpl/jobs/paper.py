@@ -84,7 +84,7 @@ def ablation_claims(rows: list[dict]) -> list[str]:
 
 def meta_claims(rows: list[dict], learned: list[str], against: list[str], at: float, axis: UncertaintyAxis) -> list[str]:
     """Each of ``learned`` (labels) against each of ``against`` at ``at`` and on average over the
-    uncertainties; the better of them against the last of ``against``, and against the first (the
+    uncertainties; the better of them (of several) against the last of ``against``, and against the first (the
     paper's "about 40%" over its non-learning baseline); the best method at ``at`` against each other."""
     lines = []
     where = axis.format(at)
@@ -100,7 +100,7 @@ def meta_claims(rows: list[dict], learned: list[str], against: list[str], at: fl
     tops = [r for m in learned if (r := find(rows, m, at))]
     top = max(tops, key=lambda r: r["success_rate"], default=None)
     strong, weak = (find(rows, against[i], at) if against else None for i in (-1, 0))
-    if strong and top:
+    if strong and top and len(learned) > 1:  # for one method, its own claim against each baseline says it
         lines += claim(f"The better of {' and '.join(learned)} at {where} ({top['method']}) beats {strong['method']}",
                        [compare("", top, strong)])
     if weak and top:
