@@ -1,4 +1,4 @@
-"""Entry point: ``python run.py [+experiment=NAME] [key=value ...]`` (see README)."""
+"""Entry point: ``python run.py [+experiment=NAME] [key=value ...]`` (see README.md and docs/)."""
 
 import hydra
 from omegaconf import DictConfig

@@ -12,7 +12,7 @@ every measurement, e.g. ``skill=drawer_close`` or ``simulator=mujoco``; none: th
    the trained one's architecture, which costs the same);
 2. the ablation sweep (4 points of ``--worker-envs`` environments each, caches off) with 1 and
    with 2 local workers, and with ``--ray`` also with 2 Ray actors (``executor=ray``; start it
-   where Ray may run, e.g. in a network namespace with only loopback, as README's Ray section says);
+   where Ray may run, e.g. in a network namespace with only loopback, as docs/scaling.md says);
 3. with ``--episodes-scaling``: the wall time of one evaluation (multi/progress/random at the
    ablation's +-10 cm, 2 workers, caches off) of 100 and of 1000 episodes; minutes of work, for an
    otherwise idle machine.

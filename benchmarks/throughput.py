@@ -1,4 +1,4 @@
-"""Benchmark: where the time goes, against the targets in the README.
+"""Benchmark: where the time goes, against the targets of docs/benchmarks.md.
 
     .venv/bin/python benchmarks/throughput.py [--episodes N] [--sweep-envs N] [--no-sweep] [KEY=VALUE ...]
     .venv/bin/python benchmarks/throughput.py --images SIMULATOR [--episodes N] [KEY=VALUE ...]

@@ -14,7 +14,7 @@ timed where the episode makes it, and printed in microseconds per timestep:
   the switching rule's ``progress``, the goal check and the world's ``reset``;
 - the rest: the episode loop itself and the job's bookkeeping.
 
-Last, what physics at 85% of the time that is not planning (the README's target) leaves per
+Last, what physics at 85% of the time that is not planning (the target in docs/benchmarks.md) leaves per
 timestep for everything else. Not a test: the numbers depend on the machine and what else runs on it.
 """
 

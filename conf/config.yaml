@@ -73,7 +73,7 @@ record:
   dir: null
 
 # MLflow. A server that stops answering ends the job with one line after bounded retries
-# (MLFLOW_HTTP_REQUEST_MAX_RETRIES etc., see README); the same command resumes once it is back.
+# (MLFLOW_HTTP_REQUEST_MAX_RETRIES etc., see docs/tracking.md); the same command resumes once it is back.
 tracking:
   enabled: true
   uri: ${mpl_store:}  # the project's SQLite store (outputs/mlflow.db); or e.g. http://127.0.0.1:5000
@@ -101,7 +101,7 @@ train:
   probes: false         # also train on the dataset's probes (collect.probe_every > 0); validation is on choices only
   register: true        # register the model in MLflow's registry as mpl-best-<features>
 
-# The Gymnasium environments (mpl.gym: `gymnasium.make("mpl/DoorClose-v0", overrides=[...])`, see README).
+# The Gymnasium environments (mpl.gym: `gymnasium.make("mpl/DoorClose-v0", overrides=[...])`, see docs/gym.md).
 # An action is 7 numbers in [-1, 1], one per arm joint (components outside are clipped to it; a
 # non-finite one is an error): `delta` moves each joint's target from its position by up to
 # max_delta rad per timestep; `absolute` maps [-1, 1] onto the joint's range. Targets are then
@@ -155,7 +155,7 @@ hydra:
       Experiments (+experiment=NAME) and the other config groups (group=option):
       $APP_CONFIG_GROUPS
       Every key and its default: python run.py --cfg job   (one experiment's: add +experiment=NAME)
-      Documentation of each option: the YAML files under conf/, and README.md.
+      Documentation of each option: the YAML files under conf/, and the site in docs/ (docs/configuration.md).
   callbacks:
     check_config:
       _target_: mpl.jobs.schema.CheckConfig

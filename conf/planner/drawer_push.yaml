@@ -6,13 +6,13 @@ defaults:
 # The contact ranges keep the pushing face off the front's corners. Under the slide's load the
 # hand sags and drifts to the robot's right while it pushes; from contacts low on the left
 # (below 0.07 m) or high on the right (above 0.11 m past 0.25 m, or anywhere past 0.28 m) it
-# slides off the front and stalls (chosen on the train and val splits, both simulators; README).
+# slides off the front and stalls (chosen on the train and val splits, both simulators; docs/skills/drawer-close.md).
 contact_distance: [0.05, 0.25]   # contact point: metres from the drawer front's left edge (as the robot sees it)
 contact_height: [0.07, 0.11]     # contact point: metres above the drawer front's bottom edge (the face spans it -0.04 to +0.02)
 push_past: 0.01                  # the last waypoint pushes the front this far past closed (m)
 # Contact samples per hypothesis. Whether a drawer hypothesis is reachable depends on its position,
 # hardly on the contact: 5.4% of train-split hypotheses (7-10 cm further, higher) fail every
-# sample at the push's end, and 99% of those planned needed at most 5 (README).
+# sample at the push's end, and 99% of those planned needed at most 5 (docs/skills/drawer-close.md).
 max_attempts: 5
 controller:
   object_weight: 2.0             # weight of the drawer's opening (m) when locating the robot on the plan

@@ -1,0 +1,80 @@
+# The documentation site: sources in docs/, built with `.venv/bin/mkdocs build --strict` (CI does;
+# broken links and missing pages fail it) into site/, or served with `.venv/bin/mkdocs serve`.
+site_name: mpl
+site_description: Meta-policy learning over plan ensembles for robust articulated-object manipulation
+docs_dir: docs
+site_dir: site
+strict: true
+exclude_docs: |
+  gen_results.py
+# Strict mode fails on each of these: a page left out of the nav, a link to a missing page or heading.
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+    - search.highlight
+
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Configuration: configuration.md
+  - The method: method.md
+  - Skills:
+      - skills/index.md
+      - Closing a door: skills/door-close.md
+      - Closing a drawer: skills/drawer-close.md
+      - Opening a door: skills/door-open.md
+  - Objects: objects.md
+  - Simulators and transfer: simulators.md
+  - Sensors and F3: sensors.md
+  - Pipelines: pipelines.md
+  - Baselines: baselines.md
+  - Gymnasium environments: gym.md
+  - Tracking and the registry: tracking.md
+  - Recordings: recordings.md
+  - Sweeps and scaling out: scaling.md
+  - Reliability: reliability.md
+  - Adding a plugin: plugins.md
+  - Benchmarks: benchmarks.md
+  - Development: development.md
+  - Results:
+      - results/index.md
+      - Paper, closing a door: results/paper-door-close.md
+      - Paper, closing a drawer: results/paper-drawer-close.md
+  - API reference:
+      - Interfaces: api/interfaces.md
+      - Plugin base classes: api/plugins.md
+
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]            # griffe reads the source statically: nothing is imported
+          options:
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            members_order: source
+            docstring_style: sphinx
+            separate_signature: true
+            show_signature_annotations: true
+            filters: ["!^_"]
+
+markdown_extensions:
+  - admonition
+  - attr_list
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.highlight
+  - pymdownx.superfences
+  - pymdownx.details
