@@ -89,11 +89,21 @@ def run(result: Result) -> None:
     if result.kind != "benchmark":
         subprocess.run(cmd, cwd=ROOT, check=True)
         return
+    load = os.getloadavg()[0]  # how busy the machine was: other work slows a benchmark down
     done = subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True)
     path = ROOT / result.output
     path.parent.mkdir(parents=True, exist_ok=True)
-    stamp = f"{datetime.date.today()}, {platform.processor() or platform.machine()}, {_cpus()} CPUs"
+    stamp = (f"{datetime.date.today()}, {_cpu_model()}, {_cpus()} CPUs, "
+             f"load average {load:.1f} before and {os.getloadavg()[0]:.1f} after")
     path.write_text(f"# {stamp}\n{done.stdout}")
+
+
+def _cpu_model() -> str:
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+        return next(line.split(":", 1)[1].strip() for line in lines if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return platform.processor() or platform.machine()
 
 
 def _cpus() -> int:
@@ -150,7 +160,7 @@ def report_page(name: str, result: Result, source: Path) -> str:
 
     body = re.sub(r"!\[([^\]]*)\]\(([^)/]+\.png)\)", figure, body)
     body = re.sub(r"^(#+) ", r"#\1 ", body, flags=re.M)
-    return "\n".join(_header(name, result, source)) + body.rstrip() + "\n"
+    return "\n".join([*_header(name, result, source), body.rstrip(), ""])
 
 
 def table_page(name: str, result: Result, source: Path) -> str:
