@@ -51,6 +51,7 @@ nav:
   - API reference:
       - Interfaces: api/interfaces.md
       - Plugin base classes: api/plugins.md
+      - Helpers: api/helpers.md
 
 plugins:
   - search

@@ -164,7 +164,15 @@ def report_page(name: str, result: Result, source: Path) -> str:
 
 
 def table_page(name: str, result: Result, source: Path) -> str:
-    return "\n".join([*_header(name, result, source), "```text", machine_free(source.read_text()).rstrip(), "```", ""])
+    """The table, and the sweep's figure beside it (copied beside the page)."""
+    figures = PAGES / name
+    shutil.rmtree(figures, ignore_errors=True)
+    lines = [*_header(name, result, source), "```text", machine_free(source.read_text()).rstrip(), "```", ""]
+    for png in sorted(source.parent.glob("*.png")):
+        figures.mkdir(parents=True, exist_ok=True)
+        shutil.copy(png, figures / png.name)
+        lines += [f"![{png.stem}]({name}/{png.name})", ""]
+    return "\n".join(lines)
 
 
 def benchmark_section(name: str, result: Result, source: Path) -> str:

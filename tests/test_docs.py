@@ -5,7 +5,8 @@ Every line of a fenced shell block (``bash``, ``sh``, ``shell``, ``console``) in
 would compose it (Hydra's compose API, in this process: a subprocess per command would cost
 seconds each), so an override naming a key or option that does not exist fails here. Multirun
 lines are composed without ``-m`` (``--cfg`` cannot be combined with it), at the first value of
-each swept key. A leading ``PYTHONPATH=...`` is put on the import path for that command.
+each swept key. A leading ``PYTHONPATH=...`` is put on the import path for that command; each command
+of an ``a && b`` line is taken on its own.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 RUN = ".venv/bin/python run.py"
 FENCE = re.compile(r"^(\s*)```(\w*)\s*$")
 SHELLS = {"bash", "sh", "shell", "console"}
+AND = re.compile(r"\s+&&\s+")  # ./setup.sh && .venv/bin/python run.py ...: each command on its own
 
 
 def shell_lines(text: str) -> list[tuple[int, str]]:
@@ -52,7 +54,7 @@ def documented_commands() -> list[tuple[str, str]]:
     """(where, command line) of every documented ``run.py`` command."""
     found = []
     for page in PAGES:
-        for number, line in shell_lines(page.read_text()):
+        for number, line in ((n, part) for n, full in shell_lines(page.read_text()) for part in AND.split(full)):
             words = shlex.split(line, comments=True)
             command = [w for i, w in enumerate(words) if "=" not in w or any("=" not in v for v in words[:i])]
             if shlex.join(command).startswith(RUN):
@@ -104,6 +106,7 @@ def test_the_site_documents_commands():
     """The extraction finds the pages' commands (a broken fence or prefix would silently find none)."""
     pages = {where.split(":")[0] for places in COMMANDS.values() for where in places}
     assert len(COMMANDS) >= 30 and {"README.md", "docs/getting-started.md", "docs/pipelines.md"} <= pages
+    assert ("README.md", ("+experiment=paper",)) in {(p.split(":")[0], c[1]) for c, places in COMMANDS.items() for p in places}
 
 
 @pytest.fixture(scope="module")
@@ -135,3 +138,12 @@ def test_a_key_that_does_not_exist_fails(conf):
 def test_shell_lines_join_continuations_and_skip_other_blocks():
     text = "```bash\n.venv/bin/python run.py a=1 \\\n    b=2   # c\n```\n```text\n.venv/bin/python run.py x=1\n```\n"
     assert shell_lines(text) == [(2, ".venv/bin/python run.py a=1  b=2   # c")]
+
+
+def test_every_config_option_is_on_the_configuration_page():
+    """Each option of each group under conf/ is named in the table of docs/configuration.md."""
+    page = (ROOT / "docs" / "configuration.md").read_text()
+    rows = {line.split("|")[1].strip().strip("`"): line for line in page.splitlines() if line.startswith("| `")}
+    missing = [f"{group.name}={option.stem}" for group in sorted((ROOT / "conf").iterdir()) if group.is_dir()
+               for option in sorted(group.glob("*.yaml")) if f"`{option.stem}`" not in rows.get(group.name, "")]
+    assert not missing, f"options not in docs/configuration.md's table of config groups: {missing}"
