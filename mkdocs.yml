@@ -7,6 +7,7 @@ site_dir: site
 strict: true
 exclude_docs: |
   gen_results.py
+  griffe_roles.py
 # Strict mode fails on each of these: a page left out of the nav, a link to a missing page or heading.
 validation:
   omitted_files: warn
@@ -18,6 +19,7 @@ theme:
   name: material
   features:
     - navigation.sections
+    - navigation.indexes
     - navigation.top
     - content.code.copy
     - search.highlight
@@ -60,6 +62,7 @@ plugins:
         python:
           paths: [.]            # griffe reads the source statically: nothing is imported
           options:
+            extensions: [docs/griffe_roles.py:SphinxRoles]
             show_source: false
             show_root_heading: true
             show_root_full_path: true
