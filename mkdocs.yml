@@ -50,6 +50,7 @@ nav:
   - Results:
       - results/index.md
       - Paper, closing a door: results/paper-door-close.md
+      - Paper, closing a drawer: results/paper-drawer-close.md
   - API reference:
       - Interfaces: api/interfaces.md
       - Plugin base classes: api/plugins.md
