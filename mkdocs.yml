@@ -51,6 +51,8 @@ nav:
       - results/index.md
       - Paper, closing a door: results/paper-door-close.md
       - Paper, closing a drawer: results/paper-drawer-close.md
+      - Ablation in MuJoCo: results/ablation-mujoco.md
+      - Ablation in PyBullet: results/ablation-pybullet.md
   - API reference:
       - Interfaces: api/interfaces.md
       - Plugin base classes: api/plugins.md
