@@ -35,11 +35,14 @@ ACTED_TYPES = ("revolute", "prismatic")
 
 @dataclass(frozen=True)
 class ArticulatedObject:
-    """A URDF file and the name of its acted joint; ``name`` is the URDF's robot name."""
+    """A URDF file and the name of its acted joint; ``name`` is the URDF's robot name. ``native``
+    is the file the URDF was converted from, for a simulator that reads it itself (an MJCF file,
+    :class:`plugins.mjcf.MjcfFile`, for MuJoCo), else None."""
 
     urdf: Path
     joint: str
     name: str
+    native: object | None = None
 
     def text(self) -> str:
         return self.urdf.read_text()
@@ -149,6 +152,12 @@ def acted_type(obj: ArticulatedObject) -> str:
     return _acted_joint(obj).get("type")
 
 
+def acted_dynamics(obj: ArticulatedObject) -> tuple[float, float]:
+    """The acted joint's ``<dynamics>`` (friction, damping), 0 where not stated."""
+    dynamics = _acted_joint(obj).find("dynamics")
+    return tuple(float(0.0 if dynamics is None else dynamics.get(k, 0.0)) for k in ("friction", "damping"))
+
+
 def acted_limits(obj: ArticulatedObject) -> tuple[float, float]:
     """The acted joint's ``<limit>`` (lower, upper); one ConfigError if it has none."""
     limit = _acted_joint(obj).find("limit")
@@ -168,8 +177,11 @@ def check_urdf(text: str, joint: str, source: str, folder: Path) -> ET.Element:
     if root.tag != "robot":
         raise ConfigError(f"{source}: not a URDF (root element <{root.tag}>, expected <robot>)")
     joints = {j.get("name"): j for j in root.findall("joint")}
+    movable = sorted(name for name, j in joints.items() if j.get("type") in (*ACTED_TYPES, "continuous"))
+    if joint not in joints and not movable:
+        raise ConfigError(f"{source}: no movable joint (revolute, prismatic or continuous); an articulated object needs one to act on")
     if joint not in joints:
-        raise ConfigError(f"task.object.joint: no joint {joint!r} in {source}; its joints: {sorted(joints)}")
+        raise ConfigError(f"task.object.joint: no joint {joint!r} in {source}; its movable joints: {movable}")
     kind = joints[joint].get("type")
     if kind not in ACTED_TYPES:
         raise ConfigError(f"task.object.joint: {joint!r} in {source} is {kind!r}; the acted joint must be one of {list(ACTED_TYPES)}")

@@ -12,13 +12,13 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, interval, number, vector
 from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, cabinet_urdf, check_urdf, robot_name, rot_z, with_dynamics, write_urdf
+from plugins.articulated import ArticulatedObject, cabinet_urdf, robot_name, rot_z, with_dynamics, write_urdf
+from plugins.object_file import user_object
 
 
 @dataclass(frozen=True)
@@ -134,22 +134,6 @@ def _unit_quaternion(key: str, quat: Sequence[float]) -> np.ndarray:
     if np.linalg.norm(q) < 1e-9:
         raise ConfigError(f"{key} must be a quaternion (w, x, y, z), not all 0, got {list(quat)}")
     return q / np.linalg.norm(q)
-
-
-def _user_urdf(spec: dict):
-    """``task.object``: None for the generated cabinet, else the checked URDF and its acted joint."""
-    unknown = set(spec) - {"urdf", "joint"}
-    if unknown:
-        raise ConfigError(f"task.object: unknown keys {sorted(unknown)}; allowed: ['joint', 'urdf']")
-    if spec.get("urdf") is None:
-        return None
-    path = Path(spec["urdf"]).expanduser()
-    if not path.is_file():
-        raise ConfigError(f"task.object.urdf: no such file {str(path)!r}")
-    joint = spec.get("joint")
-    if not isinstance(joint, str):
-        raise ConfigError(f"task.object.joint must name the URDF's acted joint, got {joint!r}")
-    return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}", path.parent), joint
 
 
 class CabinetTask(ABC):
@@ -268,9 +252,9 @@ class CabinetDoorTask(CabinetTask):
         # Below half the width, so that every drawn cabinet keeps a positive width.
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
-        self._user_urdf = _user_urdf(object or {})
+        self._user_urdf = user_object(object or {})
         if self._user_urdf is not None and self.width_uncertainty > 0:
-            raise ConfigError("task.width_uncertainty must be 0 with task.object.urdf: a user's URDF has no width to vary")
+            raise ConfigError("task.width_uncertainty must be 0 with task.object.file: a user's object has no width to vary")
         self.initial_door_angle, self.success_threshold = self._angles(initial_door_angle, success_threshold)
 
     def _angles(self, initial: float, threshold: float) -> tuple[float, float]:
@@ -280,14 +264,14 @@ class CabinetDoorTask(CabinetTask):
         return initial, number("task.success_threshold", threshold, 0, initial, "()")
 
     def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
-        """The articulated object as URDF: the user's ``task.object.urdf``, or the cabinet of
+        """The articulated object as URDF: the user's ``task.object.file``, or the cabinet of
         ``geometry``; its acted joint with ``friction`` and ``damping``."""
         if self._user_urdf is None:
-            text, joint = cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge"
+            text, joint, native = cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge", None
         else:
-            root, joint = self._user_urdf
+            root, joint, native = self._user_urdf
             text = with_dynamics(root, joint, friction, damping)
-        return ArticulatedObject(write_urdf(text), joint, robot_name(text))
+        return ArticulatedObject(write_urdf(text), joint, robot_name(text), native)
 
     def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
         """``cabinet`` with a yaw and a width error drawn, each only when its uncertainty is on

@@ -71,6 +71,6 @@ def test_unsupported_urdfs_get_one_clear_error(tmp_path, edit, joint, message):
 def test_a_missing_file_and_width_errors_with_a_users_urdf_are_refused(tmp_path):
     with pytest.raises(ConfigError, match="task.object.urdf: no such file"):
         _task(tmp_path / "none.urdf", "hinge")
-    with pytest.raises(ConfigError, match="task.width_uncertainty must be 0 with task.object.urdf"):
+    with pytest.raises(ConfigError, match="task.width_uncertainty must be 0 with task.object.file"):
         CabinetDoorTask({}, (0.6, -0.4, 0.0), np.pi, 0.0, (0.02, 0.1), (0.2, 1.0), 0.05, width_uncertainty=0.02,
                         object={"urdf": str(FIXTURE), "joint": "hinge"})

@@ -16,12 +16,17 @@ width_uncertainty: 0.0       # half-width (m) of a uniform error of the cabinet'
 friction: [0.02, 0.10]       # door hinge friction (N m), drawn uniformly per environment
 damping: [0.2, 1.0]          # door hinge damping (N m s/rad), drawn uniformly per environment
 door_mass: 2.0               # kg, of the generated cabinet's door
-# The articulated object (plugins.articulated): null urdf generates the cabinet above from its
-# geometry; a path loads that URDF instead (its root link at the nominal pose plus the drawn
-# error, its front facing +x of that frame) with `joint` the acted joint (revolute or prismatic).
+# The articulated object (plugins.object_file): null file generates the cabinet above from its
+# geometry; a path loads that URDF (<robot>) or MJCF (<mujoco>, converted by plugins.mjcf) file
+# instead (its root at the nominal pose plus the drawn error, its front facing +x of that frame)
+# with `joint` the acted joint (revolute or prismatic). `urdf` is an alias of `file`. `angle`: the
+# unit of an MJCF file's angles: radian, degree, or auto (its <compiler angle>, else radians if
+# every hinge range lies within +-2 pi, else degrees).
 object:
+  file: null
   urdf: null
   joint: door_hinge
+  angle: auto
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
 initial_door_angle: 1.5707963267948966   # pi/2: wide open
 # Quaternions (w, x, y, z) that reach the features are taken in this one's hemisphere (q and -q are

@@ -7,7 +7,9 @@ joint-position actuators with the same stiffness, damping and force limit; gravi
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
 each other, as in SAPIEN. The articulated object is the environment's URDF
 (:mod:`plugins.articulated`) read by the same importer and attached at its pose; its joints
-keep the URDF's damping and friction (as friction loss).
+keep the URDF's damping and friction (as friction loss). An object given as an MJCF file is
+that file, read by MuJoCo itself (:class:`plugins.mjcf.MjcfFile`), its acted joint with the
+environment's damping and friction loss.
 
 With a ``camera`` (``sensors=depth``) the model holds it as a fixed MJCF camera, and
 ``mujoco.Renderer`` renders its depth offscreen through EGL (``MUJOCO_GL=egl``, set by this
@@ -30,7 +32,8 @@ from mpl.core.checks import ConfigError
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, acted_dynamics, rot_z
+from plugins.mjcf import MjcfFile
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text, without_visuals
@@ -137,13 +140,21 @@ class MujocoWorld(ArticulatedObjectWorld):
             actuator.forcerange = [-force_limit, force_limit]
 
     def _add_object(self, spec: mujoco.MjSpec, env: ObjectEnvironment) -> str:
-        """Attach the articulated object's URDF at the environment's pose; returns its name prefix."""
-        child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
-        for geom in child.geoms:
-            geom.contype, geom.conaffinity = _OBJECT_BITS
+        """Attach the articulated object at the environment's pose (its MJCF file where it came
+        from one, else its URDF); returns its name prefix."""
         pose = env.object_pose
         frame = spec.worldbody.add_frame(pos=pose.position, quat=quat_from_matrix(rot_z(pose.yaw)))
         prefix = f"{env.object.name}/"
+        if isinstance(env.object.native, MjcfFile):
+            child = env.object.native.spec(env.object.joint, *acted_dynamics(env.object))
+            for geom in child.geoms:  # visual-only geoms (both 0) stay out of contact
+                if geom.contype or geom.conaffinity:
+                    geom.contype, geom.conaffinity = _OBJECT_BITS
+            spec.attach(child, prefix=prefix, frame=frame)
+            return prefix
+        child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
+        for geom in child.geoms:
+            geom.contype, geom.conaffinity = _OBJECT_BITS
         frame.attach_body(child.worldbody.first_body(), prefix, "")
         return prefix
 

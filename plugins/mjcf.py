@@ -1,0 +1,278 @@
+"""MJCF objects as the common description (URDF), read and compiled by MuJoCo itself.
+
+:func:`mjcf_to_urdf` reads an MJCF file with ``mujoco.MjSpec.from_file`` (its ``<include>``s,
+default classes, ``meshdir`` and mesh scales resolved by MuJoCo), compiles it, and writes the
+compiled model's kinematic tree as URDF, so that SAPIEN, PyBullet and the planner's
+Pinocchio/coal model load what MuJoCo loads:
+
+- every body is a link of its name; the world body is the root link ``worldbody`` (its own
+  geoms are the object's static part); a body without joints hangs on its parent by a fixed joint;
+- a hinge becomes a revolute joint (``continuous`` where unlimited), a slide a prismatic one,
+  with the compiled axis, range (radians or metres), damping and friction loss; a joint's ``ref``
+  (MuJoCo's zero) is folded into the joint's origin, so URDF and MuJoCo joint values are equal.
+  A link's frame is its body's frame, moved onto the hinge's axis where the body's origin lies
+  off it (URDF rotates a link about its own origin): by :func:`link_offset`;
+- collision geoms (contype or conaffinity not 0) become ``<box>``, ``<sphere>``, ``<cylinder>``,
+  ``<capsule>`` (radius, length of the cylinder part) or, for a mesh, the compiled mesh's convex
+  hull as a binary STL file named by its content (MuJoCo collides a mesh as its convex hull);
+  visual-only geoms are left out; inertials are MuJoCo's compiled ones.
+
+Angles. MuJoCo reads angles in degrees unless ``<compiler angle="radian">``. Files written to
+be merged into another model (robosuite's objects) state no unit and mean the world's radians.
+``angle`` decides: ``radian`` or ``degree`` for every file, or ``auto``: the file's own
+``<compiler angle>``, else radians if every hinge range lies within +-2 pi (as degrees such a
+joint would move under 6.3 degrees), else degrees (:func:`angle_unit`).
+
+Refused with one :class:`~mpl.core.checks.ConfigError` naming the file (and the element):
+what MuJoCo rejects (with MuJoCo's message), a ``<mujocoinclude>`` piece (it needs a
+``<mujoco>`` file that includes it), free and ball joints, bodies of several joints, and
+geoms of other types (plane, ellipsoid, height field, SDF).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import warnings
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from mpl.core.atomic import atomic_path
+from mpl.core.checks import ConfigError
+
+#: task.object.angle values.
+ANGLE_UNITS = ("auto", "radian", "degree")
+#: The root link standing for MuJoCo's world body.
+ROOT = "worldbody"
+_JOINTS = {int(mujoco.mjtJoint.mjJNT_HINGE): "revolute", int(mujoco.mjtJoint.mjJNT_SLIDE): "prismatic"}
+_G = mujoco.mjtGeom
+_SHAPES = {int(_G.mjGEOM_BOX): "box", int(_G.mjGEOM_SPHERE): "sphere", int(_G.mjGEOM_CYLINDER): "cylinder",
+           int(_G.mjGEOM_CAPSULE): "capsule", int(_G.mjGEOM_MESH): "mesh"}
+#: A wrapper that makes Kitchen-style ``<mujocoinclude>`` pieces one loadable file.
+WRAPPER_HINT = ('write a <mujoco> file that includes it, e.g. <mujoco><compiler angle="radian" meshdir="..."/>'
+                '<include file="..._asset.xml"/><worldbody><body name="object"><include file="THIS FILE"/>'
+                '</body></worldbody></mujoco>, and load that')
+
+
+@dataclass(frozen=True)
+class MjcfFile:
+    """An MJCF file and the angle unit it is read in (``degree``: MuJoCo's ``compiler.degree``),
+    for a simulator that loads it natively (MuJoCo) instead of its URDF conversion."""
+
+    path: Path
+    degree: bool
+
+    def spec(self, joint: str, friction: float, damping: float) -> mujoco.MjSpec:
+        """The file as MuJoCo reads it, ``joint`` with the environment's ``friction`` (as friction
+        loss) and ``damping``; its keyframes and actuators dropped (they would number the
+        robot's; the object is moved by contact only)."""
+        spec = mujoco.MjSpec.from_file(str(self.path))
+        spec.compiler.degree = self.degree
+        for element in (*spec.keys, *spec.actuators):
+            spec.delete(element)
+        acted = spec.joint(joint)
+        acted.damping[0] = damping
+        acted.frictionloss = friction
+        return spec
+
+
+def root_element(path: Path, key: str) -> str:
+    """The root element's tag of an XML file; one ConfigError if it is not readable XML."""
+    try:
+        return ET.parse(path).getroot().tag
+    except (ET.ParseError, OSError) as exc:
+        raise ConfigError(f"{key}: {str(path)!r} is not a readable URDF or MJCF file ({exc})") from None
+
+
+def angle_unit(path: Path, spec: mujoco.MjSpec, angle: str) -> str:
+    """``radian`` or ``degree``, as ``angle`` says (see the module docstring for ``auto``)."""
+    if angle not in ANGLE_UNITS:
+        raise ConfigError(f"task.object.angle must be one of {list(ANGLE_UNITS)}, got {angle!r}")
+    if angle != "auto":
+        return angle
+    stated = [c.get("angle") for c in ET.parse(path).getroot().iter("compiler") if c.get("angle")]
+    if stated:
+        return stated[-1]
+    ranges = [np.asarray(j.range) for j in spec.joints if j.type == mujoco.mjtJoint.mjJNT_HINGE]
+    return "radian" if ranges and all(np.all(np.abs(r) <= 2 * np.pi) for r in ranges) else "degree"
+
+
+def compile_mjcf(path: Path, angle: str = "auto") -> mujoco.MjModel:
+    """The file compiled by MuJoCo in the unit ``angle`` decides; one ConfigError naming the
+    file (with MuJoCo's message) if MuJoCo rejects it."""
+    return _compiled(path, angle)[0]
+
+
+def _compiled(path: Path, angle: str) -> tuple[mujoco.MjModel, MjcfFile]:
+    source = f"task.object.file {str(path)!r}"
+    if root_element(path, "task.object.file") == "mujocoinclude":
+        raise ConfigError(f"{source} is a <mujocoinclude> piece, not a model: {WRAPPER_HINT}")
+    try:
+        spec = mujoco.MjSpec.from_file(str(path))
+        spec.compiler.degree = angle_unit(path, spec, angle) == "degree"
+        return spec.compile(), MjcfFile(path.resolve(), bool(spec.compiler.degree))
+    except ValueError as exc:
+        raise ConfigError(f"{source}: MuJoCo rejects it: {str(exc).strip()}") from None
+
+
+def _name(model: mujoco.MjModel, kind: mujoco.mjtObj, index: int, fallback: str) -> str:
+    return mujoco.mj_id2name(model, kind, index) or fallback
+
+
+def body_name(model: mujoco.MjModel, body: int) -> str:
+    return ROOT if body == 0 else _name(model, mujoco.mjtObj.mjOBJ_BODY, body, f"body{body}")
+
+
+def joint_name(model: mujoco.MjModel, joint: int) -> str:
+    return _name(model, mujoco.mjtObj.mjOBJ_JOINT, joint, f"{body_name(model, model.jnt_bodyid[joint])}_joint")
+
+
+def movable_joints(model: mujoco.MjModel) -> list[str]:
+    """The names of the model's hinges and slides."""
+    return [joint_name(model, j) for j in range(model.njnt) if int(model.jnt_type[j]) in _JOINTS]
+
+
+def _rigid(quat, pos) -> np.ndarray:
+    out = np.eye(4)
+    w, x, y, z = quat
+    out[:3, :3] = Rotation.from_quat([x, y, z, w]).as_matrix()
+    out[:3, 3] = pos
+    return out
+
+
+def link_offset(model: mujoco.MjModel, body: int) -> np.ndarray:
+    """Where the body's link frame lies in its MuJoCo body frame (a translation, 4 x 4): the
+    foot of the perpendicular from the body's origin to its hinge's axis (zero for slides,
+    fixed bodies and hinges through the origin)."""
+    out = np.eye(4)
+    joints = [j for j in range(model.njnt) if model.jnt_bodyid[j] == body]
+    if joints and int(model.jnt_type[joints[0]]) == int(mujoco.mjtJoint.mjJNT_HINGE):
+        p, a = model.jnt_pos[joints[0]], model.jnt_axis[joints[0]]
+        out[:3, 3] = p - np.dot(p, a) * a
+    return out
+
+
+def _origin(transform: np.ndarray) -> str:
+    with warnings.catch_warnings():  # at a gimbal lock scipy sets yaw to 0: still the same rotation
+        warnings.simplefilter("ignore", UserWarning)
+        rpy = Rotation.from_matrix(transform[:3, :3]).as_euler("xyz")  # URDF rpy: fixed axes x, y, z
+    return f'<origin xyz="{_vec(transform[:3, 3])}" rpy="{_vec(rpy)}"/>'
+
+
+def _vec(values) -> str:
+    return " ".join(repr(float(v)) for v in values)
+
+
+def _mesh_file(model: mujoco.MjModel, mesh: int, folder: Path) -> Path:
+    """The compiled mesh's convex hull (in its geom's frame) as a binary STL named by its content."""
+    import trimesh
+
+    start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+    hull = trimesh.Trimesh(model.mesh_vert[start : start + count].astype(float)).convex_hull
+    data = hull.export(file_type="stl")
+    path = folder / f"{hashlib.sha256(data).hexdigest()[:20]}.stl"
+    if not path.exists():
+        folder.mkdir(parents=True, exist_ok=True)
+        with atomic_path(path) as tmp:
+            tmp.write_bytes(data)
+    return path
+
+
+def _geometry(model: mujoco.MjModel, geom: int, folder: Path, source: str) -> str:
+    kind, size = _SHAPES.get(int(model.geom_type[geom])), model.geom_size[geom]
+    if kind == "box":
+        return f'<box size="{_vec(2 * size)}"/>'
+    if kind == "sphere":
+        return f'<sphere radius="{float(size[0])!r}"/>'
+    if kind in ("cylinder", "capsule"):
+        return f'<{kind} radius="{float(size[0])!r}" length="{2 * float(size[1])!r}"/>'
+    if kind == "mesh":
+        return f'<mesh filename="{_mesh_file(model, model.geom_dataid[geom], folder)}"/>'
+    name = _name(model, mujoco.mjtObj.mjOBJ_GEOM, geom, f"#{geom}")
+    raise ConfigError(f"{source}: geom {name!r} of body {body_name(model, model.geom_bodyid[geom])!r} is a "
+                      f"{mujoco.mjtGeom(model.geom_type[geom]).name}; collision geoms must be one of "
+                      f"{sorted(set(_SHAPES.values()))}")
+
+
+def _link(model: mujoco.MjModel, body: int, folder: Path, source: str) -> str:
+    """The body as a URDF link in its link frame (:func:`link_offset`)."""
+    to_link = np.linalg.inv(link_offset(model, body))
+    parts = []
+    if model.body_mass[body] > 0:
+        i = model.body_inertia[body]
+        parts.append(f"<inertial>{_origin(to_link @ _rigid(model.body_iquat[body], model.body_ipos[body]))}"
+                     f'<mass value="{float(model.body_mass[body])!r}"/><inertia ixx="{float(i[0])!r}" '
+                     f'iyy="{float(i[1])!r}" izz="{float(i[2])!r}" ixy="0" ixz="0" iyz="0"/></inertial>')
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] == body and (model.geom_contype[g] or model.geom_conaffinity[g]):
+            pose = to_link @ _rigid(model.geom_quat[g], model.geom_pos[g])
+            parts.append(f"<collision>{_origin(pose)}<geometry>{_geometry(model, g, folder, source)}</geometry></collision>")
+    return f'  <link name="{body_name(model, body)}">' + "".join(parts) + "</link>\n"
+
+
+def _joint(model: mujoco.MjModel, body: int, source: str) -> str:
+    """The URDF joint that carries ``body`` from its parent's link frame into its own."""
+    parent = model.body_parentid[body]
+    joints = [j for j in range(model.njnt) if model.jnt_bodyid[j] == body]
+    name = body_name(model, body)
+    if len(joints) > 1:
+        raise ConfigError(f"{source}: body {name!r} has {len(joints)} joints "
+                          f"{[joint_name(model, j) for j in joints]}; a converted body may have one")
+    frame = np.linalg.inv(link_offset(model, parent)) @ _rigid(model.body_quat[body], model.body_pos[body])
+    head = f'<parent link="{body_name(model, parent)}"/><child link="{name}"/>'
+    if not joints:
+        return f'  <joint name="{name}_fixed" type="fixed">{head}{_origin(frame @ link_offset(model, body))}</joint>\n'
+    j = joints[0]
+    kind = _JOINTS.get(int(model.jnt_type[j]))
+    if kind is None:
+        raise ConfigError(f"{source}: joint {joint_name(model, j)!r} of body {name!r} is a "
+                          f"{mujoco.mjtJoint(model.jnt_type[j]).name}; an object's joints must be hinges or slides "
+                          f"(its root stands fixed at the task's pose)")
+    axis, ref = model.jnt_axis[j], float(model.qpos0[model.jnt_qposadr[j]])
+    zero = np.eye(4)  # MuJoCo's joint value 0 is `ref` before the body's own pose
+    if kind == "revolute":
+        zero[:3, :3] = Rotation.from_rotvec(-ref * axis).as_matrix()
+    else:
+        zero[:3, 3] = -ref * axis
+    limit, dof = "", model.jnt_dofadr[j]
+    if model.jnt_limited[j]:
+        low, high = model.jnt_range[j]
+        limit = f'<limit lower="{float(low)!r}" upper="{float(high)!r}" effort="0" velocity="0"/>'
+    elif kind == "revolute":
+        kind = "continuous"
+    return (f'  <joint name="{joint_name(model, j)}" type="{kind}">{head}{_origin(frame @ link_offset(model, body) @ zero)}'
+            f'<axis xyz="{_vec(axis)}"/>{limit}<dynamics damping="{float(model.dof_damping[dof])!r}" '
+            f'friction="{float(model.dof_frictionloss[dof])!r}"/></joint>\n')
+
+
+def model_to_urdf(model: mujoco.MjModel, name: str, folder: Path, source: str) -> str:
+    """The compiled ``model`` as URDF text (see the module docstring); meshes written to ``folder``."""
+    if not movable_joints(model):
+        raise ConfigError(f"{source}: no movable joint (hinge or slide); an articulated object needs one to act on")
+    body = "".join(_link(model, b, folder, source) for b in range(model.nbody))
+    joints = "".join(_joint(model, b, source) for b in range(1, model.nbody))
+    return f'<?xml version="1.0"?>\n<robot name="{name}">\n{body}{joints}</robot>\n'
+
+
+def mjcf_to_urdf(path: Path, angle: str = "auto", joint: str | None = None) -> tuple[str, MjcfFile]:
+    """The MJCF file as URDF text (see the module docstring), and the file as MuJoCo loads it
+    natively; ``joint``, if given, must be one of its hinges or slides (one ConfigError listing
+    them otherwise)."""
+    from plugins.articulated import cache_dir
+
+    source = f"task.object.file {str(path)!r}"
+    model, native = _compiled(path, angle)
+    movable = movable_joints(model)
+    if joint is not None and movable and joint not in movable:
+        raise ConfigError(f"task.object.joint: no movable joint {joint!r} in {source}; its movable joints: {movable}")
+    return model_to_urdf(model, _model_name(path), cache_dir() / "mjcf_meshes", source), native
+
+
+def _model_name(path: Path) -> str:
+    """The ``<mujoco model>`` name made an identifier (the file's stem where there is none)."""
+    model = ET.parse(path).getroot().get("model", "") or path.stem
+    return "".join(c if c.isalnum() or c in "_-" else "_" for c in model)

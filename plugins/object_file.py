@@ -1,0 +1,57 @@
+"""``task.object``: the user's articulated object, from a URDF or an MJCF file, as one checked URDF.
+
+``file`` (``urdf`` is the same key under its older name) is read by its root element: ``<robot>``
+as URDF, ``<mujoco>`` as MJCF, converted once by :func:`plugins.mjcf.mjcf_to_urdf` (``angle``
+decides its angle unit); ``joint`` names the acted joint. Either way the result is checked and
+prepared by :func:`plugins.articulated.check_urdf`.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from mpl.core.checks import ConfigError
+from plugins.articulated import check_urdf
+from plugins.mjcf import MjcfFile, mjcf_to_urdf, root_element
+
+#: The keys of ``task.object``.
+KEYS = ("angle", "file", "joint", "urdf")
+
+
+def object_path(spec: dict) -> tuple[str, Path] | None:
+    """The key (``task.object.file`` or its alias ``task.object.urdf``) and the file it names;
+    None for the generated object."""
+    unknown = set(spec) - set(KEYS)
+    if unknown:
+        raise ConfigError(f"task.object: unknown keys {sorted(unknown)}; allowed: {list(KEYS)}")
+    given = {k: spec[k] for k in ("file", "urdf") if spec.get(k) is not None}
+    if len(given) == 2 and Path(given["file"]).expanduser() != Path(given["urdf"]).expanduser():
+        raise ConfigError(f"task.object.file and task.object.urdf (its alias) name different files: {given}; give one")
+    if not given:
+        return None
+    key, value = next(iter(given.items()))
+    path = Path(value).expanduser()
+    if not path.is_file():
+        raise ConfigError(f"task.object.{key}: no such file {str(path)!r}")
+    return f"task.object.{key}", path
+
+
+def user_object(spec: dict) -> tuple[ET.Element, str, MjcfFile | None] | None:
+    """``task.object``: None for the generated object, else the checked URDF, its acted joint,
+    and the MJCF file it was converted from (None for a URDF)."""
+    found = object_path(spec)
+    if found is None:
+        return None
+    key, path = found
+    joint = spec.get("joint")
+    if not isinstance(joint, str):
+        raise ConfigError(f"task.object.joint must name the file's acted joint, got {joint!r}")
+    source = f"{key} {str(path)!r}"
+    tag = root_element(path, key)
+    if tag == "robot":
+        return check_urdf(path.read_text(), joint, source, path.parent), joint, None
+    if tag not in ("mujoco", "mujocoinclude"):
+        raise ConfigError(f"{source}: root element <{tag}>; expected <robot> (URDF) or <mujoco> (MJCF)")
+    text, native = mjcf_to_urdf(path, spec.get("angle", "auto"), joint)
+    return check_urdf(text, joint, source, path.parent), joint, native

@@ -1,0 +1,149 @@
+"""MJCF objects: converted once to URDF (plugins.mjcf), their links where MuJoCo's own compiled
+model puts its bodies; loaded by `task.object.file` in every simulator, a true-pose plan closes
+the door; bad files get one clear error naming the file and the element."""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from mpl.core.checks import ConfigError
+from mpl.core.rng import stream
+from plugins import mjcf
+from plugins.cabinet import CabinetDoorTask
+from tests.conftest import SIMULATORS, compose_config
+
+FIXTURES = Path(__file__).parent / "fixtures"
+#: Hand-written MJCF fixtures: a cabinet with one door, one with two (angles in degrees), a
+#: drawer whose slide opens towards negative values (a mesh knob).
+MJCF = ["cabinet_door.xml", "cabinet_two_doors.xml", "drawer_negative.xml"]
+
+
+def _link_poses(urdf: str, q: dict[str, float]) -> dict[str, pin.SE3]:
+    model = pin.buildModelFromXML(urdf)
+    data = model.createData()
+    config = pin.neutral(model)
+    for name, value in q.items():
+        config[model.joints[model.getJointId(name)].idx_q] = value
+    pin.framesForwardKinematics(model, data, config)
+    return {f.name: data.oMf[i] for i, f in enumerate(model.frames) if f.type == pin.FrameType.BODY}
+
+
+@pytest.mark.parametrize("name", MJCF)
+def test_converted_links_are_mujocos_bodies_at_five_joint_values(name):
+    model = mjcf.compile_mjcf(FIXTURES / name)
+    urdf = mjcf.model_to_urdf(model, "object", Path("/tmp/mpl-urdf/mjcf_meshes"), name)
+    data = mujoco.MjData(model)
+    movable = [model.joint(name).id for name in mjcf.movable_joints(model)]
+    assert movable
+    for t in np.linspace(0, 1, 5):
+        q = {mjcf.joint_name(model, j): float((1 - t) * model.jnt_range[j][0] + t * model.jnt_range[j][1]) for j in movable}
+        for j in movable:
+            data.qpos[model.jnt_qposadr[j]] = q[mjcf.joint_name(model, j)]
+        mujoco.mj_kinematics(model, data)
+        links = _link_poses(urdf, q)
+        for b in range(1, model.nbody):
+            body = np.eye(4)
+            body[:3, :3], body[:3, 3] = data.xmat[b].reshape(3, 3), data.xpos[b]
+            expected = body @ mjcf.link_offset(model, b)
+            assert np.abs(links[mjcf.body_name(model, b)].homogeneous - expected).max() < 1e-6, (name, b, t)
+
+
+def test_angles_follow_the_files_compiler_else_the_documented_rule(tmp_path):
+    two = mjcf.compile_mjcf(FIXTURES / "cabinet_two_doors.xml")  # no <compiler angle>, ranges beyond 2 pi: degrees
+    assert np.allclose(two.jnt_range[two.joint("left_hinge").id], [0, np.pi / 2])
+    text = (FIXTURES / "cabinet_two_doors.xml").read_text().replace('range="0 90"', 'range="0 1.2"').replace(
+        'range="-10 80" ref="-10"', 'range="0 0.4"').replace('euler="0 0 10"', 'euler="0 0 0.1"').replace('euler="0 0 5"', "")
+    path = tmp_path / "radian.xml"
+    path.write_text(text)  # robosuite's style: no unit stated, ranges within 2 pi: radians
+    assert np.allclose(mjcf.compile_mjcf(path).jnt_range[1], [0, 0.4])
+    assert np.allclose(mjcf.compile_mjcf(path, "degree").jnt_range[1], np.radians([0, 0.4]))
+    path.write_text(text.replace("<mujoco ", '<mujoco><compiler angle="degree"/></mujoco><mujoco ', 0).replace(
+        '<worldbody>', '<compiler angle="degree"/><worldbody>'))
+    assert np.allclose(mjcf.compile_mjcf(path).jnt_range[1], np.radians([0, 0.4]))  # the file's own unit wins
+    with pytest.raises(ConfigError, match=r"task.object.angle must be one of \['auto', 'radian', 'degree'\]"):
+        mjcf.compile_mjcf(path, "grad")
+
+
+def _task(path: Path, joint: str) -> CabinetDoorTask:
+    return CabinetDoorTask({}, (0.6, -0.4, 0.0), np.pi, 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
+                           object={"file": str(path), "joint": joint})
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "object.xml"
+    path.write_text(text)
+    return path
+
+
+DOOR = (FIXTURES / "cabinet_door.xml").read_text()
+
+
+@pytest.mark.parametrize("text,joint,message", [
+    (DOOR, "nope", r"task.object.joint: no movable joint 'nope' in task.object.file '.*object.xml'; "
+                   r"its movable joints: \['hinge'\]"),
+    (DOOR.replace('type="hinge"', 'type="ball"').replace(' range="0 1.5707963267948966"', ""), "hinge",
+     r"task.object.file '.*object.xml': no movable joint \(hinge or slide\)"),
+    (DOOR.replace('<joint name="hinge" type="hinge"', '<joint name="hinge" type="hinge" nonsense="1"'), "hinge",
+     r"task.object.file '.*object.xml': MuJoCo rejects it: .*nonsense"),
+    (DOOR.replace('type="cylinder"', 'type="ellipsoid"').replace('size="0.01 0.015"', 'size="0.01 0.015 0.01"'), "hinge",
+     r"task.object.file '.*object.xml': geom 'knob' of body 'leaf' is a mjGEOM_ELLIPSOID; collision geoms must be one of"),
+    (DOOR.replace('<mujoco model="mjcf_cabinet">', '<mujocoinclude>').replace("</mujoco>", "</mujocoinclude>")
+     .replace('<compiler angle="radian"/>', ""), "hinge",
+     r"task.object.file '.*object.xml' is a <mujocoinclude> piece, not a model: write a <mujoco> file that includes it"),
+    (DOOR.replace("</mujoco>", ""), "hinge", r"task.object.file: '.*object.xml' is not a readable URDF or MJCF file"),
+    ("<sdf/>", "hinge", r"task.object.file '.*object.xml': root element <sdf>; expected <robot> \(URDF\) or <mujoco>"),
+], ids=["no such joint", "no movable joint", "rejected by MuJoCo", "unsupported geom", "include piece", "broken xml",
+        "neither"])
+def test_a_bad_mjcf_gets_one_clear_error_naming_the_file_and_the_element(tmp_path, text, joint, message):
+    with pytest.raises(ConfigError, match=message):
+        _task(_write(tmp_path, text), joint)
+
+
+def test_a_mujocoinclude_piece_loads_through_a_small_mujoco_wrapper(tmp_path):
+    body = DOOR[DOOR.index("<worldbody>") + len("<worldbody>"):DOOR.index("</worldbody>")]
+    (tmp_path / "piece.xml").write_text(f"<mujocoinclude>{body}</mujocoinclude>")
+    defaults = DOOR[DOOR.index("<default>"):DOOR.index("<worldbody>")]
+    wrapper = _write(tmp_path, f'<mujoco model="wrapped"><compiler angle="radian"/>{defaults}<worldbody>'
+                               '<include file="piece.xml"/></worldbody></mujoco>')
+    task = _task(wrapper, "hinge")
+    assert task.sample_environment(0).object.name == "wrapped"
+
+
+def test_urdf_is_still_read_under_its_old_key_and_two_different_files_are_refused():
+    task = CabinetDoorTask({}, (0.6, -0.4, 0.0), np.pi, 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
+                           object={"urdf": str(FIXTURES / "cabinet.urdf"), "joint": "hinge"})
+    assert task.sample_environment(0).object.name == "small_cabinet"
+    with pytest.raises(ConfigError, match="task.object.file and task.object.urdf .* name different files"):
+        CabinetDoorTask({}, (0.6, -0.4, 0.0), np.pi, 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
+                        object={"urdf": str(FIXTURES / "cabinet.urdf"), "file": str(FIXTURES / "cabinet_door.xml"),
+                                "joint": "hinge"})
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_an_mjcf_cabinet_loads_and_a_plan_for_its_true_pose_closes_its_door(simulator):
+    from mpl.jobs.components import build_components
+
+    c = build_components(compose_config(f"simulator={simulator}", f"task.object.file={FIXTURES / 'cabinet_door.xml'}",
+                                        "task.object.joint=hinge", "task.uncertainty=0"))
+    sim, planner, task = c.simulator, c.planner, c.task
+    sim.reset(4)
+    poses = sim.body_poses()
+    # MuJoCo reads the file: the leaf body's origin, 0.16 m from the hinge, swung out with the open
+    # door; the others read the URDF, whose leaf link stands on the hinge axis (mjcf.link_offset).
+    origin = [0.16, -0.16, 0.30] if simulator == "mujoco" else [0.0, -0.16, 0.30]
+    assert np.allclose(poses["mjcf_cabinet/leaf"][:3], task.estimate.pose.to_world(origin), atol=1e-5)
+    if simulator == "mujoco":  # the file itself: its own leaf, the environment's hinge dynamics
+        model, hinge = sim.model, sim.model.joint("mjcf_cabinet/hinge").dofadr[0]
+        assert model.body("mjcf_cabinet/leaf").mass == mjcf.compile_mjcf(FIXTURES / "cabinet_door.xml").body("leaf").mass
+        assert (model.dof_damping[hinge], model.dof_frictionloss[hinge]) == (sim.env.damping, sim.env.friction)
+    assert planner.collision.object.leaf.size == pytest.approx((0.32, 0.46))
+    state = sim.estimate()
+    assert np.isclose(state.object_joints[0], np.pi / 2, atol=1e-4)
+    path = planner.plan(planner.sample_world(state, stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
+    reference, _ = planner.parameterise(path)
+    for q in [*reference, *[reference[-1]] * 10]:
+        sim.execute(q)
+    assert sim.observe().object_joints[0] < task.success_threshold
