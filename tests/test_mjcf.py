@@ -60,8 +60,7 @@ def test_angles_follow_the_files_compiler_else_the_documented_rule(tmp_path):
     path.write_text(text)  # robosuite's style: no unit stated, ranges within 2 pi: radians
     assert np.allclose(mjcf.compile_mjcf(path).jnt_range[1], [0, 0.4])
     assert np.allclose(mjcf.compile_mjcf(path, "degree").jnt_range[1], np.radians([0, 0.4]))
-    path.write_text(text.replace("<mujoco ", '<mujoco><compiler angle="degree"/></mujoco><mujoco ', 0).replace(
-        '<worldbody>', '<compiler angle="degree"/><worldbody>'))
+    path.write_text(text.replace("<worldbody>", '<compiler angle="degree"/><worldbody>'))
     assert np.allclose(mjcf.compile_mjcf(path).jnt_range[1], np.radians([0, 0.4]))  # the file's own unit wins
     with pytest.raises(ConfigError, match=r"task.object.angle must be one of \['auto', 'radian', 'degree'\]"):
         mjcf.compile_mjcf(path, "grad")
@@ -100,6 +99,17 @@ DOOR = (FIXTURES / "cabinet_door.xml").read_text()
 def test_a_bad_mjcf_gets_one_clear_error_naming_the_file_and_the_element(tmp_path, text, joint, message):
     with pytest.raises(ConfigError, match=message):
         _task(_write(tmp_path, text), joint)
+
+
+def test_a_urdf_with_no_movable_joint_or_without_the_named_one_is_refused(tmp_path):
+    urdf = (FIXTURES / "cabinet.urdf").read_text()
+    path = tmp_path / "object.urdf"
+    path.write_text(urdf)
+    with pytest.raises(ConfigError, match=r"no joint 'nope' in task.object.file '.*'; its movable joints: \['hinge'\]"):
+        _task(path, "nope")
+    path.write_text(urdf.replace('type="revolute"', 'type="fixed"'))
+    with pytest.raises(ConfigError, match=r"task.object.file '.*object.urdf': no movable joint \(revolute, prismatic"):
+        _task(path, "nope")
 
 
 def test_a_mujocoinclude_piece_loads_through_a_small_mujoco_wrapper(tmp_path):
