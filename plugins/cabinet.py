@@ -157,6 +157,17 @@ class CabinetTask(ABC):
         self.damping = interval("task.damping", damping)
         self.reference_orientation = _unit_quaternion("task.reference_orientation", reference_orientation)
 
+    def _articulated(self, generated, joint: str, friction: float, damping: float) -> ArticulatedObject:
+        """The user's ``task.object`` (read by :func:`plugins.object_file.user_object` into
+        ``_user_urdf``) with the environment's ``friction`` and ``damping`` on its acted joint,
+        else the generated object: ``generated()``'s URDF text with acted joint ``joint``."""
+        if self._user_urdf is None:
+            text, native = generated(), None
+        else:
+            root, joint, native = self._user_urdf
+            text = with_dynamics(root, joint, friction, damping)
+        return ArticulatedObject(write_urdf(text), joint, robot_name(text), native)
+
     @property
     @abstractmethod
     def initial_object_joints(self) -> np.ndarray:
@@ -266,12 +277,8 @@ class CabinetDoorTask(CabinetTask):
     def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
         """The articulated object as URDF: the user's ``task.object.file``, or the cabinet of
         ``geometry``; its acted joint with ``friction`` and ``damping``."""
-        if self._user_urdf is None:
-            text, joint, native = cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge", None
-        else:
-            root, joint, native = self._user_urdf
-            text = with_dynamics(root, joint, friction, damping)
-        return ArticulatedObject(write_urdf(text), joint, robot_name(text), native)
+        return self._articulated(lambda: cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge",
+                                 friction, damping)
 
     def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
         """``cabinet`` with a yaw and a width error drawn, each only when its uncertainty is on

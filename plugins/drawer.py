@@ -16,8 +16,9 @@ import numpy as np
 
 from mpl.core.checks import ConfigError, number
 from mpl.method.interfaces import ProgressVariable, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, drawer_urdf, robot_name, write_urdf
+from plugins.articulated import ArticulatedObject, acted_limits, drawer_urdf
 from plugins.cabinet import CabinetBody, CabinetTask
+from plugins.object_file import user_object
 
 
 @dataclass(frozen=True)
@@ -99,17 +100,21 @@ class DrawerCloseTask(CabinetTask):
         initial_opening: float = 0.28,
         reference_orientation: Sequence[float] = (0.0, 1.0, 0.0, 0.0),
         drawer_mass: float = 2.0,
+        object: dict | None = None,
     ) -> None:
         self.geometry = geometry if isinstance(geometry, DrawerGeometry) else DrawerGeometry(**geometry)
         self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
-        self.initial_opening = number("task.initial_opening", initial_opening, 0, self.geometry.drawer_depth, "(]")
+        self._user_urdf = user_object(object or {})
+        depth = self.geometry.drawer_depth if self._user_urdf is None else acted_limits(self.articulated_object(self.geometry))[1]
+        self.initial_opening = number("task.initial_opening", initial_opening, 0, depth, "(]")
         self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_opening, "()")
         self.drawer_mass = number("task.drawer_mass", drawer_mass, 0, ends="(]")
 
     def articulated_object(self, geometry: DrawerGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
-        """The cabinet of ``geometry`` as URDF, its slide with ``friction`` and ``damping``."""
-        text = drawer_urdf(geometry, self.drawer_mass, friction, damping)
-        return ArticulatedObject(write_urdf(text), "drawer_slide", robot_name(text))
+        """The user's ``task.object.file``, or the cabinet of ``geometry``, as URDF; its slide
+        with ``friction`` and ``damping``."""
+        return self._articulated(lambda: drawer_urdf(geometry, self.drawer_mass, friction, damping), "drawer_slide",
+                                 friction, damping)
 
     @property
     def initial_object_joints(self) -> np.ndarray:

@@ -2,6 +2,7 @@
 model puts its bodies; loaded by `task.object.file` in every simulator, a true-pose plan closes
 the door; bad files get one clear error naming the file and the element."""
 
+import shutil
 from pathlib import Path
 
 import mujoco
@@ -157,3 +158,32 @@ def test_an_mjcf_cabinet_loads_and_a_plan_for_its_true_pose_closes_its_door(simu
     for q in [*reference, *[reference[-1]] * 10]:
         sim.execute(q)
     assert sim.observe().object_joints[0] < task.success_threshold
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_skill_drawer_close_takes_an_mjcf_drawer_and_a_true_pose_plan_shuts_it(simulator, tmp_path):
+    """The negative fixture with its slide turned to open towards positive values, as today's
+    drawer planner wants (a slide opening towards negative values is issue 31's item 3)."""
+    from mpl.jobs.components import build_components
+
+    shutil.copytree(FIXTURES / "meshes", tmp_path / "meshes")
+    text = (FIXTURES / "drawer_negative.xml").read_text().replace('axis="-1 0 0" range="-0.3 0"', 'axis="1 0 0" range="0 0.3"')
+    c = build_components(compose_config(f"simulator={simulator}", "skill=drawer_close", f"task.object.file={_write(tmp_path, text)}",
+                                        "task.object.joint=slide", "task.uncertainty=0"))
+    sim, planner, task = c.simulator, c.planner, c.task
+    sim.reset(4)
+    assert np.isclose(sim.estimate().object_joints[0], task.initial_opening, atol=1e-4)
+    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
+    reference, _ = planner.parameterise(path)
+    for q in [*reference, *[reference[-1]] * 10]:
+        sim.execute(q)
+    assert sim.observe().object_joints[0] < task.success_threshold
+
+
+def test_a_drawers_opening_must_lie_within_the_users_slide():
+    """The negative fixture's slide ends at 0: no positive opening lies within it."""
+    from plugins.drawer import DrawerCloseTask
+
+    with pytest.raises(ConfigError, match=r"task.initial_opening must .*, got 0.28"):
+        DrawerCloseTask({}, (0.8, 0.0, 0.0), np.pi, 0.0, (1.0, 5.0), (2.0, 10.0), 0.01, initial_opening=0.28,
+                        object={"file": str(FIXTURES / "drawer_negative.xml"), "joint": "slide"})
