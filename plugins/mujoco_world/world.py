@@ -122,6 +122,7 @@ class MujocoWorld(ArticulatedObjectWorld):
         data = mujoco.MjData(model)
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
+        data.qpos[self._object_q(model, prefix)] = 0.0  # not an MJCF joint's ref: every other joint starts at 0
         data.qpos[self._arm_q] = self.home
         data.qpos[self._acted_q] = self.initial_joint
         data.ctrl[: len(panda.ARM_JOINTS)] = self.home
@@ -130,6 +131,13 @@ class MujocoWorld(ArticulatedObjectWorld):
         self._tcp = model.body(panda.EE_FRAME).id
         if self.camera is not None:
             self._renderer = self._depth_renderer(model, self.camera)
+
+    @staticmethod
+    def _object_q(model: mujoco.MjModel, prefix: str) -> list[int]:
+        """The qpos addresses of the object's hinges and slides (its names start with ``prefix``)."""
+        moving = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+        return [int(model.jnt_qposadr[j]) for j in range(model.njnt)
+                if model.joint(j).name.startswith(prefix) and int(model.jnt_type[j]) in moving]
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
         stiffness, damping, force_limit = self.drive
