@@ -20,8 +20,9 @@ Pinocchio/coal model load what MuJoCo loads:
 Angles. MuJoCo reads angles in degrees unless ``<compiler angle="radian">``. Files written to
 be merged into another model (robosuite's objects) state no unit and mean the world's radians.
 ``angle`` decides: ``radian`` or ``degree`` for every file, or ``auto``: the file's own
-``<compiler angle>``, else radians if every hinge range lies within +-2 pi (as degrees such a
-joint would move under 6.3 degrees), else degrees (:func:`angle_unit`).
+``<compiler angle>``, else radians if there are hinge ranges and every one lies within +-2 pi
+(as degrees such a joint would move under 6.3 degrees), else degrees, MuJoCo's default
+(:func:`angle_unit`).
 
 Refused with one :class:`~mpl.core.checks.ConfigError` naming the file (and the element):
 what MuJoCo rejects (with MuJoCo's message), a ``<mujocoinclude>`` piece (it needs a
@@ -72,12 +73,22 @@ class MjcfFile:
         robot's; the object is moved by contact only)."""
         spec = mujoco.MjSpec.from_file(str(self.path))
         spec.compiler.degree = self.degree
+        name_unnamed(spec)
         for element in (*spec.keys, *spec.actuators):
             spec.delete(element)
         acted = spec.joint(joint)
         acted.damping[0] = damping
         acted.frictionloss = friction
         return spec
+
+
+def name_unnamed(spec: mujoco.MjSpec) -> None:
+    """Name the spec's unnamed bodies and joints as the conversion names them (:func:`body_name`,
+    :func:`joint_name`): the spec's bodies are in the compiled model's order."""
+    for index, body in enumerate(spec.bodies[1:], start=1):
+        body.name = body.name or f"body{index}"
+    for joint in spec.joints:
+        joint.name = joint.name or f"{joint.parent.name}_joint"
 
 
 def root_element(path: Path, key: str) -> str:
@@ -97,7 +108,7 @@ def angle_unit(path: Path, spec: mujoco.MjSpec, angle: str) -> str:
     stated = [c.get("angle") for c in ET.parse(path).getroot().iter("compiler") if c.get("angle")]
     if stated:
         return stated[-1]
-    ranges = [np.asarray(j.range) for j in spec.joints if j.type == mujoco.mjtJoint.mjJNT_HINGE]
+    ranges = [np.asarray(j.range) for j in spec.joints if j.type == mujoco.mjtJoint.mjJNT_HINGE and np.any(j.range)]
     return "radian" if ranges and all(np.all(np.abs(r) <= 2 * np.pi) for r in ranges) else "degree"
 
 
@@ -114,21 +125,19 @@ def _compiled(path: Path, angle: str) -> tuple[mujoco.MjModel, MjcfFile]:
     try:
         spec = mujoco.MjSpec.from_file(str(path))
         spec.compiler.degree = angle_unit(path, spec, angle) == "degree"
+        name_unnamed(spec)
         return spec.compile(), MjcfFile(path.resolve(), bool(spec.compiler.degree))
     except ValueError as exc:
         raise ConfigError(f"{source}: MuJoCo rejects it: {str(exc).strip()}") from None
 
 
-def _name(model: mujoco.MjModel, kind: mujoco.mjtObj, index: int, fallback: str) -> str:
-    return mujoco.mj_id2name(model, kind, index) or fallback
-
-
 def body_name(model: mujoco.MjModel, body: int) -> str:
-    return ROOT if body == 0 else _name(model, mujoco.mjtObj.mjOBJ_BODY, body, f"body{body}")
+    """The body's name (every body is named by :func:`compile_mjcf`), ``worldbody`` for the world."""
+    return ROOT if body == 0 else model.body(body).name
 
 
 def joint_name(model: mujoco.MjModel, joint: int) -> str:
-    return _name(model, mujoco.mjtObj.mjOBJ_JOINT, joint, f"{body_name(model, model.jnt_bodyid[joint])}_joint")
+    return model.joint(joint).name
 
 
 def movable_joints(model: mujoco.MjModel) -> list[str]:
@@ -192,7 +201,7 @@ def _geometry(model: mujoco.MjModel, geom: int, folder: Path, source: str) -> st
         return f'<{kind} radius="{float(size[0])!r}" length="{2 * float(size[1])!r}"/>'
     if kind == "mesh":
         return f'<mesh filename="{_mesh_file(model, model.geom_dataid[geom], folder)}"/>'
-    name = _name(model, mujoco.mjtObj.mjOBJ_GEOM, geom, f"#{geom}")
+    name = model.geom(geom).name or f"#{geom}"
     raise ConfigError(f"{source}: geom {name!r} of body {body_name(model, model.geom_bodyid[geom])!r} is a "
                       f"{mujoco.mjtGeom(model.geom_type[geom]).name}; collision geoms must be one of "
                       f"{sorted(set(_SHAPES.values()))}")

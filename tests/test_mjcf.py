@@ -189,21 +189,24 @@ def test_a_drawers_opening_must_lie_within_the_users_slide():
                         object={"file": str(FIXTURES / "drawer_negative.xml"), "joint": "slide"})
 
 
-def test_mujoco_reading_the_file_and_sapien_reading_its_urdf_put_the_bodies_alike():
+@pytest.mark.parametrize("body", ["body", ""], ids=["named", "unnamed"])
+def test_mujoco_reading_the_file_and_sapien_reading_its_urdf_put_the_bodies_alike(tmp_path, body):
     """The two-door fixture (every joint at its body's origin, the right hinge's zero shifted by
-    `ref`): MuJoCo's bodies where SAPIEN's converted links are, passive door at 0 in both."""
+    `ref`), its carcass body named or not (then `body1` in both): MuJoCo's bodies where SAPIEN's
+    converted links are, passive door at 0 in both."""
     from hydra.utils import instantiate
 
     from mpl.jobs.components import build_simulator
 
+    path = _write(tmp_path, (FIXTURES / "cabinet_two_doors.xml").read_text().replace(' name="body"', f' name="{body}"'))
     poses = {}
     for simulator in ("mujoco", "sapien"):
-        cfg = compose_config(f"simulator={simulator}", f"task.object.file={FIXTURES / 'cabinet_two_doors.xml'}",
+        cfg = compose_config(f"simulator={simulator}", f"task.object.file={path}",
                              "task.object.joint=left_hinge", "task.uncertainty=0")
         world = build_simulator(cfg, instantiate(cfg.task, _convert_="all"))
         world.reset(4)
         poses[simulator] = {k: v for k, v in world.body_poses().items() if k.startswith("two_door_cabinet/")}
-    assert set(poses["mujoco"]) == {f"two_door_cabinet/{b}" for b in ("body", "left_door", "right_door")}
+    assert set(poses["mujoco"]) == {f"two_door_cabinet/{b}" for b in (body or "body1", "left_door", "right_door")}
     for name, pose in poses["mujoco"].items():
         other = poses["sapien"][name]
         assert np.abs(pose[:3] - other[:3]).max() < 1e-5, name
