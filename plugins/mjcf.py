@@ -38,12 +38,12 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
-import mujoco
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from mpl.core.atomic import atomic_path
 from mpl.core.checks import ConfigError
+from plugins.mujoco_gl import mujoco  # its OpenGL backend chosen first
 
 #: task.object.angle values.
 ANGLE_UNITS = ("auto", "radian", "degree")
