@@ -9,26 +9,19 @@ sticking straight out of the front. The door's outer face is the one a closing p
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from mpl.core.checks import ConfigError, interval, number, vector
 from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, Task, UncertaintyAxis
-from plugins.articulated import (
-    ArticulatedObject,
-    cabinet_urdf,
-    check_urdf,
-    robot_name,
-    rot_z,
-    urdf_assets,
-    with_dynamics,
-    write_urdf,
-)
+from plugins.articulated import ArticulatedObject, cabinet_urdf, robot_name, rot_z, with_dynamics, write_urdf
+from plugins.mjcf import MjcfFile
+from plugins.object_file import object_assets, user_object
 
 
 @dataclass(frozen=True)
@@ -146,22 +139,6 @@ def _unit_quaternion(key: str, quat: Sequence[float]) -> np.ndarray:
     return q / np.linalg.norm(q)
 
 
-def _user_urdf(spec: dict):
-    """``task.object``: None for the generated cabinet, else the checked URDF and its acted joint."""
-    unknown = set(spec) - {"urdf", "joint"}
-    if unknown:
-        raise ConfigError(f"task.object: unknown keys {sorted(unknown)}; allowed: ['joint', 'urdf']")
-    if spec.get("urdf") is None:
-        return None
-    path = Path(spec["urdf"]).expanduser()
-    if not path.is_file():
-        raise ConfigError(f"task.object.urdf: no such file {str(path)!r}")
-    joint = spec.get("joint")
-    if not isinstance(joint, str):
-        raise ConfigError(f"task.object.joint must name the URDF's acted joint, got {joint!r}")
-    return check_urdf(path.read_text(), joint, f"task.object.urdf {str(path)!r}", path.parent), joint
-
-
 class CabinetTask(ABC):
     """What the cabinet tasks share (:class:`CabinetDoorTask`, :class:`plugins.drawer.DrawerCloseTask`):
     a cabinet believed at a nominal pose, truly off it by U(+-uncertainty) m per axis; the acted
@@ -173,6 +150,8 @@ class CabinetTask(ABC):
     observation_layout = ObservationLayout(ee_pose=POSE_DIM, joints=7, object_joints=1)
     geometry: Any  # this task's geometry (CabinetGeometry, plugins.drawer.DrawerGeometry)
     success_threshold: float
+    #: ``task.object`` read (:func:`plugins.object_file.user_object`); None for the generated object.
+    _user_urdf: tuple[ET.Element, str, MjcfFile | None] | None = None
     #: The files the task reads (a user's URDF and its meshes); none for a generated cabinet.
     assets: tuple[str, ...] = ()
 
@@ -184,6 +163,17 @@ class CabinetTask(ABC):
         self.friction = interval("task.friction", friction)
         self.damping = interval("task.damping", damping)
         self.reference_orientation = _unit_quaternion("task.reference_orientation", reference_orientation)
+
+    def _articulated(self, generated, joint: str, friction: float, damping: float) -> ArticulatedObject:
+        """The user's ``task.object`` (read by :func:`plugins.object_file.user_object` into
+        ``_user_urdf``) with the environment's ``friction`` and ``damping`` on its acted joint,
+        else the generated object: ``generated()``'s URDF text with acted joint ``joint``."""
+        if self._user_urdf is None:
+            text, native = generated(), None
+        else:
+            root, joint, native = self._user_urdf
+            text = with_dynamics(root, joint, friction, damping)
+        return ArticulatedObject(write_urdf(text), joint, robot_name(text), native)
 
     @property
     @abstractmethod
@@ -280,12 +270,10 @@ class CabinetDoorTask(CabinetTask):
         # Below half the width, so that every drawn cabinet keeps a positive width.
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
-        object = object or {}
-        self._user_urdf = _user_urdf(object)
-        if self._user_urdf is not None:
-            self.assets = urdf_assets(Path(object["urdf"]).expanduser(), self._user_urdf[0])
+        self._user_urdf = user_object(object or {})
+        self.assets = object_assets(object or {})
         if self._user_urdf is not None and self.width_uncertainty > 0:
-            raise ConfigError("task.width_uncertainty must be 0 with task.object.urdf: a user's URDF has no width to vary")
+            raise ConfigError("task.width_uncertainty must be 0 with task.object.file: a user's object has no width to vary")
         self.initial_door_angle, self.success_threshold = self._angles(initial_door_angle, success_threshold)
 
     def _angles(self, initial: float, threshold: float) -> tuple[float, float]:
@@ -295,14 +283,10 @@ class CabinetDoorTask(CabinetTask):
         return initial, number("task.success_threshold", threshold, 0, initial, "()")
 
     def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
-        """The articulated object as URDF: the user's ``task.object.urdf``, or the cabinet of
+        """The articulated object as URDF: the user's ``task.object.file``, or the cabinet of
         ``geometry``; its acted joint with ``friction`` and ``damping``."""
-        if self._user_urdf is None:
-            text, joint = cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge"
-        else:
-            root, joint = self._user_urdf
-            text = with_dynamics(root, joint, friction, damping)
-        return ArticulatedObject(write_urdf(text), joint, robot_name(text))
+        return self._articulated(lambda: cabinet_urdf(geometry, self.door_mass, friction, damping), "door_hinge",
+                                 friction, damping)
 
     def shape_error(self, cabinet: Cabinet, rng: np.random.Generator) -> Cabinet:
         """``cabinet`` with a yaw and a width error drawn, each only when its uncertainty is on
