@@ -98,3 +98,16 @@ def exact_components():
     from mpl.jobs.components import build_components
 
     return build_components(compose_config("task.uncertainty=0"))
+
+
+def follow_true_pose_plan(sim, planner, task) -> float:
+    """Plan for the world as the simulator estimates it (a config with ``task.uncertainty=0``: the
+    truth), follow the plan's reference to its end and ten timesteps more, and return the acted
+    joint's value then (a test compares it with the task's success threshold)."""
+    from mpl.core.rng import stream
+
+    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))
+    reference, _ = planner.parameterise(path)
+    for q in [*reference, *[reference[-1]] * 10]:
+        sim.execute(q)
+    return float(sim.observe().object_joints[0])

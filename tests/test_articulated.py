@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 from mpl.core.checks import ConfigError
-from mpl.core.rng import stream
 from plugins.articulated import cabinet_urdf, write_urdf
 from plugins.cabinet import CabinetDoorTask
-from tests.conftest import SIMULATORS, compose_config
+from tests.conftest import SIMULATORS, compose_config, follow_true_pose_plan
 
 FIXTURE = Path(__file__).parent / "fixtures" / "cabinet.urdf"
 USER = (f"task.object.urdf={FIXTURE}", "task.object.joint=hinge", "task.uncertainty=0")
@@ -31,11 +30,7 @@ def test_a_users_urdf_loads_and_a_plan_for_its_true_pose_closes_its_door(simulat
     assert planner.collision.object.leaf.size == pytest.approx((0.32, 0.46))
     state = sim.estimate()
     assert np.isclose(state.object_joints[0], np.pi / 2, atol=1e-4)
-    path = planner.plan(planner.sample_world(state, stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
-    reference, _ = planner.parameterise(path)
-    for q in [*reference, *[reference[-1]] * 10]:
-        sim.execute(q)
-    assert sim.observe().object_joints[0] < task.success_threshold
+    assert follow_true_pose_plan(sim, planner, task) < task.success_threshold
 
 
 def test_the_generated_cabinet_carries_the_environments_hinge_dynamics(components):

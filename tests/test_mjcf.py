@@ -11,10 +11,9 @@ import pinocchio as pin
 import pytest
 
 from mpl.core.checks import ConfigError
-from mpl.core.rng import stream
 from plugins import mjcf
 from plugins.cabinet import CabinetDoorTask
-from tests.conftest import SIMULATORS, compose_config
+from tests.conftest import SIMULATORS, compose_config, follow_true_pose_plan
 
 FIXTURES = Path(__file__).parent / "fixtures"
 #: Hand-written MJCF fixtures: a cabinet with one door, one with two (angles in degrees), a
@@ -169,11 +168,7 @@ def test_an_mjcf_cabinet_loads_and_a_plan_for_its_true_pose_closes_its_door(simu
     assert planner.collision.object.leaf.size == pytest.approx((0.32, 0.46))
     state = sim.estimate()
     assert np.isclose(state.object_joints[0], np.pi / 2, atol=1e-4)
-    path = planner.plan(planner.sample_world(state, stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
-    reference, _ = planner.parameterise(path)
-    for q in [*reference, *[reference[-1]] * 10]:
-        sim.execute(q)
-    assert sim.observe().object_joints[0] < task.success_threshold
+    assert follow_true_pose_plan(sim, planner, task) < task.success_threshold
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
@@ -189,11 +184,7 @@ def test_skill_drawer_close_takes_an_mjcf_drawer_and_a_true_pose_plan_shuts_it(s
     sim, planner, task = c.simulator, c.planner, c.task
     sim.reset(4)
     assert np.isclose(sim.estimate().object_joints[0], task.initial_opening, atol=1e-4)
-    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
-    reference, _ = planner.parameterise(path)
-    for q in [*reference, *[reference[-1]] * 10]:
-        sim.execute(q)
-    assert sim.observe().object_joints[0] < task.success_threshold
+    assert follow_true_pose_plan(sim, planner, task) < task.success_threshold
 
 
 def test_a_drawers_opening_must_lie_within_the_users_slide():

@@ -14,11 +14,10 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from mpl.core.checks import ConfigError
-from mpl.core.rng import stream
 from plugins import shapes
 from plugins.articulated import rot_z
 from plugins.cabinet import CabinetDoorTask
-from tests.conftest import SIMULATORS, compose_config
+from tests.conftest import SIMULATORS, compose_config, follow_true_pose_plan
 
 FIXTURES = Path(__file__).parent / "fixtures"
 FIXTURE = FIXTURES / "shapes_cabinet.urdf"
@@ -176,11 +175,7 @@ def test_a_plan_for_the_true_pose_closes_a_door_carrying_every_shape(built, load
     c = built(simulator)
     sim, planner, task = c.simulator, c.planner, c.task
     sim.reset(4)
-    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))  # uncertainty 0: the truth
-    reference, _ = planner.parameterise(path)
-    for q in [*reference, *[reference[-1]] * 10]:
-        sim.execute(q)
-    assert sim.observe().object_joints[0] < task.success_threshold
+    assert follow_true_pose_plan(sim, planner, task) < task.success_threshold
 
 
 def test_the_fixtures_u_handle_is_decomposed_into_convex_pieces_of_its_volume():
