@@ -33,7 +33,7 @@ import site
 import sys
 import sysconfig
 import time
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -50,16 +50,22 @@ _SKIPPED_DIRS = ("__pycache__", ".git", ".mypy_cache", ".pytest_cache")
 _TARGET_LINE = re.compile(rb"^\s*_target_:\s*['\"]?([\w.]+)", re.MULTILINE)
 
 
-def canonical(obj: Any) -> Any:
-    """JSON-ready form with full float precision: arrays to lists, dataclasses to dicts."""
+def _array_bytes(array: np.ndarray) -> dict[str, Any]:
+    """An array as its dtype, shape and a hash of its bytes (fast for large ones)."""
+    data = np.ascontiguousarray(array)
+    return {"dtype": str(data.dtype), "shape": list(data.shape), "sha256": hashlib.sha256(data.tobytes()).hexdigest()}
+
+
+def canonical(obj: Any, array: Callable[[np.ndarray], Any] = np.ndarray.tolist) -> Any:
+    """JSON-ready form with full float precision: dataclasses to dicts, arrays by ``array`` (to lists)."""
     if isinstance(obj, np.ndarray):
-        return obj.tolist()
+        return array(obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return {f.name: canonical(getattr(obj, f.name), array) for f in dataclasses.fields(obj)}
     if isinstance(obj, (list, tuple)):
-        return [canonical(o) for o in obj]
+        return [canonical(o, array) for o in obj]
     if isinstance(obj, dict):
-        return {str(k): canonical(v) for k, v in obj.items()}
+        return {str(k): canonical(v, array) for k, v in obj.items()}
     if isinstance(obj, np.generic):
         return obj.item()
     return obj
@@ -70,25 +76,9 @@ def digest(payload: Any) -> str:
     return hashlib.sha256(json.dumps(canonical(payload), sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
-def _compact(obj: Any) -> Any:
-    """:func:`canonical`, with arrays as their dtype, shape and a hash of their bytes (fast for large ones)."""
-    if isinstance(obj, np.ndarray):
-        data = np.ascontiguousarray(obj)
-        return {"dtype": str(data.dtype), "shape": list(data.shape), "sha256": hashlib.sha256(data.tobytes()).hexdigest()}
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {f.name: _compact(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-    if isinstance(obj, (list, tuple)):
-        return [_compact(o) for o in obj]
-    if isinstance(obj, dict):
-        return {str(k): _compact(v) for k, v in obj.items()}
-    if isinstance(obj, np.generic):
-        return obj.item()
-    return obj
-
-
 def value_digest(value: Any) -> str:
     """A hash of a result's content (arrays by their bytes): what tells two values of one key apart."""
-    return hashlib.sha256(json.dumps(_compact(value), sort_keys=True, default=repr).encode()).hexdigest()[:20]
+    return hashlib.sha256(json.dumps(canonical(value, _array_bytes), sort_keys=True, default=repr).encode()).hexdigest()[:20]
 
 
 def section(cfg: DictConfig, key: str) -> Any:
