@@ -220,4 +220,4 @@ def test_a_method_the_pipeline_cannot_find_is_one_error_before_any_step(tmp_path
     proc, _, _ = run_py(tmp_path, "+experiment=paper", f"paper.root={tmp_path / 'paper'}", "paper.methods=[first_plan]")
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert "mpl: bad configuration: paper.methods: In 'config': Could not find 'method/first_plan' Available options in 'method': " \
-           "learned_f1 learned_f2" in proc.stderr and not (tmp_path / "paper" / "cabinet_door").exists()
+           "hindsight learned_f1 learned_f2" in proc.stderr and not (tmp_path / "paper" / "cabinet_door").exists()

@@ -198,6 +198,17 @@ def test_meta_and_image_claims_carry_intervals(tmp_path):
     assert f3[1] == "- LearnedF3 reaches the goal 0.99 at ±10 cm: 1.00 [1.00, 1.00]: **holds**."
 
 
+def test_the_best_method_claim_leaves_the_ceilings_out(tmp_path):
+    """A ceiling reads the true world (paper.ceilings): the best *method* is never one."""
+    at10 = {"Hindsight (ceiling)": np.ones(100), "RandProgress": successes((0, 45)), "LearnedF2": successes((0, 80))}
+    rows = _sweep(tmp_path, [({"method": m, "uncertainty": 0.1}, {"success": s}) for m, s in at10.items()])
+    lines = meta_claims(rows, ["LearnedF2"], ["RandProgress"], 0.1, AXIS, ceilings=["Hindsight (ceiling)"])
+    best = [line for line in lines if line.startswith("- Best method")]
+    assert len(best) == 1 and best[0].startswith("- Best method at ±10 cm: LearnedF2 (0.80), against each other method: "
+                                                 "RandProgress: 0.45 -> 0.80")
+    assert not any("Hindsight" in line for line in lines)
+
+
 def test_transfer_claims_carry_intervals(tmp_path):
     sims = ("sapien", "mujoco", "pybullet")
     arms = [({"method": f"LearnedF2-{a}", "simulator": s}, {"success": successes((0, 90 if a == s else 85))}) for a in sims for s in sims]

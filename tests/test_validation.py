@@ -99,7 +99,7 @@ PLUGIN_OPTIONS = [f"{g.name}={f.stem}" for g in sorted(CONF.iterdir()) if g.name
 
 
 #: Schema sections that are null unless an experiment sets them: their keys are checked there.
-SECTION_EXPERIMENTS = {"rl": "+experiment=rl_baseline", "bc": "+experiment=bc_baseline"}
+SECTION_EXPERIMENTS = {"rl": "+experiment=rl_baseline", "bc": "+experiment=bc_baseline", "paper": "+experiment=paper"}
 
 
 def _float_cases() -> list[tuple[str, str]]:

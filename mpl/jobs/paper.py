@@ -8,6 +8,7 @@ comparisons are at ``paper.compare_at`` of the task's main uncertainty.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -83,11 +84,12 @@ def ablation_claims(rows: list[dict]) -> list[str]:
     ]
 
 
-def meta_claims(rows: list[dict], learned: list[str], against: list[str], at: float, axis: UncertaintyAxis) -> list[str]:
+def meta_claims(rows: list[dict], learned: list[str], against: list[str], at: float, axis: UncertaintyAxis,
+                ceilings: Sequence[str] = ()) -> list[str]:
     """Each of ``learned`` (labels) against each of ``against`` at ``at`` and on average over the
     uncertainties; the better of them (of several) against the last of ``against``, and against the first (the
     paper's "about 40%" over its non-learning baseline); the best method at ``at`` against each other
-    (of ``learned`` and ``against``: the rows of ``paper.ceilings``, which read the true world, are no method)."""
+    (the rows of ``ceilings``, ``paper.ceilings``' labels, read the true world: they are no method)."""
     lines = []
     where = axis.format(at)
     for baseline in against:
@@ -110,7 +112,7 @@ def meta_claims(rows: list[dict], learned: list[str], against: list[str], at: fl
         lines += claim(f"The paper's \"about 40% higher success than the non-learning baseline\" ({top['method']} against "
                        f"{weak['method']} at {where}, the relative gain against 30%)",
                        [part(f"{weak['success_rate']:.2f} -> {top['success_rate']:.2f}, ", relative, "+.0%", boundary=0.3)])
-    there = [r for r in rows if abs(r["uncertainty"] - at) < 1e-9 and r["method"] in (*learned, *against)]
+    there = [r for r in rows if abs(r["uncertainty"] - at) < 1e-9 and r["method"] not in ceilings]
     best = max(there, key=lambda r: r["success_rate"], default=None)
     if best and len(there) > 1:
         lines += claim(f"Best method at {where}: {best['method']} ({best['success_rate']:.2f}), against each other method",
@@ -146,7 +148,7 @@ def write_report(results: Results) -> Path:
     ablation, meta = sweep_rows(folders["ablation"]), sweep_rows(folders["meta_policy"])
     collect = summary(folders["collect"])
     trains = [summary(folders[f"train_{f}"]) for f in FEATURES]
-    learned, against = ([m.label for m in methods(results.cfg, key)] for key in ("methods", "against"))
+    learned, against, ceilings = ([m.label for m in methods(results.cfg, key)] for key in ("methods", "against", "ceilings"))
     collected_at = axis.format(uncertainty_of(folders["collect"]))
     lines = [
         "# mpl: reproduction of *Meta-Policy Learning over Plan Ensembles*",
@@ -179,9 +181,9 @@ def write_report(results: Results) -> Path:
         "Success rate:", "", pivot(meta, "success_rate", "success_std", ".2f", axis),
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f", axis),
         "", f"Distance to goal ({task.progress.unit}):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f", axis),
-        "", *ceiling_lines(meta, [m.label for m in methods(results.cfg, "ceilings")], axis),
+        "", *ceiling_lines(meta, ceilings, axis),
         "Against the paper (decided as in section 1):", "",
-        *meta_claims(meta, learned, against, results.compare_at, axis),
+        *meta_claims(meta, learned, against, results.compare_at, axis, ceilings),
         "",
     ]
     path = results.out / "report.md"
