@@ -34,15 +34,53 @@ ACTED_TYPES = ("revolute", "prismatic")
 
 
 @dataclass(frozen=True)
+class Layout:
+    """How an object's file stands to the task's conventions, read from its geometry
+    (:func:`plugins.object_model.layout`).
+
+    The task's *opening* of the acted joint is 0 closed and positive open: the joint's value is
+    ``zero + sign * opening`` (``zero`` its closed limit, ``sign`` -1 where it opens towards
+    negative values), up to ``span``. The task's *object frame* has +x out of the object's front
+    and its origin at the bottom centre of the front of its static part's bounding box; in the
+    file's root frame it is turned by ``yaw`` about the vertical and stands at ``rot_z(yaw) @
+    origin``. ``link`` names the pushed link, None to take the largest moving part. The default
+    (identity) is the generated cabinets' layout."""
+
+    zero: float = 0.0
+    sign: float = 1.0
+    span: float | None = None
+    yaw: float = 0.0
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    link: str | None = None
+
+    def value(self, opening: float) -> float:
+        """The acted joint's value at ``opening``."""
+        return self.zero + self.sign * opening
+
+    def opening(self, value: np.ndarray) -> np.ndarray:
+        """The openings at the acted joint's values ``value``."""
+        return self.sign * (value - self.zero)
+
+    def root(self, position: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
+        """The root frame's position and yaw in the world where the object frame stands at
+        ``position`` and ``yaw`` (the same values for the identity layout)."""
+        if self.yaw == 0.0 and not any(self.origin):
+            return position, yaw
+        return np.asarray(position) - rot_z(yaw) @ np.asarray(self.origin), yaw - self.yaw
+
+
+@dataclass(frozen=True)
 class ArticulatedObject:
     """A URDF file and the name of its acted joint; ``name`` is the URDF's robot name. ``native``
     is the file the URDF was converted from, for a simulator that reads it itself (an MJCF file,
-    :class:`plugins.mjcf.MjcfFile`, for MuJoCo), else None."""
+    :class:`plugins.mjcf.MjcfFile`, for MuJoCo), else None; ``layout`` how its acted joint opens
+    and where its front is (:class:`Layout`)."""
 
     urdf: Path
     joint: str
     name: str
     native: object | None = None
+    layout: Layout = Layout()
 
     def text(self) -> str:
         return self.urdf.read_text()

@@ -9,7 +9,6 @@ sticking straight out of the front. The door's outer face is the one a closing p
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -19,9 +18,8 @@ import numpy as np
 
 from mpl.core.checks import ConfigError, interval, number, vector
 from mpl.method.interfaces import POSE_DIM, Goal, ObservationLayout, ProgressVariable, Task, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, cabinet_urdf, robot_name, rot_z, with_dynamics, write_urdf
-from plugins.mjcf import MjcfFile
-from plugins.object_file import object_assets, user_object
+from plugins.articulated import ArticulatedObject, cabinet_urdf, robot_name, rot_z, write_urdf
+from plugins.object_file import UserObject, object_assets, user_object
 
 
 @dataclass(frozen=True)
@@ -123,8 +121,12 @@ class Environment:
 
     @property
     def object_pose(self) -> CabinetPose:
-        """Where the articulated object's root frame stands in the world."""
-        return self.cabinet.pose
+        """Where the articulated object's root frame stands in the world: the cabinet's pose
+        for the generated objects, turned and moved by a user's object's layout
+        (:meth:`plugins.articulated.Layout.root`)."""
+        pose = self.cabinet.pose
+        position, yaw = self.object.layout.root(pose.position, pose.yaw)
+        return pose if position is pose.position else CabinetPose(position, yaw)
 
     @property
     def objects(self) -> Cabinet:
@@ -151,7 +153,7 @@ class CabinetTask(ABC):
     geometry: Any  # this task's geometry (CabinetGeometry, plugins.drawer.DrawerGeometry)
     success_threshold: float
     #: ``task.object`` read (:func:`plugins.object_file.user_object`); None for the generated object.
-    _user_urdf: tuple[ET.Element, str, MjcfFile | None] | None = None
+    _user: UserObject | None = None
     #: The files the task reads (a user's URDF and its meshes); none for a generated cabinet.
     assets: tuple[str, ...] = ()
 
@@ -166,14 +168,17 @@ class CabinetTask(ABC):
 
     def _articulated(self, generated, joint: str, friction: float, damping: float) -> ArticulatedObject:
         """The user's ``task.object`` (read by :func:`plugins.object_file.user_object` into
-        ``_user_urdf``) with the environment's ``friction`` and ``damping`` on its acted joint,
+        ``_user``) with the environment's ``friction`` and ``damping`` on its acted joint,
         else the generated object: ``generated()``'s URDF text with acted joint ``joint``."""
-        if self._user_urdf is None:
-            text, native = generated(), None
-        else:
-            root, joint, native = self._user_urdf
-            text = with_dynamics(root, joint, friction, damping)
-        return ArticulatedObject(write_urdf(text), joint, robot_name(text), native)
+        if self._user is not None:
+            return self._user.articulated(friction, damping)
+        text = generated()
+        return ArticulatedObject(write_urdf(text), joint, robot_name(text))
+
+    def _opening_span(self, generated: float) -> float:
+        """How far the acted joint opens: ``generated`` for the generated object, else the
+        user's object's range (:attr:`plugins.articulated.Layout.span`)."""
+        return generated if self._user is None or self._user.layout.span is None else self._user.layout.span
 
     @property
     @abstractmethod
@@ -270,16 +275,16 @@ class CabinetDoorTask(CabinetTask):
         # Below half the width, so that every drawn cabinet keeps a positive width.
         self.width_uncertainty = number("task.width_uncertainty", width_uncertainty, 0, self.geometry.width / 2, "[)")
         self.door_mass = number("task.door_mass", door_mass, 0, ends="(]")
-        self._user_urdf = user_object(object or {})
+        self._user = user_object(object or {})
         self.assets = object_assets(object or {})
-        if self._user_urdf is not None and self.width_uncertainty > 0:
+        if self._user is not None and self.width_uncertainty > 0:
             raise ConfigError("task.width_uncertainty must be 0 with task.object.file: a user's object has no width to vary")
         self.initial_door_angle, self.success_threshold = self._angles(initial_door_angle, success_threshold)
 
     def _angles(self, initial: float, threshold: float) -> tuple[float, float]:
         """``task.initial_door_angle`` and ``task.success_threshold``, checked: the door starts
-        open and counts as closed at the threshold or below."""
-        initial = number("task.initial_door_angle", initial, 0, ends="(]")
+        open (within the hinge's range) and counts as closed at the threshold or below."""
+        initial = number("task.initial_door_angle", initial, 0, self._opening_span(np.pi / 2), "(]")
         return initial, number("task.success_threshold", threshold, 0, initial, "()")
 
     def articulated_object(self, geometry: CabinetGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:

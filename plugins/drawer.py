@@ -17,7 +17,7 @@ import numpy as np
 
 from mpl.core.checks import ConfigError, number
 from mpl.method.interfaces import ProgressVariable, Task, UncertaintyAxis
-from plugins.articulated import ArticulatedObject, acted_limits, drawer_urdf
+from plugins.articulated import ArticulatedObject, drawer_urdf
 from plugins.cabinet import CabinetBody, CabinetTask
 from plugins.object_file import object_assets, user_object
 
@@ -105,10 +105,9 @@ class DrawerCloseTask(CabinetTask):
     ) -> None:
         self.geometry = geometry if isinstance(geometry, DrawerGeometry) else DrawerGeometry(**geometry)
         self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
-        self._user_urdf = user_object(object or {})
+        self._user = user_object(object or {})
         self.assets = object_assets(object or {})
-        depth = self.geometry.drawer_depth if self._user_urdf is None else acted_limits(self.articulated_object(self.geometry))[1]
-        self.initial_opening = number("task.initial_opening", initial_opening, 0, depth, "(]")
+        self.initial_opening = number("task.initial_opening", initial_opening, 0, self._opening_span(self.geometry.drawer_depth), "(]")
         self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_opening, "()")
         self.drawer_mass = number("task.drawer_mass", drawer_mass, 0, ends="(]")
 

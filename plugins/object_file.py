@@ -3,20 +3,40 @@
 ``file`` (``urdf`` is the same key under its older name) is read by its root element: ``<robot>``
 as URDF, ``<mujoco>`` as MJCF, converted once by :func:`plugins.mjcf.mjcf_to_urdf` (``angle``
 decides its angle unit); ``joint`` names the acted joint. Either way the result is checked and
-prepared by :func:`plugins.articulated.check_urdf`.
+prepared by :func:`plugins.articulated.check_urdf`, and its :class:`~plugins.articulated.Layout`
+read off its geometry by :func:`plugins.object_model.layout` (``closed``, ``front`` and ``link``
+override what it reads).
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
 from mpl.core.checks import ConfigError
-from plugins.articulated import check_urdf, urdf_assets
+from plugins.articulated import ArticulatedObject, Layout, check_urdf, robot_name, urdf_assets, with_dynamics, write_urdf
 from plugins.mjcf import MjcfFile, mjcf_assets, mjcf_to_urdf, root_element
+from plugins.object_model import layout
 
 #: The keys of ``task.object``.
-KEYS = ("angle", "file", "joint", "urdf")
+KEYS = ("angle", "closed", "file", "front", "joint", "link", "urdf")
+
+
+@dataclass(frozen=True)
+class UserObject:
+    """``task.object`` read: the checked URDF, its acted joint, the MJCF file it was converted
+    from (None for a URDF) and its layout."""
+
+    root: ET.Element
+    joint: str
+    native: MjcfFile | None
+    layout: Layout
+
+    def articulated(self, friction: float, damping: float) -> ArticulatedObject:
+        """The object with ``friction`` and ``damping`` on its acted joint."""
+        text = with_dynamics(self.root, self.joint, friction, damping)
+        return ArticulatedObject(write_urdf(text), self.joint, robot_name(text), self.native, self.layout)
 
 
 def object_path(spec: dict) -> tuple[str, Path] | None:
@@ -37,9 +57,8 @@ def object_path(spec: dict) -> tuple[str, Path] | None:
     return f"task.object.{key}", path
 
 
-def user_object(spec: dict) -> tuple[ET.Element, str, MjcfFile | None] | None:
-    """``task.object``: None for the generated object, else the checked URDF, its acted joint,
-    and the MJCF file it was converted from (None for a URDF)."""
+def user_object(spec: dict) -> UserObject | None:
+    """``task.object`` read (see the module docstring); None for the generated object."""
     found = object_path(spec)
     if found is None:
         return None
@@ -49,12 +68,17 @@ def user_object(spec: dict) -> tuple[ET.Element, str, MjcfFile | None] | None:
         raise ConfigError(f"task.object.joint must name the file's acted joint, got {joint!r}")
     source = f"{key} {str(path)!r}"
     tag = root_element(path, key)
+    native = None
     if tag == "robot":
-        return check_urdf(path.read_text(), joint, source, path.parent), joint, None
-    if tag not in ("mujoco", "mujocoinclude"):
+        root = check_urdf(path.read_text(), joint, source, path.parent)
+    elif tag in ("mujoco", "mujocoinclude"):
+        text, native = mjcf_to_urdf(path, spec.get("angle", "auto"), joint)
+        root = check_urdf(text, joint, source, path.parent)
+    else:
         raise ConfigError(f"{source}: root element <{tag}>; expected <robot> (URDF) or <mujoco> (MJCF)")
-    text, native = mjcf_to_urdf(path, spec.get("angle", "auto"), joint)
-    return check_urdf(text, joint, source, path.parent), joint, native
+    plain = UserObject(root, joint, native, Layout()).articulated(0.0, 0.0)
+    found_layout = layout(plain, spec.get("link"), spec.get("closed", "auto"), spec.get("front", "auto"), source)
+    return UserObject(root, joint, native, found_layout)
 
 
 def object_assets(spec: dict) -> tuple[str, ...]:

@@ -101,8 +101,16 @@ class ArticulatedObjectWorld(ABC):
 
     @property
     def initial_joint(self) -> float:
-        """The acted joint's value at the start of an episode."""
-        return float(self.task.initial_object_joints[0])
+        """The acted joint's value at the start of an episode, as the object's file numbers it
+        (the task's opening mapped by the object's :class:`~plugins.articulated.Layout`)."""
+        assert self.env is not None, "reset(seed) first"
+        return self.env.object.layout.value(float(self.task.initial_object_joints[0]))
+
+    def _opening(self, values: np.ndarray) -> np.ndarray:
+        """The task's opening (0 closed, positive open) of the acted joint at ``values`` as the
+        object's file numbers them (a new array)."""
+        assert self.env is not None, "reset(seed) first"
+        return self.env.object.layout.opening(values)
 
     def _bodies(self) -> dict:
         """Every body with collision geometry, by recording name (the engine's own handle as

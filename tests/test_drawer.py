@@ -28,10 +28,12 @@ def task() -> DrawerCloseTask:
     return build_components(compose_config("skill=drawer_close")).task
 
 
-def test_the_skill_preset_sets_the_drawer_task_and_planner():
+def test_the_skill_preset_sets_the_drawer_task_and_planner(drawer):
     cfg = compose_config("skill=drawer_close")
     assert cfg.task._target_ == "plugins.drawer.DrawerCloseTask"
-    assert list(cfg.planner.contact_height) == [0.07, 0.11] and cfg.planner.approach_offset == 0.08  # door_push's, inherited
+    assert cfg.planner.approach_offset == 0.08  # door_push's, inherited
+    # The contact fractions give the front's metres exactly (the numbers they were chosen on).
+    assert (drawer.planner.contact_distance, drawer.planner.contact_height) == ((0.05, 0.25), (0.07, 0.11))
     assert compose_config().task._target_ == compose_config("skill=door_close").task._target_ == "plugins.cabinet.CabinetDoorTask"
 
 
@@ -64,9 +66,8 @@ def test_bad_drawer_settings_get_one_clear_error(task):
         DrawerCloseTask(task.geometry, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01, initial_opening=0.5)
     with pytest.raises(ConfigError, match="drawer_depth"):
         DrawerCloseTask({"drawer_depth": 0.6}, [0.8, 0, 0], np.pi, 0.1, (1, 2), (1, 2), 0.01)
-    wrong_face = r"planner.contact_distance/contact_height must lie on the pushed face.*choose the skill preset \(skill=NAME"
-    with pytest.raises(InstantiationException, match=wrong_face):
-        build_components(compose_config("task=drawer_close"))  # the door's contact heights miss the drawer front
+    with pytest.raises(InstantiationException, match=r"planner.contact_height must be fractions .* within \[0, 1\], got \[0.5, 1.2\]"):
+        build_components(compose_config("skill=drawer_close", "planner.contact_height=[0.5,1.2]"))
 
 
 def test_the_drawer_loads_open_and_stays_open_untouched(drawer):

@@ -2,7 +2,6 @@
 model puts its bodies; loaded by `task.object.file` in every simulator, a true-pose plan closes
 the door; bad files get one clear error naming the file and the element."""
 
-import shutil
 from pathlib import Path
 
 import mujoco
@@ -172,27 +171,28 @@ def test_an_mjcf_cabinet_loads_and_a_plan_for_its_true_pose_closes_its_door(simu
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
-def test_skill_drawer_close_takes_an_mjcf_drawer_and_a_true_pose_plan_shuts_it(simulator, tmp_path):
-    """The negative fixture with its slide turned to open towards positive values, as today's
-    drawer planner wants (a slide opening towards negative values is issue 31's item 3)."""
+def test_skill_drawer_close_takes_an_mjcf_drawer_that_opens_towards_negative_values(simulator):
+    """The negative fixture as written (axis -x, range -0.3..0): its closed limit is read as the
+    upper one (0), so the task's opening 0.28 is the slide at -0.28, and a true-pose plan shuts it."""
     from mpl.jobs.components import build_components
 
-    shutil.copytree(FIXTURES / "meshes", tmp_path / "meshes")
-    text = (FIXTURES / "drawer_negative.xml").read_text().replace('axis="-1 0 0" range="-0.3 0"', 'axis="1 0 0" range="0 0.3"')
-    c = build_components(compose_config(f"simulator={simulator}", "skill=drawer_close", f"task.object.file={_write(tmp_path, text)}",
+    c = build_components(compose_config(f"simulator={simulator}", "skill=drawer_close",
+                                        f"task.object.file={FIXTURES / 'drawer_negative.xml'}",
                                         "task.object.joint=slide", "task.uncertainty=0"))
     sim, planner, task = c.simulator, c.planner, c.task
+    assert (task._user.layout.zero, task._user.layout.sign) == (0.0, -1.0)
     sim.reset(4)
+    assert sim.env.object.layout.value(task.initial_opening) == pytest.approx(-0.28)
     assert np.isclose(sim.estimate().object_joints[0], task.initial_opening, atol=1e-4)
     assert follow_true_pose_plan(sim, planner, task) < task.success_threshold
 
 
 def test_a_drawers_opening_must_lie_within_the_users_slide():
-    """The negative fixture's slide ends at 0: no positive opening lies within it."""
+    """The negative fixture's slide spans 0.3 m: an opening of 0.35 m does not lie within it."""
     from plugins.drawer import DrawerCloseTask
 
-    with pytest.raises(ConfigError, match=r"task.initial_opening must .*, got 0.28"):
-        DrawerCloseTask({}, (0.8, 0.0, 0.0), np.pi, 0.0, (1.0, 5.0), (2.0, 10.0), 0.01, initial_opening=0.28,
+    with pytest.raises(ConfigError, match=r"task.initial_opening must .*, got 0.35"):
+        DrawerCloseTask({}, (0.8, 0.0, 0.0), np.pi, 0.0, (1.0, 5.0), (2.0, 10.0), 0.01, initial_opening=0.35,
                         object={"file": str(FIXTURES / "drawer_negative.xml"), "joint": "slide"})
 
 

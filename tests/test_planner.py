@@ -165,6 +165,8 @@ def test_perturb_shifts_the_end_effector_path(components, planned):
 
 def test_contact_sample_is_on_the_door(components, planned):
     planner = components.planner
+    # Fractions of the generated door's face: exactly the metres they were chosen as.
+    assert (planner.contact_distance, planner.contact_height) == ((0.08, 0.26), (0.1, 0.3))
     _, path = planned
     contact: Contact = path.info["contact"]
     assert planner.contact_distance[0] <= contact.distance <= planner.contact_distance[1]
@@ -237,7 +239,8 @@ def test_an_object_out_of_reach_says_why_no_plan_was_found_and_what_to_try():
     assert sum(causes.values()) == 2 * planner.max_attempts and all(c.startswith("no IK solution") for c in causes)
     for cause, n in causes.items():
         assert f"{cause} ({n})" in message
-    for key in ("task.nominal_position=[1.5, -0.4, 0]", "planner.contact_distance=[0.08, 0.26]", "planner.contact_height",
+    for key in ("task.nominal_position=[1.5, -0.4, 0]", "planner.contact_distance=[0.2285714285714286, 0.7428571428571429]",
+                "planner.contact_height",
                 "planner.max_attempts, now 20", "ensemble.max_hypotheses, now 2"):
         assert key in message
 

@@ -5,8 +5,10 @@ defaults:
   - door_push
   - _self_
 face: inner                      # the face the hand presses on: the door's inner face (towards the cabinet front)
-contact_distance: [0.29, 0.33]   # contact point: metres from the hinge, near the free edge (0.35)
-contact_height: [0.34, 0.38]     # contact point: metres above the door's bottom edge (its top edge: 0.40), the wrist above the door
+# Contact fractions of the face (as door_push.yaml's), on the generated 0.35 x 0.40 m door: 0.29-0.33 m
+# from the hinge, near the free edge; 0.34-0.38 m up, near its top edge, the wrist above the door.
+contact_distance: [0.8285714285714285, 0.942857142857143]
+contact_height: [0.85, 0.95]
 approach_offset: 0.02            # pre-contact stand-off off the inner face, inside the gap (m)
 entry_offset: [0.0, 0.0, 0.15]    # pre-entry pose from the pre-contact one (m): along the face normal, along the door away from the hinge, up
 entry_waypoints: 6

@@ -1,7 +1,12 @@
 # Perpendicular door pushes (plugins.push.PushPlanner): Pinocchio IK, coal, toppra.
 _target_: plugins.push.PushPlanner
-contact_distance: [0.08, 0.26]   # contact point: metres from the hinge along the door (the wrist overhangs the free edge beyond)
-contact_height: [0.10, 0.30]     # contact point: metres above the door's bottom edge
+# Where on the pushed face the contact point is drawn: fractions of the face's width from its
+# hinge's (a slide origin's) edge and of its height from its bottom edge, of the object's estimate
+# (plugins.object_model reads the face off the object). Written to give whole centimetres on the
+# generated 0.35 x 0.50 m door: 0.08-0.26 m from the hinge (the wrist overhangs the free edge
+# beyond), 0.10-0.30 m up.
+contact_distance: [0.2285714285714286, 0.7428571428571429]
+contact_height: [0.2, 0.6]
 approach_offset: 0.08            # pre-contact stand-off along the door normal (m)
 push_past: 0.01                  # the last waypoint pushes this far past the closed plane (m)
 approach_waypoints: 8

@@ -7,8 +7,10 @@ defaults:
 # hand sags and drifts to the robot's right while it pushes; from contacts low on the left
 # (below 0.07 m) or high on the right (above 0.11 m past 0.25 m, or anywhere past 0.28 m) it
 # slides off the front and stalls (chosen on the train and val splits, both simulators; docs/skills/drawer-close.md).
-contact_distance: [0.05, 0.25]   # contact point: metres from the drawer front's left edge (as the robot sees it)
-contact_height: [0.07, 0.11]     # contact point: metres above the drawer front's bottom edge (the face spans it -0.04 to +0.02)
+# Fractions of the face (as door_push.yaml's), on the generated 0.34 x 0.16 m drawer front: 0.05-0.25 m
+# from its left edge (as the robot sees it), 0.07-0.11 m above its bottom edge (the face spans it -0.04 to +0.02).
+contact_distance: [0.14705882352941177, 0.7352941176470588]
+contact_height: [0.43750000000000006, 0.6875]
 push_past: 0.01                  # the last waypoint pushes the front this far past closed (m)
 # Contact samples per hypothesis. Whether a drawer hypothesis is reachable depends on its position,
 # hardly on the contact: 5.4% of train-split hypotheses (7-10 cm further, higher) fail every

@@ -18,15 +18,26 @@ damping: [0.2, 1.0]          # door hinge damping (N m s/rad), drawn uniformly p
 door_mass: 2.0               # kg, of the generated cabinet's door
 # The articulated object (plugins.object_file): null file generates the cabinet above from its
 # geometry; a path loads that URDF (<robot>) or MJCF (<mujoco>, converted by plugins.mjcf) file
-# instead (its root at the nominal pose plus the drawn error, its front facing +x of that frame)
-# with `joint` the acted joint (revolute or prismatic). `urdf` is an alias of `file`. `angle`: the
-# unit of an MJCF file's angles: radian, degree, or auto (its <compiler angle>, else radians if
-# every hinge range lies within +-2 pi, else degrees).
+# instead, with `joint` the acted joint (revolute or prismatic). `urdf` is an alias of `file`.
+# `angle`: the unit of an MJCF file's angles: radian, degree, or auto (its <compiler angle>, else
+# radians if every hinge range lies within +-2 pi, else degrees). What the task needs of the file
+# is read off its geometry (plugins.object_model; auto), or given:
+#   closed: which limit of the acted joint is closed: lower | upper | auto (the one where the parts it
+#           moves stand nearest the shapes fixed to the root); the task's opening counts from it;
+#   front:  the file's root axis the object's front faces: +x | -x | +y | -y | auto (the pushed
+#           part's largest face, turned away from the root's shapes); the object frame (+x out of
+#           the front, origin at the bottom centre of the root's shapes' front) stands at the
+#           nominal pose plus the drawn error, whatever the file's root frame;
+#   link:   the link to push (null: the largest face of whatever the acted joint moves that moves
+#           towards closed, so a handle, smaller than its door, is not pushed).
 object:
   file: null
   urdf: null
   joint: door_hinge
   angle: auto
+  closed: auto
+  front: auto
+  link: null
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
 initial_door_angle: 1.5707963267948966   # pi/2: wide open
 # Quaternions (w, x, y, z) that reach the features are taken in this one's hemisphere (q and -q are

@@ -16,13 +16,16 @@ uncertainty: 0.10            # half-width (m) of the uniform position error, on 
 friction: [1.0, 5.0]         # slide friction (N), drawn uniformly per environment
 damping: [2.0, 10.0]         # slide damping (N s/m), drawn uniformly per environment
 drawer_mass: 2.0             # kg
-# A user's object instead of the generated one (as in cabinet_door.yaml): its acted joint prismatic,
-# 0 closed and opening towards positive values; `initial_opening` must lie within its upper limit.
+# A user's object instead of the generated one (every key as in cabinet_door.yaml): its acted joint
+# prismatic, opening towards either sign; `initial_opening` must lie within its range.
 object:
   file: null
   urdf: null
   joint: drawer_slide
   angle: auto
+  closed: auto
+  front: auto
+  link: null
 success_threshold: 0.01      # opening (m) at or below which the drawer counts as closed
 initial_opening: 0.28        # m, the same in every environment
 # End-effector quaternions (w, x, y, z) reach the features in this one's hemisphere (see cabinet_door.yaml).

@@ -238,7 +238,7 @@ class MujocoWorld(ArticulatedObjectWorld):
         return Observation(
             ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),
             joints=d.qpos[self._arm_q].copy(),
-            object_joints=d.qpos[[self._acted_q]].copy(),
+            object_joints=self._opening(d.qpos[[self._acted_q]]),
         )
 
     def _substep(self, targets: list[float]) -> None:

@@ -1,178 +1,28 @@
 """The planner's collision model: the Panda's meshes against a hypothesised articulated object.
 
 The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
-collision geometry (its meshes as convex hulls, its capsules added apart); its acted joint
-(revolute: an angle, prismatic: an opening in metres) is set from the planner's value, every
-other joint at 0.
+collision geometry (:mod:`plugins.object_model`); its acted joint (revolute: an angle, prismatic:
+an opening in metres) is set from the planner's value, every other joint at 0.
 """
 
 from __future__ import annotations
 
-import functools
-import xml.etree.ElementTree as ET
 from collections.abc import Iterable
-from dataclasses import dataclass
 
-import coal
 import numpy as np
 import pinocchio as pin
 
 from mpl.core.checks import ConfigError
-from plugins.articulated import ArticulatedObject, acted_type
+from plugins.articulated import Layout, rot_z
 from plugins.cabinet import Cabinet, CabinetTask
-from plugins.panda import PandaModel, use_convex_hulls
-from plugins.shapes import capsules, without_capsules
+from plugins.object_model import ObjectModel, load_object
+from plugins.panda import PandaModel
 
 
-@dataclass(frozen=True)
-class ObjectModel:
-    """One URDF as Pinocchio sees it: kinematics, collision geometry, the acted joint."""
-
-    model: pin.Model
-    geom: pin.GeometryModel
-    joint: int
-    moving: frozenset[int]
-    prismatic: bool
-
-    def placements(self, value: float) -> list[pin.SE3]:
-        """Every collision object's placement in the object's root frame, the acted joint at ``value``."""
-        q = pin.neutral(self.model)
-        q[self.model.joints[self.joint].idx_q] = value
-        data, gdata = self._data
-        pin.forwardKinematics(self.model, data, q)
-        pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
-        return [gdata.oMg[i].copy() for i in range(self.geom.ngeoms)]
-
-    @functools.cached_property
-    def _data(self) -> tuple[pin.Data, pin.GeometryData]:
-        """Work space for :meth:`placements`, made once (a plan places the object at every waypoint)."""
-        return self.model.createData(), self.geom.createData()
-
-
-    @functools.cached_property
-    def leaf(self) -> Leaf:
-        """The first box that the acted joint moves, as the pushed leaf (see :class:`Leaf`)."""
-        boxes = [i for i in sorted(self.moving) if isinstance(self.geom.geometryObjects[i].geometry, coal.Box)]
-        if not boxes:
-            raise ConfigError("planner: the acted joint moves no box to push")
-        index = boxes[0]
-        closed = self.placements(0.0)[index]
-        data = self.model.createData()
-        pin.forwardKinematics(self.model, data, pin.neutral(self.model))
-        hinge = data.oMi[self.joint]
-        # A hinge's axis gives the leaf's height; a slide's (along the front normal) does not: up does.
-        axis = np.array([0.0, 0.0, 1.0]) if self.prismatic else hinge.rotation @ _joint_axis(self.model.joints[self.joint])
-        rot = closed.rotation
-        normal = int(np.argmax(np.abs(rot[0])))  # the box axis nearest the object's front (+x)
-        rest = [k for k in range(3) if k != normal]
-        height = max(rest, key=lambda k: abs(rot[:, k] @ axis))
-        width = next(k for k in rest if k != height)
-        up = rot[2, height] if abs(rot[2, height]) > 0.5 else rot[:, height] @ axis
-        away = rot[:, width] @ (closed.translation - hinge.translation)
-        signs = np.zeros(3)
-        signs[[normal, width, height]] = np.sign([rot[0, normal], away, up])
-        signs[signs == 0] = 1.0  # a slide's origin on the face's centre line: measure from either edge
-        return Leaf(index, normal, width, height, signs, np.asarray(self.geom.geometryObjects[index].geometry.halfSide))
-
-
-def bounding_box(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """A shape's box (centre, half-sizes) in its own frame: a box itself, any other its local AABB."""
-    if isinstance(geometry, coal.Box):
-        return np.zeros(3), np.asarray(geometry.halfSide)
-    geometry.computeLocalAABB()
-    box = geometry.aabb_local
-    return np.asarray(box.center()), (np.asarray(box.max_) - np.asarray(box.min_)) / 2
-
-
-def _joint_axis(joint: pin.JointModel) -> np.ndarray:
-    """A revolute joint's axis in its own frame."""
-    name = joint.shortname()
-    if name.startswith("JointModelR") and name[-1] in "XYZ":
-        return np.eye(3)[("XYZ").index(name[-1])]
-    if hasattr(joint, "extract"):
-        joint = joint.extract()
-    if hasattr(joint, "axis"):
-        return np.asarray(joint.axis, dtype=float)
-    raise ConfigError(f"planner: the acted joint's axis is unknown for a {name}")
-
-
-@dataclass(frozen=True)
-class Leaf:
-    """The pushed leaf (a door, a drawer's front): box ``index`` of the object; in its frame, axis
-    ``normal`` (times its sign) points out of the face a closing push touches (its outer face,
-    ``face`` +1; the inner face opposite is ``face`` -1), ``width`` away from the acted joint's
-    origin (a hinge, a slide's origin edge), ``height`` up."""
-
-    index: int
-    normal: int
-    width: int
-    height: int
-    signs: np.ndarray
-    half: np.ndarray
-
-    @property
-    def size(self) -> tuple[float, float]:
-        """The face's extent: from the hinge, and along the hinge."""
-        return 2 * float(self.half[self.width]), 2 * float(self.half[self.height])
-
-    def point(self, distance: float, height: float, face: int = 1) -> np.ndarray:
-        """A point on the face, ``distance`` from the hinge edge and ``height`` from the bottom."""
-        local = np.zeros(3)
-        local[self.normal] = face * self.half[self.normal]
-        local[self.width] = distance - self.half[self.width]
-        local[self.height] = height - self.half[self.height]
-        return self.signs * local
-
-    def outward(self, face: int = 1) -> np.ndarray:
-        return face * self._outer
-
-    @functools.cached_property
-    def _outer(self) -> np.ndarray:
-        """The outer face's normal, made once (asked for at every hand target)."""
-        return self.signs[self.normal] * np.eye(3)[self.normal]
-
-    @functools.cached_property
-    def _along(self) -> np.ndarray:
-        """:meth:`along`, made once."""
-        return self.signs[self.width] * np.eye(3)[self.width]
-
-    def along(self) -> np.ndarray:
-        """The leaf's direction away from the hinge (the slide's origin edge)."""
-        return self._along
-
-
-def _object_model(text: str) -> tuple[pin.Model, pin.GeometryModel]:
-    """The URDF ``text``'s kinematics and collision geometry in coal: Pinocchio's, its meshes
-    (convex pieces, see :mod:`plugins.shapes`) as convex hulls, and its capsules added here:
-    Pinocchio's parser drops every collision of a link that has one, so it reads the text without them."""
-    readable = without_capsules(text)
-    model = pin.buildModelFromXML(readable)
-    geom = pin.buildGeomFromUrdfString(model, readable, pin.GeometryType.COLLISION)
-    use_convex_hulls(geom)
-    for k, (link, origin, radius, length) in enumerate(capsules(ET.fromstring(text))):
-        frame_id = model.getFrameId(link, pin.FrameType.BODY)
-        frame = model.frames[frame_id]
-        placement = frame.placement * pin.SE3(origin[:3, :3], origin[:3, 3])
-        geom.addGeometryObject(pin.GeometryObject(f"{link}_capsule_{k}", frame.parentJoint, frame_id, placement,
-                                                  coal.Capsule(radius, length)))
-    return model, geom
-
-
-@functools.lru_cache(maxsize=64)
-def load_object(obj: ArticulatedObject) -> ObjectModel:
-    model, geom = _object_model(obj.text())
-    for g in geom.geometryObjects:
-        g.name = f"{obj.name}/{g.name}"
-    joint = model.getJointId(obj.joint)
-    subtree = set(model.subtrees[joint])
-    moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
-    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic")
-
-
-def _root(cabinet: Cabinet) -> pin.SE3:
-    """Where ``cabinet``'s root frame stands in the world."""
-    pose = cabinet.pose
-    return pin.SE3(pose.rotation(), np.asarray(pose.position, dtype=float))
+def _root(cabinet: Cabinet, layout: Layout) -> pin.SE3:
+    """Where the root frame of ``cabinet``'s object (laid out by ``layout``) stands in the world."""
+    position, yaw = layout.root(cabinet.pose.position, cabinet.pose.yaw)
+    return pin.SE3(rot_z(yaw), np.asarray(position, dtype=float))
 
 
 class CabinetCollisionModel:
@@ -217,7 +67,7 @@ class CabinetCollisionModel:
                 self.geom.geometryObjects[oid].geometry = g.geometry
             self.object = obj
             self.data = self.geom.createData()  # collision objects are made from the geometries
-        self._cabinet, self._root = cabinet, _root(cabinet)
+        self._cabinet, self._root = cabinet, _root(cabinet, obj.layout)
         self._placed = {}
 
     def model_of(self, cabinet: Cabinet) -> ObjectModel:
@@ -241,8 +91,9 @@ class CabinetCollisionModel:
         return self._placed[angle]
 
     def _world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
-        root = self._root if cabinet is self._cabinet else _root(cabinet)
-        return [root * m for m in self.model_of(cabinet).placements(angle)]
+        model = self.model_of(cabinet)
+        root = self._root if cabinet is self._cabinet else _root(cabinet, model.layout)
+        return [root * m for m in model.placements(angle)]
 
     def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float,
                       face: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

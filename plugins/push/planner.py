@@ -46,8 +46,9 @@ from mpl.core.checks import ConfigError, integer, interval, number, vector
 from mpl.core.geometry import hemisphere, quat_from_matrix
 from mpl.method.interfaces import Goal, Path, Planner, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
+from plugins.object_model import bounding_box
 from plugins.panda import PandaModel
-from plugins.push.collision import CabinetCollisionModel, bounding_box
+from plugins.push.collision import CabinetCollisionModel
 from plugins.push.policy import (
     PANDA_ACCELERATION_LIMIT,
     TimeParameterisation,
@@ -56,7 +57,7 @@ from plugins.push.policy import (
 )
 
 _UP = np.array([0.0, 0.0, 1.0])
-#: ``planner.face``: the leaf's face that the hand touches, as :class:`plugins.push.collision.Leaf` numbers it.
+#: ``planner.face``: the leaf's face that the hand touches, as :class:`plugins.object_model.Leaf` numbers it.
 FACES = {"outer": 1, "inner": -1}
 
 
@@ -100,6 +101,14 @@ class Paddle:
         number("planner.paddle.center", self.center)
 
 
+def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
+    """A contact range: fractions of the pushed face's extent, 0 <= lo <= hi <= 1."""
+    lo, hi = interval(key, value)
+    if lo < 0 or hi > 1:
+        raise ConfigError(f"{key} must be fractions of the pushed face's extent within [0, 1], got {list(value)}")
+    return lo, hi
+
+
 class PushPlanner:
     """See the module docstring."""
 
@@ -131,8 +140,8 @@ class PushPlanner:
         self.face = FACES[face]
         self.entry_offset = None if entry_offset is None else np.array(vector("planner.entry_offset", entry_offset, 3))
         self.n_entry = integer("planner.entry_waypoints", entry_waypoints, 1)
-        self.contact_distance = interval("planner.contact_distance", contact_distance)
-        self.contact_height = interval("planner.contact_height", contact_height)
+        self.contact_fractions = (_fraction("planner.contact_distance", contact_distance),
+                                  _fraction("planner.contact_height", contact_height))
         self.n_approach = integer("planner.approach_waypoints", approach_waypoints, 1)
         self.n_insert = integer("planner.insert_waypoints", insert_waypoints, 1)
         self.n_push = integer("planner.push_waypoints", push_waypoints, 1)
@@ -147,11 +156,11 @@ class PushPlanner:
         self.control_dt = float(control_dt)
         self.robot = PandaModel(collision=True)
         self.collision = CabinetCollisionModel(self.robot, task, contact_links)
-        width, height = self.collision.object.leaf.size
-        if self.contact_distance[1] > width or self.contact_height[1] > height:
-            raise ConfigError(f"planner.contact_distance/contact_height must lie on the pushed face ({width:g} m wide, {height:g} m tall); "
-                              "a task with its own object wants its own planner options: choose the skill preset "
-                              "(skill=NAME, conf/skill/) rather than task= alone")
+        # The contact ranges in metres on the estimate's pushed face (a hypothesis of another width keeps them).
+        size = self.collision.object.leaf.size
+        self.contact_distance, self.contact_height = (
+            (lo * extent, hi * extent) for (lo, hi), extent in zip(self.contact_fractions, size))
+
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
         self.acceleration_limit = 0.98 * acceleration_scale * PANDA_ACCELERATION_LIMIT
@@ -165,16 +174,16 @@ class PushPlanner:
     def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
         causes: Counter[Failure] = Counter()
         for _ in range(self.max_attempts):
-            contact = Contact(
-                distance=float(rng.uniform(*self.contact_distance)),
-                height=float(rng.uniform(*self.contact_height)),
-            )
+            contact = self._sample(rng)
             path = self._plan_contact(hypothesis, goal, contact)
             if isinstance(path, Path):
                 return path
             causes[path] += 1
         raise PlanningError.explained(f"no feasible push found in {self.max_attempts} contact samples",
                                       {str(cause): n for cause, n in causes.items()}, self._tips(causes))
+
+    def _sample(self, rng: np.random.Generator) -> Contact:
+        return Contact(distance=float(rng.uniform(*self.contact_distance)), height=float(rng.uniform(*self.contact_height)))
 
     def plan_contact(self, hypothesis: WorldState, goal: Goal, contact: Contact) -> Path | None:
         """The path for one contact sample, or None where it is infeasible."""
@@ -237,8 +246,9 @@ class PushPlanner:
         estimate = self.task.estimate.pose
         position = ", ".join(f"{x:g}" for x in estimate.position)
         tips = [f"move the object (task.nominal_position=[{position}], task.nominal_yaw={estimate.yaw:g})"] if reach or approach else []
-        tips += [f"another part of the face (planner.contact_distance={list(self.contact_distance)}, "
-                 f"planner.contact_height={list(self.contact_height)})"]
+        distance, height = self.contact_fractions
+        tips += [f"another part of the face (planner.contact_distance={list(distance)}, planner.contact_height={list(height)}, "
+                 "fractions of its width and height)"]
         if jump:
             tips.append(f"a larger planner.max_joint_jump (now {self.max_joint_jump:g}) or more waypoints "
                         f"(planner.insert_waypoints={self.n_insert}, planner.push_waypoints={self.n_push})")

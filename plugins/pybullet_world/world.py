@@ -213,7 +213,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         return Observation(
             ee_pose=self._ee_pose(position, _wxyz(quat)),
             joints=np.array([s[0] for s in arm]),
-            object_joints=np.array([self._call(p.getJointState, self._object, self._acted)[0]]),
+            object_joints=self._opening(np.array([self._call(p.getJointState, self._object, self._acted)[0]])),
         )
 
     def _render_depth(self) -> np.ndarray:

@@ -168,7 +168,7 @@ class SapienWorld(ArticulatedObjectWorld):
         return Observation(
             ee_pose=self._ee_pose(pose.p, pose.q),
             joints=np.asarray(self._robot.qpos, dtype=float)[self._arm_index],
-            object_joints=np.asarray(self._object.qpos, dtype=float)[[self._acted]],
+            object_joints=self._opening(np.asarray(self._object.qpos, dtype=float)[[self._acted]]),
         )
 
     def _substep(self, targets: list[float]) -> None:
