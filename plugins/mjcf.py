@@ -33,7 +33,6 @@ geoms of other types (plane, ellipsoid, height field, SDF).
 from __future__ import annotations
 
 import hashlib
-import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,6 +42,8 @@ from scipy.spatial.transform import Rotation
 
 from mpl.core.atomic import atomic_path
 from mpl.core.checks import ConfigError
+from plugins.held_joints import joint_motion
+from plugins.held_joints import urdf_origin as _origin
 from plugins.mujoco_gl import mujoco  # its OpenGL backend chosen first
 
 #: task.object.angle values.
@@ -62,15 +63,17 @@ WRAPPER_HINT = ('write a <mujoco> file that includes it, e.g. <mujoco><compiler 
 @dataclass(frozen=True)
 class MjcfFile:
     """An MJCF file and the angle unit it is read in (``degree``: MuJoCo's ``compiler.degree``),
-    for a simulator that loads it natively (MuJoCo) instead of its URDF conversion."""
+    for a simulator that loads it natively (MuJoCo) instead of its URDF conversion; ``held``: the
+    joints held rigid and their values (:mod:`plugins.held_joints`)."""
 
     path: Path
     degree: bool
+    held: tuple[tuple[str, float], ...] = ()
 
     def spec(self, joint: str, friction: float, damping: float) -> mujoco.MjSpec:
         """The file as MuJoCo reads it, ``joint`` with the environment's ``friction`` (as friction
-        loss) and ``damping``; its keyframes and actuators dropped (they would number the
-        robot's; the object is moved by contact only)."""
+        loss) and ``damping``, the held joints rigid (:func:`hold_spec`); its keyframes and
+        actuators dropped (they would number the robot's; the object is moved by contact only)."""
         spec = mujoco.MjSpec.from_file(str(self.path))
         spec.compiler.degree = self.degree
         name_unnamed(spec)
@@ -79,7 +82,30 @@ class MjcfFile:
         acted = spec.joint(joint)
         acted.damping[0] = damping
         acted.frictionloss = friction
+        hold_spec(spec, dict(self.held))
         return spec
+
+
+def hold_spec(spec: mujoco.MjSpec, held: dict[str, float]) -> None:
+    """Each joint of ``held`` deleted from ``spec``, its body's pose moved by the joint's motion at
+    the value (about or along the compiled joint's axis, through its position, from its ``ref``),
+    so the body stands rigid where the joint at that value put it."""
+    if not held:
+        return
+    model = spec.copy().compile()
+    for name, value in held.items():
+        joint, compiled = spec.joint(name), model.joint(name)
+        kind = "prismatic" if int(compiled.type[0]) == int(mujoco.mjtJoint.mjJNT_SLIDE) else "revolute"
+        pivot = np.eye(4)
+        pivot[:3, 3] = compiled.pos
+        motion = joint_motion(kind, compiled.axis, value - float(compiled.qpos0[0]))
+        body = joint.parent
+        quat = body.quat if body.alt.type == mujoco.mjtOrientation.mjORIENTATION_QUAT else (
+            spec.resolve_orientation(spec.compiler.degree, spec.compiler.eulerseq, body.alt))
+        pose = _rigid(quat, body.pos) @ pivot @ motion @ np.linalg.inv(pivot)
+        body.pos, body.quat = pose[:3, 3], Rotation.from_matrix(pose[:3, :3]).as_quat(scalar_first=True)
+        body.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+        spec.delete(joint)
 
 
 def name_unnamed(spec: mujoco.MjSpec) -> None:
@@ -194,13 +220,6 @@ def link_offset(model: mujoco.MjModel, body: int) -> np.ndarray:
     return out
 
 
-def _origin(transform: np.ndarray) -> str:
-    with warnings.catch_warnings():  # at a gimbal lock scipy sets yaw to 0: still the same rotation
-        warnings.simplefilter("ignore", UserWarning)
-        rpy = Rotation.from_matrix(transform[:3, :3]).as_euler("xyz")  # URDF rpy: fixed axes x, y, z
-    return f'<origin xyz="{_vec(transform[:3, 3])}" rpy="{_vec(rpy)}"/>'
-
-
 def _vec(values) -> str:
     return " ".join(repr(float(v)) for v in values)
 
@@ -271,11 +290,7 @@ def _joint(model: mujoco.MjModel, body: int, source: str) -> str:
                           f"{mujoco.mjtJoint(model.jnt_type[j]).name}; an object's joints must be hinges or slides "
                           f"(its root stands fixed at the task's pose)")
     axis, ref = model.jnt_axis[j], float(model.qpos0[model.jnt_qposadr[j]])
-    zero = np.eye(4)  # MuJoCo's joint value 0 is `ref` before the body's own pose
-    if kind == "revolute":
-        zero[:3, :3] = Rotation.from_rotvec(-ref * axis).as_matrix()
-    else:
-        zero[:3, 3] = -ref * axis
+    zero = joint_motion(kind, axis, -ref)  # MuJoCo's joint value 0 is `ref` before the body's own pose
     limit, dof = "", model.jnt_dofadr[j]
     if model.jnt_limited[j]:
         low, high = model.jnt_range[j]

@@ -3,20 +3,23 @@
 ``file`` (``urdf`` is the same key under its older name) is read by its root element: ``<robot>``
 as URDF, ``<mujoco>`` as MJCF, converted once by :func:`plugins.mjcf.mjcf_to_urdf` (``angle``
 decides its angle unit); ``joint`` names the acted joint. Either way the result is checked and
-prepared by :func:`plugins.articulated.check_urdf`.
+prepared by :func:`plugins.articulated.check_urdf`. ``hold`` and ``passive`` decide the other
+joints (:mod:`plugins.held_joints`): the held ones are made rigid at their values.
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from dataclasses import replace
 from pathlib import Path
 
 from mpl.core.checks import ConfigError
 from plugins.articulated import check_urdf, urdf_assets
+from plugins.held_joints import held_values, hold_urdf
 from plugins.mjcf import MjcfFile, mjcf_assets, mjcf_to_urdf, root_element
 
 #: The keys of ``task.object``.
-KEYS = ("angle", "file", "joint", "urdf")
+KEYS = ("angle", "file", "hold", "joint", "passive", "urdf")
 
 
 def object_path(spec: dict) -> tuple[str, Path] | None:
@@ -42,6 +45,9 @@ def user_object(spec: dict) -> tuple[ET.Element, str, MjcfFile | None] | None:
     and the MJCF file it was converted from (None for a URDF)."""
     found = object_path(spec)
     if found is None:
+        if spec.get("hold") or spec.get("passive"):
+            raise ConfigError("task.object.hold and task.object.passive name joints of a task.object.file; the "
+                              "generated object has one joint, the acted one: leave them empty ({} and [])")
         return None
     key, path = found
     joint = spec.get("joint")
@@ -49,12 +55,18 @@ def user_object(spec: dict) -> tuple[ET.Element, str, MjcfFile | None] | None:
         raise ConfigError(f"task.object.joint must name the file's acted joint, got {joint!r}")
     source = f"{key} {str(path)!r}"
     tag = root_element(path, key)
+    native: MjcfFile | None = None
     if tag == "robot":
-        return check_urdf(path.read_text(), joint, source, path.parent), joint, None
-    if tag not in ("mujoco", "mujocoinclude"):
+        root = check_urdf(path.read_text(), joint, source, path.parent)
+    elif tag in ("mujoco", "mujocoinclude"):
+        text, native = mjcf_to_urdf(path, spec.get("angle", "auto"), joint)
+        root = check_urdf(text, joint, source, path.parent)
+    else:
         raise ConfigError(f"{source}: root element <{tag}>; expected <robot> (URDF) or <mujoco> (MJCF)")
-    text, native = mjcf_to_urdf(path, spec.get("angle", "auto"), joint)
-    return check_urdf(text, joint, source, path.parent), joint, native
+    held = held_values(spec, root, joint, source)
+    if native is not None:
+        native = replace(native, held=tuple(sorted(held.items())))
+    return hold_urdf(root, held), joint, native
 
 
 def object_assets(spec: dict) -> tuple[str, ...]:

@@ -21,12 +21,17 @@ door_mass: 2.0               # kg, of the generated cabinet's door
 # instead (its root at the nominal pose plus the drawn error, its front facing +x of that frame)
 # with `joint` the acted joint (revolute or prismatic). `urdf` is an alias of `file`. `angle`: the
 # unit of an MJCF file's angles: radian, degree, or auto (its <compiler angle>, else radians if
-# every hinge range lies within +-2 pi, else degrees).
+# every hinge range lies within +-2 pi, else degrees). The file's other movable joints are held
+# rigid (fixed in every simulator and the planner): at `hold`'s value ({name: radians or metres}),
+# else at their rest value (0 clipped into the joint's limits: its closed limit where 0 is one);
+# those named in `passive` move with their own dynamics instead, starting at their rest value.
 object:
   file: null
   urdf: null
   joint: door_hinge
   angle: auto
+  hold: null
+  passive: []
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
 initial_door_angle: 1.5707963267948966   # pi/2: wide open
 # Quaternions (w, x, y, z) that reach the features are taken in this one's hemisphere (q and -q are

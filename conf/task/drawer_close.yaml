@@ -23,6 +23,8 @@ object:
   urdf: null
   joint: drawer_slide
   angle: auto
+  hold: null                 # the other joints held, or passive (see cabinet_door.yaml)
+  passive: []
 success_threshold: 0.01      # opening (m) at or below which the drawer counts as closed
 initial_opening: 0.28        # m, the same in every environment
 # End-effector quaternions (w, x, y, z) reach the features in this one's hemisphere (see cabinet_door.yaml).

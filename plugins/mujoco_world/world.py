@@ -5,11 +5,14 @@ control period. The same Panda, read from example-robot-data's URDF by MuJoCo's 
 importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN does);
 joint-position actuators with the same stiffness, damping and force limit; gravity compensated
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
-each other, as in SAPIEN. The articulated object is the environment's URDF
+each other, as in SAPIEN; the object's links collide with each other but for a link and its
+parent (SAPIEN's and PyBullet's rule). The articulated object is the environment's URDF
 (:mod:`plugins.articulated`) read by the same importer and attached at its pose; its joints
-keep the URDF's damping and friction (as friction loss). An object given as an MJCF file is
+keep the URDF's damping and friction (as friction loss), and its passive joints start at their
+rest values (:mod:`plugins.held_joints`; held joints are fixed in it). An object given as an MJCF file is
 that file, read by MuJoCo itself (:class:`plugins.mjcf.MjcfFile`), its acted joint with the
-environment's damping and friction loss.
+environment's damping and friction loss, its held joints deleted and their bodies posed at
+their values (:meth:`plugins.mjcf.MjcfFile.spec`).
 
 With a ``camera`` (``sensors=depth``) the model holds it as a fixed MJCF camera, and
 ``mujoco.Renderer`` renders its depth offscreen through EGL (``MUJOCO_GL=egl``, set by this
@@ -35,13 +38,15 @@ from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, acted_dynamics, rot_z
+from plugins.held_joints import rest_positions
 from plugins.mjcf import MjcfFile
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text, without_visuals
 
-#: contype/conaffinity bits: robot geoms touch the object's geoms, neither touches its own kind.
-_ROBOT_BITS, _OBJECT_BITS = (2, 1), (1, 2)
+#: contype/conaffinity bits: robot geoms touch the object's geoms, and the object's touch each
+#: other (a link and its parent excluded: :meth:`MujocoWorld._exclude_parents`); robot geoms do not.
+_ROBOT_BITS, _OBJECT_BITS = (2, 1), (5, 6)
 #: MuJoCo's round geoms (along their z-axis; size: radius, half-length), as :func:`plugins.shapes.tessellate` names them.
 _ROUND = {int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder", int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule",
           int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere"}
@@ -125,7 +130,8 @@ class MujocoWorld(ArticulatedObjectWorld):
         data = mujoco.MjData(model)
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
-        data.qpos[self._object_q(model, prefix)] = 0.0  # not an MJCF joint's ref: every other joint starts at 0
+        for name, value in rest_positions(env.object.text(), env.object.joint).items():  # not an MJCF joint's ref
+            data.qpos[model.jnt_qposadr[model.joint(prefix + name).id]] = value
         data.qpos[self._arm_q] = self.home
         data.qpos[self._acted_q] = self.initial_joint
         data.ctrl[: len(panda.ARM_JOINTS)] = self.home
@@ -136,11 +142,14 @@ class MujocoWorld(ArticulatedObjectWorld):
             self._renderer = self._depth_renderer(model, self.camera)
 
     @staticmethod
-    def _object_q(model: mujoco.MjModel, prefix: str) -> list[int]:
-        """The qpos addresses of the object's hinges and slides (its names start with ``prefix``)."""
-        moving = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
-        return [int(model.jnt_qposadr[j]) for j in range(model.njnt)
-                if model.joint(j).name.startswith(prefix) and int(model.jnt_type[j]) in moving]
+    def _exclude_parents(spec: mujoco.MjSpec, prefix: str) -> None:
+        """No contact between an object body and its parent body (SAPIEN's and PyBullet's rule;
+        MuJoCo's own parent filter spares bodies welded to the world). The world body is the
+        parent of the object's top bodies: it holds the geoms of an MJCF file's own world body
+        (the converted URDF's root link)."""
+        for body in spec.bodies[1:]:
+            if body.name.startswith(prefix) and (body.parent.name.startswith(prefix) or body.parent == spec.worldbody):
+                spec.add_exclude(bodyname1=body.parent.name, bodyname2=body.name)
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
         stiffness, damping, force_limit = self.drive
@@ -162,11 +171,12 @@ class MujocoWorld(ArticulatedObjectWorld):
                 if geom.contype or geom.conaffinity:
                     geom.contype, geom.conaffinity = _OBJECT_BITS
             spec.attach(child, prefix=prefix, frame=frame)
-            return prefix
-        child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
-        for geom in child.geoms:
-            geom.contype, geom.conaffinity = _OBJECT_BITS
-        frame.attach_body(child.worldbody.first_body(), prefix, "")
+        else:
+            child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
+            for geom in child.geoms:
+                geom.contype, geom.conaffinity = _OBJECT_BITS
+            frame.attach_body(child.worldbody.first_body(), prefix, "")
+        self._exclude_parents(spec, prefix)
         return prefix
 
     @staticmethod

@@ -3,7 +3,8 @@
 The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
 collision geometry (its meshes as convex hulls, its capsules added apart); its acted joint
 (revolute: an angle, prismatic: an opening in metres) is set from the planner's value, every
-other joint at 0.
+other (passive) joint at its rest value, where the worlds start it (:mod:`plugins.held_joints`;
+the held ones are fixed joints of the URDF).
 """
 
 from __future__ import annotations
@@ -20,23 +21,27 @@ import pinocchio as pin
 from mpl.core.checks import ConfigError
 from plugins.articulated import ArticulatedObject, acted_type
 from plugins.cabinet import Cabinet, CabinetTask
+from plugins.held_joints import rest_positions
 from plugins.panda import PandaModel, use_convex_hulls
 from plugins.shapes import capsules, without_capsules
 
 
 @dataclass(frozen=True)
 class ObjectModel:
-    """One URDF as Pinocchio sees it: kinematics, collision geometry, the acted joint."""
+    """One URDF as Pinocchio sees it: kinematics, collision geometry, the acted joint; ``rest``
+    the configuration with every joint at its rest value."""
 
     model: pin.Model
     geom: pin.GeometryModel
     joint: int
     moving: frozenset[int]
     prismatic: bool
+    rest: tuple[float, ...]
 
     def placements(self, value: float) -> list[pin.SE3]:
-        """Every collision object's placement in the object's root frame, the acted joint at ``value``."""
-        q = pin.neutral(self.model)
+        """Every collision object's placement in the object's root frame, the acted joint at
+        ``value``, every other at its rest value."""
+        q = np.array(self.rest)
         q[self.model.joints[self.joint].idx_q] = value
         data, gdata = self._data
         pin.forwardKinematics(self.model, data, q)
@@ -58,7 +63,7 @@ class ObjectModel:
         index = boxes[0]
         closed = self.placements(0.0)[index]
         data = self.model.createData()
-        pin.forwardKinematics(self.model, data, pin.neutral(self.model))
+        pin.forwardKinematics(self.model, data, np.array(self.rest))
         hinge = data.oMi[self.joint]
         # A hinge's axis gives the leaf's height; a slide's (along the front normal) does not: up does.
         axis = np.array([0.0, 0.0, 1.0]) if self.prismatic else hinge.rotation @ _joint_axis(self.model.joints[self.joint])
@@ -166,7 +171,12 @@ def load_object(obj: ArticulatedObject) -> ObjectModel:
     joint = model.getJointId(obj.joint)
     subtree = set(model.subtrees[joint])
     moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
-    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic")
+    rest = pin.neutral(model)
+    for name, value in rest_positions(obj.text(), obj.joint).items():
+        other = model.joints[model.getJointId(name)]
+        if other.nq == 1:  # a continuous joint's rest (0) is its neutral (cos, sin) already
+            rest[other.idx_q] = value
+    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic", tuple(rest))
 
 
 def _root(cabinet: Cabinet) -> pin.SE3:

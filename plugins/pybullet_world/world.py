@@ -13,8 +13,9 @@ gravity compensation, outside the force limit as in the other simulators).
 The articulated object is the environment's URDF (:mod:`plugins.articulated`), fixed at its pose;
 PyBullet keeps its joint limits and damping, and each joint's URDF friction becomes a velocity
 motor with target 0 whose force is capped at that friction (Coulomb friction, as MuJoCo's
-friction loss). Links keep no velocity damping of PyBullet's own and touch with SAPIEN's contact
-friction (:data:`CONTACT_FRICTION`).
+friction loss); its links collide with each other but for a link and its parent, as in SAPIEN.
+Links keep no velocity damping of PyBullet's own and touch with SAPIEN's contact friction
+(:data:`CONTACT_FRICTION`).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
+from plugins.held_joints import rest_positions
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text
@@ -117,12 +119,12 @@ class PybulletWorld(ArticulatedObjectWorld):
         self._build_robot()
         self._build_object(env)
 
-    def _load(self, path: str, **pose: list[float]) -> int:
+    def _load(self, path: str, flags: int = 0, **pose: list[float]) -> int:
         """A fixed-base URDF, its links with :data:`CONTACT_FRICTION` and without PyBullet's default
         velocity damping (the other simulators have none); its cylinders as cylinders (PyBullet's
-        default is a tessellated hull)."""
+        default is a tessellated hull); PyBullet's ``flags`` beside."""
         with _quiet(1):
-            body = self._call(p.loadURDF, path, useFixedBase=True, flags=p.URDF_USE_IMPLICIT_CYLINDER, **pose)
+            body = self._call(p.loadURDF, path, useFixedBase=True, flags=p.URDF_USE_IMPLICIT_CYLINDER | flags, **pose)
         for link in range(-1, self._call(p.getNumJoints, body)):
             self._call(p.changeDynamics, body, link, linearDamping=0.0, angularDamping=0.0)
             # A separate call: with the damping keys in the same call, pybullet 3.2.7 ignores the friction.
@@ -147,17 +149,23 @@ class PybulletWorld(ArticulatedObjectWorld):
         self._robot, self._tcp = robot, links[panda.EE_FRAME]
 
     def _build_object(self, env: ObjectEnvironment) -> None:
-        """The articulated object from its URDF, root fixed at the environment's pose, every
-        joint at 0 but the acted one, which starts at the task's initial position."""
+        """The articulated object from its URDF, root fixed at the environment's pose, the acted
+        joint at the task's initial position, every other (passive) joint at its rest value
+        (:func:`plugins.held_joints.rest_positions`). Its links collide with each other but for a
+        link and its parent, as in SAPIEN (PyBullet's self-collision, parents excluded)."""
         pose = env.object_pose
         w, x, y, z = quat_from_matrix(rot_z(pose.yaw))
-        body = self._load(str(env.object.urdf), basePosition=list(pose.position), baseOrientation=[x, y, z, w])
+        body = self._load(str(env.object.urdf), p.URDF_USE_SELF_COLLISION, basePosition=list(pose.position),
+                          baseOrientation=[x, y, z, w])
+        rest = rest_positions(env.object.text(), env.object.joint)
         for info in self._movable(body):
-            index, friction = info[0], info[7]
+            index, friction, name = info[0], info[7], info[1].decode()
             self._call(p.setJointMotorControl2, body, index, p.VELOCITY_CONTROL, targetVelocity=0.0, force=friction)
-            if info[1].decode() == env.object.joint:
+            if name == env.object.joint:
                 self._call(p.resetJointState, body, index, self.initial_joint)
                 self._acted = index
+            else:
+                self._call(p.resetJointState, body, index, rest[name])
         self._object, self._object_name = body, env.object.name
 
     def close(self) -> None:

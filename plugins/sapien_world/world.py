@@ -7,7 +7,7 @@ fresh build is), the Panda from example-robot-data's URDF with joint-position dr
 links exempt from gravity (ideal gravity compensation, which a per-step passive-force call
 would only approximate at a cost), and the articulated object from the environment's URDF
 (:mod:`plugins.articulated`) as a fixed-base articulation, its joints with the URDF's damping
-and friction.
+and friction, its links colliding with each other but for a link and its parent.
 
 Control: see :class:`plugins.world_base.ArticulatedObjectWorld`.
 """
@@ -27,6 +27,7 @@ from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.held_joints import rest_positions
 from plugins.shapes import tessellate
 from plugins.world_base import ArticulatedObjectWorld
 
@@ -104,8 +105,10 @@ class SapienWorld(ArticulatedObjectWorld):
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
 
     def _build_object(self, scene: sapien.Scene, env: ObjectEnvironment) -> None:
-        """The articulated object from its URDF, root fixed at the environment's pose, every
-        joint at 0 but the acted one, which starts at the task's initial position."""
+        """The articulated object from its URDF, root fixed at the environment's pose, the acted
+        joint at the task's initial position, every other (passive) joint at its rest value
+        (:func:`plugins.held_joints.rest_positions`). Its links collide with each other but for
+        a link and its parent (PhysX's rule for articulations)."""
         loader = scene.create_urdf_loader()
         builder = loader.load_file_as_articulation_builder(str(env.object.urdf))
         friction = {}
@@ -116,11 +119,14 @@ class SapienWorld(ArticulatedObjectWorld):
         articulated.set_name(env.object.name)
         pose = env.object_pose
         articulated.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
+        rest = rest_positions(env.object.text(), env.object.joint)
         qpos = np.zeros(articulated.dof)
         for i, joint in enumerate(articulated.active_joints):
             joint.set_friction(friction[joint.name])  # the loader's friction is not applied (SAPIEN 3.0.3)
             if joint.name == env.object.joint:
                 qpos[i], self._acted = self.initial_joint, i
+            else:
+                qpos[i] = rest[joint.name]
         articulated.set_qpos(qpos)
         self._object = articulated
 
