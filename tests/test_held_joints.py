@@ -158,3 +158,25 @@ def test_the_held_values_reach_the_result_keys_and_mujocos_native_file():
         obj = task.articulated_object(task.geometry)
         objects.add((obj.urdf, obj.native.held))
     assert len(keys) == len(objects) == 3
+
+
+def test_mujocos_native_hold_and_the_urdfs_fixed_joint_put_the_held_door_alike():
+    """The two-door fixture's right door (its hinge's zero shifted by `ref`, its body turned by an
+    euler angle, angles in degrees) held at 0.7 rad: MuJoCo, which reads the file with the joint
+    deleted and the body posed, puts it where SAPIEN and PyBullet put the converted URDF's link."""
+    from mpl.jobs.components import build_simulator
+
+    poses = {}
+    for simulator in SIMULATORS:
+        cfg = compose_config(f"simulator={simulator}", f"task.object.file={FIXTURES / 'cabinet_two_doors.xml'}",
+                             "task.object.joint=left_hinge", "task.uncertainty=0", "task.object.hold={right_hinge: 0.7}")
+        world = build_simulator(cfg, instantiate(cfg.task, _convert_="all"))
+        world.reset(4)
+        poses[simulator] = world.body_poses()["two_door_cabinet/right_door"]
+    door = Rotation.from_quat(poses["mujoco"][3:], scalar_first=True)
+    body = Rotation.from_euler("z", np.pi + np.radians(5))  # the task's yaw pi, the carcass's turn; the door's 10 degrees more
+    assert (body.inv() * door).as_rotvec() == pytest.approx([0, 0, np.radians(10) + 0.7 + np.radians(10)], abs=1e-6)
+    for simulator in ("sapien", "pybullet"):
+        assert np.abs(poses[simulator][:3] - poses["mujoco"][:3]).max() < 1e-5, simulator
+        other = Rotation.from_quat(poses[simulator][3:], scalar_first=True)
+        assert (other.inv() * door).magnitude() < 1e-6, simulator

@@ -200,7 +200,7 @@ def test_a_drawers_opening_must_lie_within_the_users_slide():
 def test_mujoco_reading_the_file_and_sapien_reading_its_urdf_put_the_bodies_alike(tmp_path, body):
     """The two-door fixture (every joint at its body's origin, the right hinge's zero shifted by
     `ref`), its carcass body named or not (then `body1` in both): MuJoCo's bodies where SAPIEN's
-    converted links are, passive door at 0 in both."""
+    converted links are, the other door held at its rest value 0 in both."""
     from hydra.utils import instantiate
 
     from mpl.jobs.components import build_simulator
