@@ -3,7 +3,9 @@
 ``file`` (``urdf`` is the same key under its older name) is read by its root element: ``<robot>``
 as URDF, ``<mujoco>`` as MJCF, converted once by :func:`plugins.mjcf.mjcf_to_urdf` (``angle``
 decides its angle unit); ``joint`` names the acted joint. Either way the result is checked and
-prepared by :func:`plugins.articulated.check_urdf`, and its :class:`~plugins.articulated.Layout`
+prepared by :func:`plugins.articulated.check_urdf`; ``hold`` and ``passive`` decide the other
+joints (:mod:`plugins.held_joints`: the held ones are made rigid at their values), and its
+:class:`~plugins.articulated.Layout`
 read off its geometry by :func:`plugins.object_model.layout` (``closed``, ``front`` and ``link``
 override what it reads).
 """
@@ -11,16 +13,17 @@ override what it reads).
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from mpl.core.checks import ConfigError
 from plugins.articulated import ArticulatedObject, Layout, check_urdf, robot_name, urdf_assets, with_dynamics, write_urdf
+from plugins.held_joints import held_values, hold_urdf
 from plugins.mjcf import MjcfFile, mjcf_assets, mjcf_to_urdf, root_element
 from plugins.object_model import layout
 
 #: The keys of ``task.object``.
-KEYS = ("angle", "closed", "file", "front", "joint", "link", "urdf")
+KEYS = ("angle", "closed", "file", "front", "hold", "joint", "link", "passive", "urdf")
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,9 @@ def user_object(spec: dict) -> UserObject | None:
     """``task.object`` read (see the module docstring); None for the generated object."""
     found = object_path(spec)
     if found is None:
+        if spec.get("hold") or spec.get("passive"):
+            raise ConfigError("task.object.hold and task.object.passive name joints of a task.object.file; the "
+                              "generated object has one joint, the acted one: leave them empty (null and [])")
         return None
     key, path = found
     joint = spec.get("joint")
@@ -68,7 +74,7 @@ def user_object(spec: dict) -> UserObject | None:
         raise ConfigError(f"task.object.joint must name the file's acted joint, got {joint!r}")
     source = f"{key} {str(path)!r}"
     tag = root_element(path, key)
-    native = None
+    native: MjcfFile | None = None
     if tag == "robot":
         root = check_urdf(path.read_text(), joint, source, path.parent)
     elif tag in ("mujoco", "mujocoinclude"):
@@ -76,9 +82,13 @@ def user_object(spec: dict) -> UserObject | None:
         root = check_urdf(text, joint, source, path.parent)
     else:
         raise ConfigError(f"{source}: root element <{tag}>; expected <robot> (URDF) or <mujoco> (MJCF)")
-    plain = UserObject(root, joint, native, Layout()).articulated(0.0, 0.0)
+    held = held_values(spec, root, joint, source)
+    if native is not None:
+        native = replace(native, held=tuple(sorted(held.items())))
+    # The layout is the file's own, read with its other joints at rest: a door held open is no part of the front.
+    plain = UserObject(root, joint, None, Layout()).articulated(0.0, 0.0)
     found_layout = layout(plain, spec.get("link"), spec.get("closed", "auto"), spec.get("front", "auto"), source)
-    return UserObject(root, joint, native, found_layout)
+    return UserObject(hold_urdf(root, held), joint, native, found_layout)
 
 
 def object_assets(spec: dict) -> tuple[str, ...]:

@@ -7,9 +7,10 @@ from the same model, what the task needs to drive any file alike (:class:`plugin
 - **closed limit**: of the acted joint's two limits, the one where the parts it moves stand
   nearest the object's static part (the shapes fixed to its root) (the mean distance of their bounding boxes' corners from the
   static part's bounding box: 0 inside it); ``task.object.closed=lower|upper`` overrides;
-- **front**: the normal of the pushed part's largest face, turned away from the static part
-  (``task.object.front=+x|-x|+y|-y`` overrides); the object frame's origin is the bottom centre
-  of the static part's front.
+- **front**: the normal of the pushed part's largest face, turned to the side it opens towards
+  (for a part that opens along that face, a sliding door, away from the static part's bounding
+  box's centre); ``task.object.front=+x|-x|+y|-y`` overrides. The object frame's origin is the
+  bottom centre of the static part's front.
 
 :attr:`ObjectModel.leaf` is the face a push presses on (:func:`pushed_leaf`): of the pushed part
 (the link ``task.object.link``, else every part the acted joint moves) the shape with the
@@ -22,7 +23,7 @@ from __future__ import annotations
 
 import functools
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import coal
 import numpy as np
@@ -30,6 +31,7 @@ import pinocchio as pin
 
 from mpl.core.checks import ConfigError
 from plugins.articulated import ArticulatedObject, Layout, acted_limits, acted_type, rot_z
+from plugins.held_joints import rest_positions
 from plugins.panda import use_convex_hulls
 from plugins.shapes import capsules, without_capsules
 
@@ -46,23 +48,25 @@ _AMBIGUOUS = 1e-3
 @dataclass(frozen=True)
 class ObjectModel:
     """One URDF as Pinocchio sees it: kinematics, collision geometry, the acted joint (its values
-    are the task's openings, mapped by ``layout``)."""
+    are the task's openings, mapped by ``layout``); ``rest`` the configuration with every joint
+    at its rest value (:mod:`plugins.held_joints`), where the worlds start the passive ones."""
 
     model: pin.Model
     geom: pin.GeometryModel
     joint: int
     moving: frozenset[int]
     prismatic: bool
+    rest: tuple[float, ...]
     layout: Layout = Layout()
 
     def placements(self, value: float) -> list[pin.SE3]:
         """Every collision object's placement in the object's root frame, the acted joint at
-        opening ``value``, every other joint at 0."""
+        opening ``value``, every other joint at its rest value."""
         return self.raw_placements(self.layout.value(value))
 
     def raw_placements(self, joint_value: float) -> list[pin.SE3]:
         """:meth:`placements` with the acted joint at ``joint_value`` as the file numbers it."""
-        q = pin.neutral(self.model)
+        q = np.array(self.rest)
         q[self.model.joints[self.joint].idx_q] = joint_value
         data, gdata = self._data
         pin.forwardKinematics(self.model, data, q)
@@ -81,7 +85,7 @@ class ObjectModel:
     def joint_placement(self) -> pin.SE3:
         """The acted joint's frame in the root frame, the object closed."""
         data = self.model.createData()
-        q = pin.neutral(self.model)
+        q = np.array(self.rest)
         q[self.model.joints[self.joint].idx_q] = self.layout.value(0.0)
         pin.forwardKinematics(self.model, data, q)
         return data.oMi[self.joint].copy()
@@ -264,12 +268,14 @@ def _front_yaw(obj: ObjectModel, leaf: Leaf, front: str, source: str) -> float:
     if given is not None:
         return given
     placement = obj.placements(0.0)[leaf.index]
-    axis = int(np.argmax(_areas(leaf.half)))
-    normal = placement.rotation[:, axis].copy()
-    static = _static(obj)
-    centre = _box_corners(obj, static or range(obj.geom.ngeoms), obj.placements(0.0)).mean(axis=0)
-    if normal @ (placement.act(leaf.center) - centre) < 0:
-        normal = -normal
+    normal = placement.rotation[:, int(np.argmax(_areas(leaf.half)))].copy()
+    centre = placement.act(leaf.center)
+    opens = obj.placements(obj.layout.span or 0.0)[leaf.index].act(leaf.center) - centre
+    if abs(normal @ opens) > 0.1 * np.linalg.norm(opens):  # the side it opens towards
+        normal *= np.sign(normal @ opens)
+    else:  # it opens along its face (a sliding door): the side away from the root's shapes
+        corners = _box_corners(obj, _static(obj) or range(obj.geom.ngeoms), obj.placements(0.0))
+        normal *= 1.0 if normal @ (centre - (corners.min(axis=0) + corners.max(axis=0)) / 2) >= 0 else -1.0
     if np.hypot(normal[0], normal[1]) < 0.5:
         raise ConfigError(f"task.object.front: the pushed part of {source} faces up or down; give one of {list(FRONTS)[1:]}")
     yaw = float(np.arctan2(normal[1], normal[0]))
@@ -299,7 +305,7 @@ def layout(obj: ArticulatedObject, link: str | None, closed: str, front: str, so
     zero = closed_limit(model, lower, upper, closed, source)
     sign = 1.0 if zero == lower else -1.0
     partial = Layout(zero, sign, upper - lower, link=link)
-    model = ObjectModel(model.model, model.geom, model.joint, model.moving, model.prismatic, partial)
+    model = replace(model, layout=partial)
     yaw = _front_yaw(model, model.leaf, front, source)
     return Layout(zero, sign, upper - lower, yaw, _origin(model, yaw), link)
 
@@ -330,4 +336,9 @@ def load_object(obj: ArticulatedObject) -> ObjectModel:
     joint = model.getJointId(obj.joint)
     subtree = set(model.subtrees[joint])
     moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
-    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic", obj.layout)
+    rest = pin.neutral(model)
+    for name, value in rest_positions(obj.text(), obj.joint).items():
+        other = model.joints[model.getJointId(name)]
+        if other.nq == 1:  # a continuous joint's rest (0) is its neutral (cos, sin) already
+            rest[other.idx_q] = value
+    return ObjectModel(model, geom, joint, moving, acted_type(obj) == "prismatic", tuple(rest), obj.layout)

@@ -30,6 +30,10 @@ door_mass: 2.0               # kg, of the generated cabinet's door
 #           nominal pose plus the drawn error, whatever the file's root frame;
 #   link:   the link to push (null: the largest face of whatever the acted joint moves that moves
 #           towards closed, so a handle, smaller than its door, is not pushed).
+# The file's other movable joints are held rigid (fixed in every simulator and the planner): at
+# `hold`'s value ({name: radians or metres}), else at their rest value (0 clipped into the joint's
+# limits: its closed limit where 0 is one); those named in `passive` move with their own dynamics
+# instead, starting at their rest value.
 object:
   file: null
   urdf: null
@@ -38,6 +42,8 @@ object:
   closed: auto
   front: auto
   link: null
+  hold: null
+  passive: []
 success_threshold: 0.05      # door angle (rad) at or below which the door counts as closed
 initial_door_angle: 1.5707963267948966   # pi/2: wide open
 # Quaternions (w, x, y, z) that reach the features are taken in this one's hemisphere (q and -q are

@@ -26,6 +26,8 @@ object:
   closed: auto
   front: auto
   link: null
+  hold: null                 # the other joints held, or passive (see cabinet_door.yaml)
+  passive: []
 success_threshold: 0.01      # opening (m) at or below which the drawer counts as closed
 initial_opening: 0.28        # m, the same in every environment
 # End-effector quaternions (w, x, y, z) reach the features in this one's hemisphere (see cabinet_door.yaml).
