@@ -34,7 +34,9 @@ nav:
       - Closing a door: skills/door-close.md
       - Closing a drawer: skills/drawer-close.md
       - Opening a door: skills/door-open.md
-  - Objects: objects.md
+  - Objects:
+      - objects.md
+      - The object zoo: objects/zoo.md
   - Simulators and transfer: simulators.md
   - Sensors and F3: sensors.md
   - Pipelines: pipelines.md

@@ -1,0 +1,24 @@
+# @package _global_
+# Franka Kitchen's microwave, its door (`python run.py object=kitchen_microwave`).
+# Source: gymnasium-robotics 1.4.2 (https://github.com/Farama-Foundation/Gymnasium-Robotics,
+# pip gymnasium-robotics==1.4.2), MIT (plugins/zoo/gymnasium_robotics/LICENSE; the Franka Kitchen
+# model comes from Google's relay-policy-learning, Apache-2.0: plugins/zoo/gymnasium_robotics/envs/assets/LICENSE.md).
+# Files in the package: gymnasium_robotics/envs/assets/kitchen_franka/kitchen_assets/item_assets/microwave_chain.xml
+# and microwave_asset.xml (<mujocoinclude> pieces) with its six STL meshes (visual only) and the texture metal1.png, copied unchanged (plugins/zoo/MANIFEST.sha256);
+# plugins/zoo/gymnasium_robotics/wrappers/microwave.xml is mpl's <mujoco> file that includes them.
+# Copied rather than installed (the package would install cleanly: +gymnasium-robotics, pettingzoo,
+# imageio; wheel 26 MB), as the rest of the zoo is.
+# Measured (tests/zoo.py): joint `microwave` -2.094..0 rad, closed at 0 (upper), opening towards
+# negative values (towards its front, -y of its root); hinged on its left (seen from the front);
+# panel: the box of body `microdoorroot` (0.518 x 0.37 x 0.048 m); handle: three capsules on the
+# same body, standing 0.078 m off the panel's front.
+defaults:
+  - override /skill: door_close
+task:
+  object:
+    file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/microwave.xml
+    joint: microwave
+  # The front (-y of its root) faces the robot at yaw -pi/2; the door's front centre at (0.58, -0.40, 0.55),
+  # where the default cabinet's door's is.
+  nominal_position: [0.806, -0.486, 0.358]
+  nominal_yaw: -1.5707963267948966
