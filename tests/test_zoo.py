@@ -17,7 +17,7 @@ from plugins.articulated import rot_z
 from plugins.cabinet import CabinetDoorTask
 from plugins.object_file import object_assets, user_object
 from tests.conftest import CONF, SIMULATORS, compose_config
-from tests.zoo import OPTIONS, ZOO, latch_stop, measure, option_config
+from tests.zoo import OPTIONS, ROOT, ZOO, latch_stop, measure, option_config, table
 
 OPTION = {p.stem: p for p in OPTIONS}
 NAMES = sorted(OPTION)
@@ -97,6 +97,10 @@ def test_robosuites_locked_door_is_locked_by_its_latch_unless_the_latch_is_turne
     assert latch_stop(0.0) == pytest.approx(0.182, abs=2e-3)
     assert latch_stop(1.23) is None and latch_stop(-1.23) is None
     assert latch_stop(1.2) is not None
+
+
+def test_the_zoo_page_shows_the_measured_table():
+    assert table() in (ROOT / "docs" / "objects" / "zoo.md").read_text()
 
 
 def _choices(*overrides: str):
