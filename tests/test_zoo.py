@@ -86,7 +86,7 @@ def test_each_zoo_file_converts_with_every_movable_joint_and_collision_shape(nam
 def test_each_option_puts_its_front_facing_the_robot_within_reach(name):
     m = measure(OPTION[name])
     assert m.world_front == pytest.approx([-1.0, 0.0, 0.0], abs=2e-3)  # turned towards the robot's base
-    assert 0.4 <= m.reach <= 0.8
+    assert 0.4 <= m.reach <= 0.8 and m.hand_down  # from the shoulder; the hand, pointing down, 5 cm in front of it
     assert 0.3 <= m.world_centre[2] <= 0.6
     assert m.bbox[0][2] + option_config(OPTION[name])["task"]["nominal_position"][2] > 0.0  # above the floor
 

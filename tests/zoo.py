@@ -29,6 +29,10 @@ from plugins.articulated import rot_z
 ROOT = Path(__file__).resolve().parents[1]
 ZOO = ROOT / "plugins" / "zoo"
 OPTIONS = sorted((ROOT / "conf" / "object").glob("*.yaml"))
+#: The Panda's shoulder (joint 2's axis) in its base frame; its reach from there is about 0.855 m.
+SHOULDER = np.array([0.0, 0.0, 0.333])
+#: simulator.home (conf/simulator/*.yaml): where the IK starts.
+HOME = np.array([0.3, -0.785398, 0.0, -2.35619, 0.0, 1.5707, 0.785398])
 
 
 @dataclass(frozen=True)
@@ -51,7 +55,8 @@ class Measured:
     standoff: float                 # how far the handles stand off the panel's front face
     world_front: np.ndarray         # `front` turned by the option's nominal_yaw
     world_centre: np.ndarray        # `front_centre` at the option's nominal pose
-    reach: float                    # horizontal distance of `world_centre` from the robot's base
+    reach: float                    # distance of `world_centre` from the Panda's shoulder (joint 2, 0.333 m up)
+    hand_down: bool                 # the hand's TCP reaches 5 cm in front of `world_centre`, pointing down (IK)
 
 
 def option_config(path: Path) -> dict:
@@ -187,7 +192,25 @@ def measure(option: Path) -> Measured:
         panel=_name(model, panel), handles=[_name(model, g) for g in handles], others=[_name(model, g) for g in others],
         panel_size=np.sort(2 * model.geom_size[panel])[::-1], bbox=bbox, front=normal, closed=closed, hinge=hinge,
         front_centre=front_centre, standoff=standoff, world_front=rot_z(yaw) @ normal, world_centre=world_centre,
-        reach=float(np.linalg.norm(world_centre[:2])))
+        reach=float(np.linalg.norm(world_centre - SHOULDER)),
+        hand_down=reaches_pointing_down(world_centre + 0.05 * (rot_z(yaw) @ normal)))
+
+
+@functools.cache
+def _panda():
+    from plugins.panda import PandaModel
+
+    return PandaModel(collision=False)
+
+
+def reaches_pointing_down(point: np.ndarray) -> bool:
+    """Whether the Panda's TCP reaches ``point`` with the hand pointing straight down, turned about
+    the vertical by any of 8 angles (damped least-squares IK from the home pose, within the joint limits)."""
+    import pinocchio as pin
+
+    down = np.diag([1.0, -1.0, -1.0])  # the hand's z along -z
+    return any(_panda().ik(pin.SE3(rot_z(a) @ down, np.asarray(point, dtype=float)), HOME, max_iters=200).success
+               for a in np.linspace(0, 2 * np.pi, 8, endpoint=False))
 
 
 @functools.cache
@@ -220,14 +243,15 @@ def _v(values) -> str:
 def table() -> str:
     """The measured table (markdown), one row per option."""
     rows = ["| option | joint | movable joints (range) | panel (size, m) | handles (standoff, m) | other moving parts "
-            "| bounding box (root frame, m) | front | closed | hinge side | front centre in world | reach (m) |", "|" + "---|" * 12]
+            "| bounding box (root frame, m) | front | closed | hinge side | front centre in world | from the shoulder (m) "
+            "| hand down 5 cm in front |", "|" + "---|" * 13]
     for option in OPTIONS:
         m = measure(option)
         joints = "; ".join(f"{k} [{a:g}, {b:g}]" for k, (a, b) in m.joints.items())
         rows.append(f"| {m.option} | {m.joint} ({m.kind}) | {joints} | {m.panel} {_v(m.panel_size)} | "
                     f"{'; '.join(m.handles) or '-'} ({m.standoff:.3f}) | {'; '.join(m.others) or '-'} | "
                     f"{_v(m.bbox[0])} to {_v(m.bbox[1])} | {_v(m.front)} | {m.closed} | {m.hinge or '-'} | "
-                    f"{_v(m.world_centre)} | {m.reach:.2f} |")
+                    f"{_v(m.world_centre)} | {m.reach:.2f} | {'reached' if m.hand_down else 'not reached'} |")
     return "\n".join(rows)
 
 
