@@ -33,11 +33,12 @@ SKILL_OF = _skill_of()
 NEEDS = {"sensors": ["simulator=mujoco"], ("method", "learned_f3"): ["simulator=mujoco", "sensors=depth"]}
 #: Zoo objects (conf/object/) that today's planner or task refuse, with the error each gets: the
 #: door planner pushes the first box the acted joint moves on its face towards +x of the root
-#: (Franka Kitchen's doors face -y), and the drawer task starts the drawer at a positive opening
+#: (Franka Kitchen's doors and LIBERO's short cabinet face -y), and the drawer task starts the drawer at a positive opening
 #: (these slides open towards negative values). Once the planner reads the front and the closed
 #: limit from the asset (issue 31, item 3) the build succeeds and this test fails: drop the entry.
 REFUSED = {("object", name): "planner.contact_distance/contact_height must lie on the pushed face"
-           for name in ("kitchen_left_door", "kitchen_right_door", "kitchen_microwave", "kitchen_slide_cabinet")}
+           for name in ("kitchen_left_door", "kitchen_right_door", "kitchen_microwave", "kitchen_slide_cabinet",
+                        "libero_short_cabinet")}
 REFUSED |= {("object", name): r"task.initial_opening must be a finite number in \(0, 0.0(1)?\], got 0.28"
             for name in ("metaworld_drawer", "libero_wooden_cabinet")}
 
