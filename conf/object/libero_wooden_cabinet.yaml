@@ -8,8 +8,8 @@
 # meshes and textures it names (plugins/zoo/MANIFEST.sha256). Copied, not installed: LIBERO installs
 # from a clone of its repository (`pip install -e .`), whose requirements.txt pins numpy==1.22.4,
 # robosuite==1.4.0, hydra-core==1.2.0 and torch 1.11.
-# Measured (tests/zoo.py): joint `top_level` -0.16..0.01 m along its root's y, closed at 0.01 (upper:
-# LIBERO starts it at 0), opening towards negative values (its front, -y); front panel: the first
+# Measured (tests/zoo.py): joint `top_level` -0.16..0.01 m along its root's y, closed at 0.01 (upper),
+# opening towards negative values (its front, -y); front panel: the first
 # box of body `cabinet_top` (0.219 x 0.069 m); handle: three boxes on the same body. The other two
 # drawers rest at 0. The drawer task starts a drawer at a positive opening (task.initial_opening),
 # which this slide does not have.
