@@ -34,6 +34,7 @@ nav:
       - Closing a door: skills/door-close.md
       - Closing a drawer: skills/drawer-close.md
       - Opening a door: skills/door-open.md
+      - Closing a sliding door: skills/slide-close.md
   - Objects:
       - objects.md
       - The object zoo: objects/zoo.md

@@ -181,6 +181,23 @@ def drawer_urdf(geometry, drawer_mass: float, friction: float, damping: float, j
     )
 
 
+def slide_urdf(geometry, door_mass: float, friction: float, damping: float, joint: str = "door_slide") -> str:
+    """The cabinet of :class:`plugins.slide.SlideGeometry` as URDF: a fixed body box and a door
+    box of ``door_mass`` in front of it on a prismatic joint along the cabinet's +y (0 closed,
+    over the front's -y half; positive open, towards +y)."""
+    g = geometry
+    center, size = g.door_box
+    return (
+        '<?xml version="1.0"?>\n<robot name="cabinet">\n'
+        + _box_link("body", g.body_center, g.body_size)
+        + _box_link("door", center, size, box_inertial(door_mass, center, size))
+        + f'  <joint name="{joint}" type="prismatic">\n    <parent link="body"/><child link="door"/>\n'
+        f'    <origin xyz="{_vec(g.slide_origin)}"/><axis xyz="0 1 0"/>\n'
+        f'    <limit lower="0" upper="{_num(g.travel)}" effort="0" velocity="0"/>\n'
+        f'    <dynamics damping="{_num(damping)}" friction="{_num(friction)}"/>\n  </joint>\n</robot>\n'
+    )
+
+
 def _acted_joint(obj: ArticulatedObject) -> ET.Element:
     return next(j for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
 

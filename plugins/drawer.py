@@ -47,6 +47,11 @@ class DrawerGeometry(CabinetBody):
             raise ConfigError(f"task.geometry.drawer_depth ({self.drawer_depth}) must not exceed the body's depth ({self.depth})")
 
     @property
+    def travel(self) -> float:
+        """How far the slide opens (its upper limit)."""
+        return self.drawer_depth
+
+    @property
     def slide_origin(self) -> np.ndarray:
         """The drawer frame's origin when closed: the front's bottom corner on the cabinet's -y side."""
         return np.array([0.0, -self.drawer_width / 2, self.drawer_bottom])
@@ -88,6 +93,8 @@ class DrawerCloseTask(CabinetTask):
     """
 
     uncertainty_axes = {"uncertainty": UncertaintyAxis("cabinet position error (+- m)", "u", "cm", 100)}
+    #: The generated object's geometry (``task.geometry``).
+    geometry_type: type = DrawerGeometry
 
     def __init__(
         self,
@@ -103,15 +110,15 @@ class DrawerCloseTask(CabinetTask):
         drawer_mass: float = 2.0,
         object: dict | None = None,
     ) -> None:
-        self.geometry = geometry if isinstance(geometry, DrawerGeometry) else DrawerGeometry(**geometry)
+        self.geometry = self.geometry_type(**geometry) if isinstance(geometry, dict) else geometry
         self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
         self._user = user_object(object or {})
         self.assets = object_assets(object or {})
-        self.initial_opening = number("task.initial_opening", initial_opening, 0, self._opening_span(self.geometry.drawer_depth), "(]")
+        self.initial_opening = number("task.initial_opening", initial_opening, 0, self._opening_span(self.geometry.travel), "(]")
         self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_opening, "()")
         self.drawer_mass = number("task.drawer_mass", drawer_mass, 0, ends="(]")
 
-    def articulated_object(self, geometry: DrawerGeometry, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
+    def articulated_object(self, geometry: CabinetBody, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
         """The user's ``task.object.file``, or the cabinet of ``geometry``, as URDF; its slide
         with ``friction`` and ``damping``."""
         return self._articulated(lambda: drawer_urdf(geometry, self.drawer_mass, friction, damping), "drawer_slide",

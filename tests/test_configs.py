@@ -2,7 +2,7 @@
 
 import pytest
 from hydra import compose, initialize_config_dir
-from hydra.errors import ConfigCompositionException, InstantiationException, MissingConfigException
+from hydra.errors import ConfigCompositionException, MissingConfigException
 
 from mpl.core.options import group_options
 from mpl.jobs.components import build_components
@@ -31,16 +31,6 @@ SKILL_OF = _skill_of()
 #: Groups (or options) that need other choices: a sensor needs a simulator that renders, and
 #: LearnedF3 a sensor too.
 NEEDS = {"sensors": ["simulator=mujoco"], ("method", "learned_f3"): ["simulator=mujoco", "sensors=depth"]}
-#: Zoo objects (conf/object/) that today's planner or task refuse, with the error each gets: the
-#: door planner pushes the first box the acted joint moves on its face towards +x of the root
-#: (Franka Kitchen's doors and LIBERO's short cabinet face -y), and the drawer task starts the drawer at a positive opening
-#: (these slides open towards negative values). Once the planner reads the front and the closed
-#: limit from the asset (issue 31, item 3) the build succeeds and this test fails: drop the entry.
-REFUSED = {("object", name): "planner.contact_distance/contact_height must lie on the pushed face"
-           for name in ("kitchen_left_door", "kitchen_right_door", "kitchen_microwave", "kitchen_slide_cabinet",
-                        "libero_short_cabinet")}
-REFUSED |= {("object", name): r"task.initial_opening must be a finite number in \(0, 0.0(1)?\], got 0.28"
-            for name in ("metaworld_drawer", "libero_wooden_cabinet")}
 
 
 def test_contract_groups_exist():
@@ -68,10 +58,6 @@ def test_every_option_instantiates(group, option, model_overrides):
     if "sensors=depth" in needs + [f"{group}={option}"] and (error := rendering_error()):
         pytest.skip(f"MuJoCo cannot render here: {error}")
     cfg = compose_config(f"{group}={option}" if skill is None else f"skill={skill}", *needs, *model_overrides)
-    if (group, option) in REFUSED:
-        with pytest.raises(InstantiationException, match=REFUSED[group, option]):
-            build_components(cfg)
-        return
     components = build_components(cfg)
     assert components.simulator.control_dt > 0
     assert cfg.eval.max_steps == 200

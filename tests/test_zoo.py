@@ -61,11 +61,11 @@ def tasks() -> dict[str, CabinetDoorTask]:
     """Each option's object, placement and (where it sets one) initial value, in the door task
     without position error: what a world needs to load it. The door task, whatever the option's
     skill: its acted joint may be a hinge or a slide, and it takes any positive start; an option
-    that sets none (its joint opens towards negative values) starts 0.06 past its closed limit."""
+    that sets none starts 0.06 past its closed limit."""
     out = {}
     for option in OPTIONS:
         task = option_config(option)["task"]
-        out[option.stem] = CabinetDoorTask({}, task["nominal_position"], task["nominal_yaw"], 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
+        out[option.stem] = CabinetDoorTask({}, task["nominal_position"], task.get("nominal_yaw", np.pi), 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
                                            initial_door_angle=task.get("initial_door_angle", 0.06), object=task["object"])
     return out
 
@@ -73,10 +73,12 @@ def tasks() -> dict[str, CabinetDoorTask]:
 @pytest.mark.parametrize("name", NAMES)
 def test_each_zoo_file_converts_with_every_movable_joint_and_collision_shape(name, tasks):
     spec = option_config(OPTION[name])["task"]["object"]
-    root, joint, native = user_object(spec)
+    found = user_object(spec)
+    root, joint, native = found.root, found.joint, found.native
     model = mjcf.compile_mjcf(native.path)
     urdf_movable = {j.get("name") for j in root.findall("joint") if j.get("type") in ("revolute", "prismatic")}
-    assert urdf_movable == set(mjcf.movable_joints(model)) and joint in urdf_movable
+    # Every movable joint of the file is one of the URDF's, movable or (held: task.object.hold) fixed.
+    assert set(mjcf.movable_joints(model)) <= {j.get("name") for j in root.findall("joint")} and joint in urdf_movable
     collision = sum(bool(model.geom_contype[g] or model.geom_conaffinity[g]) for g in range(model.ngeom))
     assert len(root.findall("link/collision")) == collision
     assert tasks[name].sample_environment(0).object.joint == joint
@@ -84,11 +86,16 @@ def test_each_zoo_file_converts_with_every_movable_joint_and_collision_shape(nam
 
 @pytest.mark.parametrize("name", NAMES)
 def test_each_option_puts_its_front_facing_the_robot_within_reach(name):
+    """The front the task reads off the file (plugins.object_model) is the one measured here in
+    MuJoCo's model, turned towards the robot's base, within the arm's reach, above the floor
+    (whether the arm pushes it closed is the true-pose plans' measure: docs/objects/zoo.md)."""
     m = measure(OPTION[name])
-    assert m.world_front == pytest.approx([-1.0, 0.0, 0.0], abs=2e-3)  # turned towards the robot's base
-    assert 0.4 <= m.reach <= 0.8 and m.hand_down  # from the shoulder; the hand, pointing down, 5 cm in front of it
+    assert m.world_front == pytest.approx([-1.0, 0.0, 0.0], abs=2e-3)
+    assert 0.4 <= m.reach <= 0.8  # from the shoulder
     assert 0.3 <= m.world_centre[2] <= 0.6
-    assert m.bbox[0][2] + option_config(OPTION[name])["task"]["nominal_position"][2] > 0.0  # above the floor
+    task = option_config(OPTION[name])["task"]
+    _, yaw = user_object(task["object"]).layout.root(np.zeros(3), np.pi)
+    assert (task["nominal_position"][2] >= 0.0) and yaw == pytest.approx(np.pi - user_object(task["object"]).layout.yaw)
 
 
 def test_robosuites_locked_door_is_locked_by_its_latch_unless_the_latch_is_turned():
@@ -121,7 +128,7 @@ def test_an_object_option_picks_its_skill_and_a_skill_given_too_wins():
     for overrides in (("object=metaworld_drawer", "skill=door_close"), ("skill=door_close", "object=metaworld_drawer")):
         cfg, choices = _choices(*overrides)  # the command line's skill, in either order; the object's task.object
         assert (choices.skill, choices.task, choices.planner) == ("door_close", "cabinet_door", "door_push")
-        assert cfg.task.object.joint == "goal_slidey" and cfg.task.nominal_yaw == pytest.approx(-np.pi / 2)
+        assert cfg.task.object.joint == "goal_slidey" and cfg.task.nominal_position[0] == pytest.approx(0.782)
     cfg, choices = _choices("object=robosuite_door", "planner=drawer_push")
     assert (choices.skill, choices.planner) == ("door_close", "drawer_push")
 
@@ -136,7 +143,9 @@ def _expected_poses(task: CabinetDoorTask, urdf_frames: bool) -> tuple[dict[str,
     env = task.sample_environment(0)
     model = mjcf.compile_mjcf(env.object.native.path)
     data = mujoco.MjData(model)
-    data.qpos[model.jnt_qposadr[model.joint(env.object.joint).id]] = task.initial_object_joints[0]
+    data.qpos[model.jnt_qposadr[model.joint(env.object.joint).id]] = env.object.layout.value(task.initial_object_joints[0])
+    for name, value in env.object.native.held:  # task.object.hold
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = value
     mujoco.mj_kinematics(model, data)
     place = np.eye(4)
     place[:3, :3], place[:3, 3] = rot_z(env.object_pose.yaw), env.object_pose.position

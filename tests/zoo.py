@@ -53,8 +53,8 @@ class Measured:
     hinge: str                      # the hinge's side seen from the front: left | right ("" for a slide)
     front_centre: np.ndarray        # the panel's front face centre at the closed limit, root frame
     standoff: float                 # how far the handles stand off the panel's front face
-    world_front: np.ndarray         # `front` turned by the option's nominal_yaw
-    world_centre: np.ndarray        # `front_centre` at the option's nominal pose
+    world_front: np.ndarray         # `front` turned as the task turns the file's root
+    world_centre: np.ndarray        # `front_centre` where the task puts the file's root
     reach: float                    # distance of `world_centre` from the Panda's shoulder (joint 2, 0.333 m up)
     hand_down: bool                 # the hand's TCP reaches 5 cm in front of `world_centre`, pointing down (IK)
 
@@ -183,8 +183,13 @@ def measure(option: Path) -> Measured:
     if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_HINGE:  # seen from the front: the viewer's left is up x (-front)
         side = (data.xanchor[joint] - centre) @ np.cross([0.0, 0.0, 1.0], -normal)
         hinge = "left" if side > 0 else "right"
-    yaw = float(task.get("nominal_yaw", np.pi))
-    world_centre = rot_z(yaw) @ front_centre + np.asarray(task.get("nominal_position", [0.0, 0.0, 0.0]))
+    # Where the task puts the file's root: the object frame (plugins.object_model's layout) at the nominal pose.
+    from plugins.object_file import user_object
+
+    found = user_object(task["object"])
+    assert found is not None
+    position, yaw = found.layout.root(np.asarray(task.get("nominal_position", [0.0, 0.0, 0.0])), float(task.get("nominal_yaw", np.pi)))
+    world_centre = rot_z(yaw) @ front_centre + position
     return Measured(
         option=option.stem, joint=joint_name, kind="hinge" if model.jnt_type[joint] == mujoco.mjtJoint.mjJNT_HINGE else "slide",
         joints={mjcf.joint_name(model, j): tuple(map(float, model.jnt_range[j])) for j in range(model.njnt)

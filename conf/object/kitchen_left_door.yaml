@@ -18,7 +18,7 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/hingecabinet.xml
     joint: left_hinge_cabinet
-  # The front (-y of its root) faces the robot at yaw -pi/2; the panel's front centre at (0.58, -0.40, 0.55),
-  # where the default cabinet's door's is.
-  nominal_position: [0.945, -0.596, 0.55]
-  nominal_yaw: -1.5707963267948966
+  # The object frame (its front, read off the file, facing the robot at the default yaw pi) placed so
+  # that the door's centre stands where the default cabinet's door's does: (0.59, -0.40, 0.55).
+  nominal_position: [0.625, -0.596, 0.35]
+  initial_door_angle: 1.57     # rad: its range, wide open

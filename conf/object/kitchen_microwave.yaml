@@ -18,7 +18,6 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/microwave.xml
     joint: microwave
-  # The front (-y of its root) faces the robot at yaw -pi/2; the door's front centre at (0.58, -0.40, 0.55),
-  # where the default cabinet's door's is.
-  nominal_position: [0.806, -0.486, 0.358]
-  nominal_yaw: -1.5707963267948966
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
+  # centre stands where the default cabinet's door's does: (0.59, -0.40, 0.55).
+  nominal_position: [0.571, -0.486, 0.358]

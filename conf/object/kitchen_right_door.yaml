@@ -18,8 +18,10 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/hingecabinet.xml
     joint: right_hinge_cabinet
-  # The front (-y of its root) faces the robot at yaw -pi/2; the panel's front centre at (0.58, 0.40, 0.55):
-  # the default cabinet's door mirrored, as this door is hinged on the other side.
-  nominal_position: [0.945, 0.595, 0.55]
-  nominal_yaw: -1.5707963267948966
-  initial_door_angle: 1.57     # rad: its upper limit, wide open
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
+  # centre stands at (0.59, 0.50, 0.55): the default cabinet's door mirrored, as this door is hinged
+  # on the other side (the arm does not reach a right-hinged door's outer face at y -0.40:
+  # docs/objects.md), and 10 cm further out than the mirror: nearer, the open door's handles
+  # stand where the arm's home pose is.
+  nominal_position: [0.625, 0.695, 0.35]
+  initial_door_angle: 1.57     # rad: its range, wide open

@@ -12,16 +12,15 @@
 # (lower: the door covers the cabinet's open half; Franka Kitchen's goal for opening it is 0.37 m);
 # panel: the box of body `slidelink` (0.45 x 0.39 x 0.06 m); handle: three cylinders on the same
 # body, standing 0.095 m off the panel's front (-y of its root). This door slides along its own
-# face: it needs skill=slide_close (a push on its free edge along the slide); the preset named below
-# is door_close.
+# face: skill=slide_close pushes it on its free edge along the slide.
 defaults:
-  - override /skill: door_close
+  - override /skill: slide_close
 task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/slidecabinet.xml
     joint: slide_cabinet
-  # The front (-y of its root) faces the robot at yaw -pi/2: the door then opens towards the robot's
-  # right (-y); its front centre at (0.58, 0.20, 0.55) closed, (0.58, -0.24, 0.55) open.
-  nominal_position: [0.95, -0.025, 0.55]
-  nominal_yaw: -1.5707963267948966
-  initial_door_angle: 0.44     # m: its upper limit, wide open
+    closed: lower              # at 0 it covers the open half, at 0.44 m the closed one: the bounding boxes cannot tell
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
+  # edge runs in front of the robot: from y 0.23 (closed) to -0.07 (open 0.3 m).
+  nominal_position: [0.65, 0.0, 0.35]
+  initial_opening: 0.3         # m, of its 0.44

@@ -17,8 +17,7 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/libero/assets/articulated_objects/short_cabinet.xml
     joint: top_region
-  # The front (-y of its root) faces the robot at yaw -pi/2; the top drawer's front centre at
-  # (0.78, 0, 0.38), where the default drawer's is.
-  nominal_position: [0.869, 0.0, 0.235]
-  nominal_yaw: -1.5707963267948966
-  initial_opening: 0.16        # m: its upper limit, wide open
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the top
+  # drawer's front centre stands where the default drawer's does: (0.79, 0, 0.38).
+  nominal_position: [0.779, 0.0, 0.263]
+  initial_opening: 0.12        # m, of its 0.165

@@ -17,7 +17,7 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/metaworld/wrappers/drawer.xml
     joint: goal_slidey
-  # The front (-y of its root) faces the robot at yaw -pi/2; the front's centre at (0.78, 0, 0.38),
-  # where the default drawer's is.
-  nominal_position: [0.88, 0.0, 0.282]
-  nominal_yaw: -1.5707963267948966
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the
+  # drawer's front centre stands where the default drawer's does: (0.79, 0, 0.38).
+  nominal_position: [0.782, 0.0, 0.282]
+  initial_opening: 0.12        # m, of its 0.16

@@ -17,8 +17,8 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/robosuite/models/assets/objects/door.xml
     joint: hinge
-  # The front (-x of its root) faces the robot at yaw 0; the panel's front centre at (0.58, 0.40, 0.55):
-  # the default cabinet's door mirrored, as this door is hinged on the other side.
-  nominal_position: [0.6, 0.48, 0.55]
-  nominal_yaw: 0.0
-  initial_door_angle: 0.4      # rad: its upper limit, wide open
+  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
+  # centre stands at (0.59, 0.40, 0.55): the default cabinet's door mirrored, as this door is
+  # hinged on the other side (the arm does not reach a right-hinged door's outer face at y -0.40: docs/objects.md).
+  nominal_position: [0.56, 0.40, 0.25]
+  initial_door_angle: 0.4      # rad: its range, wide open

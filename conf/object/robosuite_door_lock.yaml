@@ -13,6 +13,6 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/robosuite/models/assets/objects/door_lock.xml
     joint: hinge
-  nominal_position: [0.6, 0.48, 0.55]   # as robosuite_door.yaml
-  nominal_yaw: 0.0
-  initial_door_angle: 0.4      # rad: its upper limit, wide open
+    hold: {latch_joint: 1.57}  # the latch turned open: at rest (0) it meets the frame and stops the door
+  nominal_position: [0.56, 0.40, 0.25]   # as robosuite_door.yaml
+  initial_door_angle: 0.4      # rad: its range, wide open

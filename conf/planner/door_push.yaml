@@ -7,6 +7,10 @@ _target_: plugins.push.PushPlanner
 # beyond), 0.10-0.30 m up.
 contact_distance: [0.2285714285714286, 0.7428571428571429]
 contact_height: [0.2, 0.6]
+# Where no sample of these ranges plans the object's estimate from the episode's start (checked
+# once, at the first plan: an object whose handle the forearm strikes there, say), the contact is
+# drawn from these fractions of the face on both axes instead; null: never.
+widen: [0.05, 0.95]
 approach_offset: 0.08            # pre-contact stand-off along the door normal (m)
 push_past: 0.01                  # the last waypoint pushes this far past the closed plane (m)
 approach_waypoints: 8

@@ -18,14 +18,16 @@ height from the bottom edge) and a hand orientation, then builds these segments 
 4. push: the acted joint goes from its current value to the goal and the contact point
    ``push_past`` metres beyond it (an angle of ``push_past / distance`` for a hinge,
    ``push_past`` for a slide), with the hand's flat side kept on the contact point and
-   perpendicular to the leaf's face.
+   perpendicular to the leaf's face. A push whose waypoints strike the object only once the
+   acted joint is within the goal's tolerance (a front flush with its neighbours) ends there.
 
 The hand points down and pushes with the end face of its housing (see :class:`Paddle`); the
 fingers stay closed. IK is
 Pinocchio damped least squares, warm-started along the path, within joint limits; a waypoint
 whose joints jump more than ``max_joint_jump`` rad from the last, or any waypoint in collision
 with the hypothesised cabinet (the ``contact_links`` may touch the leaf), rejects the contact
-sample and another is drawn, up to ``max_attempts``. A hypothesis none of whose samples gives a path
+sample and another is drawn, up to ``max_attempts``. Where no sample of the contact ranges plans
+the object's estimate, the ranges widen to the whole face (``widen``, checked once). A hypothesis none of whose samples gives a path
 raises a :class:`PlanningError` that counts them by cause (:class:`Failure`: no IK solution, one
 that stops at a joint's range, a joint jump, a collision, and on which segment) and names the keys
 to try (the object's pose, the contact ranges, ...).
@@ -133,6 +135,7 @@ class PushPlanner:
         face: str = "outer",
         entry_offset: Sequence[float] | None = None,
         entry_waypoints: int = 6,
+        widen: Sequence[float] | None = (0.05, 0.95),
     ) -> None:
         self.task = task
         if face not in FACES:
@@ -142,6 +145,7 @@ class PushPlanner:
         self.n_entry = integer("planner.entry_waypoints", entry_waypoints, 1)
         self.contact_fractions = (_fraction("planner.contact_distance", contact_distance),
                                   _fraction("planner.contact_height", contact_height))
+        self.widen = None if widen is None else _fraction("planner.widen", widen)
         self.n_approach = integer("planner.approach_waypoints", approach_waypoints, 1)
         self.n_insert = integer("planner.insert_waypoints", insert_waypoints, 1)
         self.n_push = integer("planner.push_waypoints", push_waypoints, 1)
@@ -160,6 +164,8 @@ class PushPlanner:
         size = self.collision.object.leaf.size
         self.contact_distance, self.contact_height = (
             (lo * extent, hi * extent) for (lo, hi), extent in zip(self.contact_fractions, size))
+        self._face = size
+        self._checked = self.widen is None  # the ranges are checked on the estimate at the first plan
 
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
@@ -172,6 +178,8 @@ class PushPlanner:
 
     # -- Algorithm 1, line 5 ------------------------------------------------------------
     def plan(self, hypothesis: WorldState, goal: Goal, rng: np.random.Generator) -> Path:
+        if not self._checked:
+            self._widen_unless_planned(hypothesis, goal)
         causes: Counter[Failure] = Counter()
         for _ in range(self.max_attempts):
             contact = self._sample(rng)
@@ -181,6 +189,18 @@ class PushPlanner:
             causes[path] += 1
         raise PlanningError.explained(f"no feasible push found in {self.max_attempts} contact samples",
                                       {str(cause): n for cause, n in causes.items()}, self._tips(causes))
+
+    def _widen_unless_planned(self, state: WorldState, goal: Goal) -> None:
+        """``planner.widen``: where no contact sample of the ranges (``max_attempts`` of a fixed
+        seed) plans the task's estimate from ``state`` (an object whose handle the forearm strikes
+        there, say), sample the face's ``widen`` fractions on both axes instead. Made once, at the
+        first plan (from the episode's start: the same in every worker)."""
+        self._checked = True
+        estimate, rng = replace(state, objects=self.task.estimate), np.random.default_rng(0)
+        if not any(isinstance(self._plan_contact(estimate, goal, self._sample(rng)), Path) for _ in range(self.max_attempts)):
+            assert self.widen is not None
+            lo, hi = self.widen
+            self.contact_distance, self.contact_height = ((lo * extent, hi * extent) for extent in self._face)
 
     def _sample(self, rng: np.random.Generator) -> Contact:
         return Contact(distance=float(rng.uniform(*self.contact_distance)), height=float(rng.uniform(*self.contact_height)))
@@ -221,7 +241,9 @@ class PushPlanner:
                 return Failure("a joint jump over planner.max_joint_jump", segments[len(joints)])
             joints.append(solved.q)
         hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
-        if hit is not None:
+        if hit is not None and segments[hit] == "on the push" and abs(angles[hit - 1] - goal_angle) <= goal.tolerance:
+            joints, angles = joints[:hit], angles[:hit]  # a front flush with its neighbours: the push stops at the goal
+        elif hit is not None:
             return Failure("a collision", segments[hit])
         joints_arr = np.array(joints)
         return Path(
