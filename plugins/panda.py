@@ -108,10 +108,31 @@ class PandaModel:
         self.velocity_limit = self.model.velocityLimit.copy()
         self.ee_frame = self.model.getFrameId(EE_FRAME)
         self.hand_frame = self.model.getFrameId(HAND_FRAME)
+        if any(joint.shortname() != "JointModelRZ" for joint in self.model.joints[1:]):
+            raise ValueError("PandaModel.joint_placements expects joints that all turn about their own z")
+        # joint_placements' chain: per joint, its parent, its origin in the parent's frame, its coordinate.
+        self._chain = [(parent, placement.homogeneous, joint.idx_q) for parent, placement, joint
+                       in zip(self.model.parents, self.model.jointPlacements, self.model.joints)][1:]
 
     @property
     def nq(self) -> int:
         return self.model.nq
+
+    def joint_placements(self, qs: np.ndarray) -> np.ndarray:
+        """Every joint's placement in the world (homogeneous, the universe's first), (n, joints,
+        4, 4), for each row of ``qs`` (n, 7): Pinocchio's forward kinematics (``oMi``) for many
+        configurations in a few array operations, where a call per configuration would cost
+        more in reading its results than in computing them. Each joint turns about its z."""
+        qs = np.atleast_2d(qs)
+        cos, sin = np.cos(qs)[:, :, None], np.sin(qs)[:, :, None]
+        out = np.empty((len(qs), len(self._chain) + 1, 4, 4))
+        out[:, 0] = np.eye(4)
+        for i, (parent, origin, k) in enumerate(self._chain, 1):
+            fixed = out[:, parent] @ origin  # the parent's placement, then the joint's origin
+            out[:, i] = fixed
+            out[:, i, :, 0] = fixed[:, :, 0] * cos[:, k] + fixed[:, :, 1] * sin[:, k]  # then the turn about z
+            out[:, i, :, 1] = fixed[:, :, 1] * cos[:, k] - fixed[:, :, 0] * sin[:, k]
+        return out
 
     def frame_pose(self, q: np.ndarray, frame: int | None = None) -> pin.SE3:
         frame = self.ee_frame if frame is None else frame

@@ -6,12 +6,16 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from mpl.core.checks import ConfigError
 from mpl.core.rng import stream
-from mpl.jobs.components import build_components
+from mpl.jobs.components import build_components, build_task
 from mpl.method.ensemble import create_ensemble
 from mpl.method.interfaces import PlanningError
+from plugins.articulated import write_urdf
 from plugins.panda import solve_damped
-from plugins.push.planner import Contact
+from plugins.push import PushPlanner
+from plugins.push.collision import CabinetCollisionModel, bounding_box, box_corners
+from plugins.push.planner import Contact, Failure
 from tests.conftest import compose_config
 
 
@@ -256,3 +260,82 @@ def test_a_planning_error_counts_joint_jumps_and_collisions(components, monkeypa
         planner.plan(_moved(sim.estimate(), [-0.4, 0.4, 0]), goal, stream(0))  # so near that the arm sweeps the cabinet
     assert err.value.causes["a collision on the approach"] > 0
     assert "planner.approach_offset=0.08" in str(err.value) and "task.nominal_position" in str(err.value)
+
+
+def _with_cube(components, cabinet, center, size):
+    """The planner's collision model of the default cabinet with a cube of edge ``size`` fixed to
+    its body, centred at ``center`` (world) when the cabinet stands where ``cabinet`` does."""
+    root = pin.SE3(cabinet.pose.rotation(), np.asarray(cabinet.pose.position, dtype=float))
+    x, y, z = root.actInv(center)
+    cube = (f'<link name="obstacle"><collision><origin xyz="{x} {y} {z}"/><geometry><box size="{size} {size} {size}"/>'
+            '</geometry></collision></link><joint name="obstacle_mount" type="fixed"><parent link="body"/>'
+            '<child link="obstacle"/></joint></robot>')
+    urdf = write_urdf(components.task.articulated_object(cabinet.geometry).text().replace("</robot>", cube))
+    task = build_task(compose_config(f"task.object.urdf={urdf}"))
+    model = CabinetCollisionModel(components.planner.robot, task, ["panda_hand", "panda_leftfinger", "panda_rightfinger"])
+    model.set_cabinet(cabinet)
+    return model
+
+
+def test_a_collision_between_waypoints_rejects_the_contact(components, planned, monkeypatch):
+    """A 5 mm cube where the fingertips pass halfway through the approach's last motion, clear of
+    every waypoint: the straight joint-space motion between two of them passes through it."""
+    planner = components.planner
+    hypothesis, path = planned
+    k = planner.n_approach  # the approach's last waypoint
+    halfway = (path.joints[k - 1] + path.joints[k]) / 2
+    model = _with_cube(components, hypothesis.objects, planner.robot.frame_pose(halfway).translation, 0.005)
+    angles = path.object_joints[:, 0]
+    assert all(model.colliding_pairs(q, a) == [] for q, a in zip(path.joints, angles))
+    assert model.colliding_pairs(halfway, angles[k]) != []
+    assert model.first_colliding_motion(path.joints, angles, planner.collision_resolution) == k
+    monkeypatch.setattr(planner, "collision", model)
+    assert planner._plan_contact(hypothesis, components.task.goal, path.info["contact"]) == Failure("a collision", "on the approach")
+
+
+def _shape_corners(robot, q):
+    """The corners of every robot collision shape's box in the world at ``q``, from Pinocchio's own placements."""
+    data = robot.geom.createData()
+    pin.updateGeometryPlacements(robot.model, robot.model.createData(), robot.geom, data, q)
+    return np.hstack([box_corners(data.oMg[i], *bounding_box(g.geometry)) for i, g in enumerate(robot.geom.geometryObjects)])
+
+
+def test_motions_are_checked_wherever_the_robot_has_moved_the_resolution(components, planned, monkeypatch):
+    """Between consecutive checked configurations of the default plan, no corner of a robot
+    shape's box moves further than planner.collision_resolution relative to the door (its own
+    displacement plus the door's furthest point's), and the plan passes."""
+    planner = components.planner
+    collision = planner.collision
+    hypothesis, path = planned
+    collision.set_cabinet(hypothesis.objects)
+    angles = path.object_joints[:, 0]
+    checked = []
+    monkeypatch.setattr(collision, "collides", lambda q, a: checked.append((q, a)) or False)
+    assert collision.first_colliding_motion(path.joints, angles, planner.collision_resolution) is None
+    pieces = collision.pieces(path.joints, angles, planner.collision_resolution)
+    assert len(checked) == (pieces - 1).sum() > 2 * len(path)
+    inner = iter(checked)
+    for i, n in enumerate(pieces, 1):
+        configurations = [(path.joints[i - 1], angles[i - 1]), *(next(inner) for _ in range(n - 1)), (path.joints[i], angles[i])]
+        for (q0, a0), (q1, a1) in zip(configurations, configurations[1:]):
+            moved = np.linalg.norm(_shape_corners(planner.robot, q1) - _shape_corners(planner.robot, q0), axis=0).max()
+            assert moved + collision.object.reach * abs(a1 - a0) <= planner.collision_resolution + 1e-9
+
+
+def test_the_doors_reach_is_its_furthest_corner_from_the_hinge(components):
+    geometry = components.task.geometry
+    assert components.planner.collision.object.reach == pytest.approx(np.hypot(2 * geometry.door_half_size[1], geometry.door_thickness))
+
+
+def test_joint_placements_are_pinocchios_forward_kinematics(components):
+    robot = components.planner.robot
+    qs = np.random.default_rng(5).uniform(robot.lower, robot.upper, size=(20, 7))
+    placements = robot.joint_placements(qs)
+    for q, batch in zip(qs, placements):
+        pin.forwardKinematics(robot.model, robot.data, q)
+        assert np.allclose([m.homogeneous for m in robot.data.oMi], batch, atol=1e-12)
+
+
+def test_a_collision_resolution_must_be_positive(components):
+    with pytest.raises(ConfigError, match=r"planner.collision_resolution must be a finite number > 0, got 0"):
+        PushPlanner(components.task, 0.05, collision_resolution=0)

@@ -3,14 +3,16 @@
 The object is the task's URDF (:mod:`plugins.articulated`), loaded by Pinocchio with its coal
 collision geometry (its meshes as convex hulls, its capsules added apart); its acted joint
 (revolute: an angle, prismatic: an opening in metres) is set from the planner's value, every
-other joint at 0.
+other joint at 0. :meth:`CabinetCollisionModel.first_colliding_motion` checks the motions between
+a path's waypoints too, at configurations no further apart than a resolution in metres.
 """
 
 from __future__ import annotations
 
 import functools
+import itertools
 import xml.etree.ElementTree as ET
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import coal
@@ -48,6 +50,21 @@ class ObjectModel:
         """Work space for :meth:`placements`, made once (a plan places the object at every waypoint)."""
         return self.model.createData(), self.geom.createData()
 
+    @functools.cached_property
+    def reach(self) -> float:
+        """The furthest a point of the moving parts travels per unit of the acted joint: 1 (m/m)
+        for a slide; for a hinge (m/rad), the furthest corner of the moving shapes' boxes from
+        its axis (no point of a box lies further from a line than its furthest corner)."""
+        if self.prismatic:
+            return 1.0
+        data = self.model.createData()
+        pin.forwardKinematics(self.model, data, pin.neutral(self.model))
+        hinge = data.oMi[self.joint]
+        axis = hinge.rotation @ _joint_axis(self.model.joints[self.joint])
+        placements = self.placements(0.0)
+        offsets = [box_corners(placements[i], *bounding_box(self.geom.geometryObjects[i].geometry)) - hinge.translation[:, None]
+                   for i in self.moving]
+        return max((float(np.linalg.norm(o - np.outer(axis, axis @ o), axis=0).max()) for o in offsets), default=0.0)
 
     @functools.cached_property
     def leaf(self) -> Leaf:
@@ -82,6 +99,32 @@ def bounding_box(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, np.ndarr
     geometry.computeLocalAABB()
     box = geometry.aabb_local
     return np.asarray(box.center()), (np.asarray(box.max_) - np.asarray(box.min_)) / 2
+
+
+#: The signs of a box's eight corners, (3, 8).
+_CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=3))).T
+
+
+def box_corners(placement: pin.SE3, center: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """The corners, (3, 8), of the box ``center`` +- ``half`` in a frame placed at ``placement``."""
+    return placement.rotation @ (center[:, None] + half[:, None] * _CORNERS) + placement.translation[:, None]
+
+
+def _link_boxes(robot: PandaModel) -> tuple[list[int], np.ndarray]:
+    """The moving joints of ``robot`` that carry collision shapes, and for each the corners of the
+    box, in the joint's frame, that holds them all: (joints, 4, 8), in homogeneous coordinates."""
+    assert robot.geom is not None
+    corners: dict[int, list[np.ndarray]] = {}
+    for g in robot.geom.geometryObjects:
+        if g.parentJoint > 0:
+            corners.setdefault(g.parentJoint, []).append(box_corners(g.placement, *bounding_box(g.geometry)))
+    joints = sorted(corners)
+    boxes = []
+    for joint in joints:
+        stacked = np.hstack(corners[joint])
+        low, high = stacked.min(axis=1), stacked.max(axis=1)
+        boxes.append(np.vstack([box_corners(pin.SE3.Identity(), (low + high) / 2, (high - low) / 2), np.ones((1, 8))]))
+    return joints, np.stack(boxes)
 
 
 def _joint_axis(joint: pin.JointModel) -> np.ndarray:
@@ -205,9 +248,11 @@ class CabinetCollisionModel:
                     geom.addCollisionPair(pin.CollisionPair(gid, oid))
         self.geom = geom
         self.data = geom.createData()
+        self._link_joints, self._link_boxes = _link_boxes(robot)
         self._cabinet: Cabinet | None = None
         self._root: pin.SE3 | None = None  # the placed cabinet's (_root)
         self._placed: dict[float, list[pin.SE3]] = {}
+        self._angle: float | None = None  # the acted joint's value that the shapes stand at (_place)
 
     def set_cabinet(self, cabinet: Cabinet) -> None:
         """Place the hypothesised object; reload its shapes if its geometry gives another URDF."""
@@ -219,6 +264,7 @@ class CabinetCollisionModel:
             self.data = self.geom.createData()  # collision objects are made from the geometries
         self._cabinet, self._root = cabinet, _root(cabinet)
         self._placed = {}
+        self._angle = None
 
     def model_of(self, cabinet: Cabinet) -> ObjectModel:
         """The object model of ``cabinet``'s geometry. The last one is kept: a plan asks for it at
@@ -255,9 +301,15 @@ class CabinetCollisionModel:
                 placement.rotation @ leaf.along())
 
     def _place(self, angle: float) -> None:
+        """Stand the placed cabinet's shapes at ``angle``: all after :meth:`set_cabinet`, then only
+        those that the acted joint moves, and none while it stays (a plan's checks mostly share one)."""
         assert self._cabinet is not None, "set_cabinet() first"
-        for oid, placement in zip(self._ids, self.world_placements(self._cabinet, angle)):
-            self.geom.geometryObjects[oid].placement = placement
+        if angle == self._angle:
+            return
+        placements = self.world_placements(self._cabinet, angle)
+        for k in range(len(self._ids)) if self._angle is None else self.object.moving:
+            self.geom.geometryObjects[self._ids[k]].placement = placements[k]
+        self._angle = angle
 
     def collides(self, q: np.ndarray, angle: float) -> bool:
         self._place(angle)
@@ -273,3 +325,62 @@ class CabinetCollisionModel:
             for p, res in zip(self.geom.collisionPairs, self.data.collisionResults)
             if res.isCollision()
         ]
+
+    def first_colliding_motion(self, joints: Sequence[np.ndarray], angles: Sequence[float],
+                               resolution: float) -> int | None:
+        """The first ``i`` whose motion from waypoint ``i - 1`` to ``i`` collides between them, or
+        None (the waypoints themselves are :meth:`collides`'s to check).
+
+        A motion is the straight joint-space segment, the acted joint's value linear along it
+        too. It is checked at evenly spaced configurations (:meth:`pieces`), so many that from
+        one to the next no point of the robot's collision shapes moves more than ``resolution``
+        metres relative to any point of the object."""
+        q, a = np.asarray(joints, dtype=float), np.asarray(angles, dtype=float)
+        for i, pieces in enumerate(self.pieces(q, a, resolution), 1):
+            for s in np.arange(1, pieces) / pieces:
+                if self.collides(q[i - 1] + s * (q[i] - q[i - 1]), a[i - 1] + s * (a[i] - a[i - 1])):
+                    return i
+        return None
+
+    def pieces(self, joints: np.ndarray, angles: np.ndarray, resolution: float) -> np.ndarray:
+        """For each motion between consecutive rows of ``joints`` (and ``angles``), into how many
+        even pieces to cut it (see :meth:`first_colliding_motion`): so many that in none does a
+        point of the robot's collision shapes move more than ``resolution`` relative to the
+        object, that is, its displacement in the world plus the most that a point of the moving
+        parts moves (:attr:`ObjectModel.reach` times the acted joint's change).
+
+        The robot's displacements are measured at the corners of the boxes that hold each link's
+        shapes (:meth:`link_corners`): a link moves rigidly, so a point's displacement is affine
+        in the point and its length convex, and over a box the longest is at a corner. Link
+        origins alone would not bound it: the fingers reach 0.2 m past joint 7's origin, and a
+        point far from a turning axis moves further than a point near it. The pieces are first
+        counted from each motion's ends; then each piece is measured, and the count raised where
+        one moves further than ``resolution`` (a point on an arc moves further in a piece than
+        its share of the ends' displacement). Within a piece each point follows an arc whose
+        chord is at most ``resolution``."""
+        turns = self.object.reach * np.abs(np.diff(angles))
+        pieces = np.ones(len(joints) - 1, dtype=int)
+        while True:
+            motion = np.repeat(np.arange(len(pieces)), pieces)  # the motion of each piece
+            t = (np.arange(len(motion)) - (np.cumsum(pieces) - pieces)[motion]) / pieces[motion]  # where each starts
+            samples = np.vstack([joints[motion] + t[:, None] * (joints[motion + 1] - joints[motion]), joints[-1:]])
+            steps = _steps(self.link_corners(samples)) + turns[motion] / pieces[motion]
+            longest = np.zeros(len(pieces))
+            np.maximum.at(longest, motion, steps)
+            over = longest > resolution
+            if not over.any():
+                return pieces
+            pieces[over] = np.ceil(pieces[over] * longest[over] / resolution).astype(int)
+
+    def link_corners(self, joints: np.ndarray) -> np.ndarray:
+        """The corners, (configurations, links, 3, 8), of the boxes that hold each moving link's
+        collision shapes, in the world at each row of ``joints``."""
+        placements = self.robot.joint_placements(joints)[:, self._link_joints, :3]
+        return np.matmul(placements, self._link_boxes)
+
+
+def _steps(corners: np.ndarray) -> np.ndarray:
+    """The longest displacement of a corner from each configuration of ``corners``,
+    (configurations, links, 3, 8), to the next."""
+    steps = np.diff(corners, axis=0)
+    return np.sqrt(np.max(np.sum(steps * steps, axis=2), axis=(1, 2)))

@@ -23,9 +23,14 @@ height from the bottom edge) and a hand orientation, then builds these segments 
 The hand points down and pushes with the end face of its housing (see :class:`Paddle`); the
 fingers stay closed. IK is
 Pinocchio damped least squares, warm-started along the path, within joint limits; a waypoint
-whose joints jump more than ``max_joint_jump`` rad from the last, or any waypoint in collision
-with the hypothesised cabinet (the ``contact_links`` may touch the leaf), rejects the contact
-sample and another is drawn, up to ``max_attempts``. A hypothesis none of whose samples gives a path
+whose joints jump more than ``max_joint_jump`` rad from the last, or a collision with the
+hypothesised cabinet (the ``contact_links`` may touch the leaf) at a waypoint or on the straight
+joint-space motion between two (the acted joint moving linearly with it; checked wherever a point
+of the robot has moved ``collision_resolution`` metres relative to the object, see
+:meth:`plugins.push.collision.CabinetCollisionModel.first_colliding_motion`), rejects the contact
+sample and another is drawn, up to ``max_attempts``. (The tracking policy follows toppra's cubic
+spline through the same waypoints, :mod:`plugins.push.policy`, which keeps close to, not on, these
+straight motions.) A hypothesis none of whose samples gives a path
 raises a :class:`PlanningError` that counts them by cause (:class:`Failure`: no IK solution, one
 that stops at a joint's range, a joint jump, a collision, and on which segment) and names the keys
 to try (the object's pose, the contact ranges, ...).
@@ -124,6 +129,7 @@ class PushPlanner:
         face: str = "outer",
         entry_offset: Sequence[float] | None = None,
         entry_waypoints: int = 6,
+        collision_resolution: float = 0.01,
     ) -> None:
         self.task = task
         if face not in FACES:
@@ -142,6 +148,7 @@ class PushPlanner:
         self.approach_offset = number("planner.approach_offset", approach_offset, 0)
         self.push_past = number("planner.push_past", push_past, 0)
         self.max_joint_jump = number("planner.max_joint_jump", max_joint_jump, 0, ends="(]")
+        self.collision_resolution = number("planner.collision_resolution", collision_resolution, 0, ends="(]")
         self.paddle = Paddle(**(paddle or {}))
         self.gains = TrackingGains(**(controller or {}))
         self.control_dt = float(control_dt)
@@ -211,7 +218,7 @@ class PushPlanner:
             if np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
                 return Failure("a joint jump over planner.max_joint_jump", segments[len(joints)])
             joints.append(solved.q)
-        hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
+        hit = self._first_collision(joints, angles)
         if hit is not None:
             return Failure("a collision", segments[hit])
         joints_arr = np.array(joints)
@@ -221,6 +228,14 @@ class PushPlanner:
             ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
         )
+
+    def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
+        """The first waypoint in collision, else the first whose motion from the one before
+        collides, or None. The waypoints go first: they are fewer, and most collisions show there."""
+        hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
+        if hit is None:
+            hit = self.collision.first_colliding_motion(joints, angles, self.collision_resolution)
+        return hit
 
     def _ik_failure(self, q: np.ndarray, segment: str) -> Failure:
         """Why the IK found no solution: a joint it left at the end of its range, if any."""
