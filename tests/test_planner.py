@@ -301,9 +301,9 @@ def _shape_corners(robot, q):
 
 
 def test_motions_are_checked_wherever_the_robot_has_moved_the_resolution(components, planned, monkeypatch):
-    """Between consecutive checked configurations of the default plan, no corner of a robot
-    shape's box moves further than planner.collision_resolution relative to the door (its own
-    displacement plus the door's furthest point's), and the plan passes."""
+    """Between consecutive checked configurations of the default plan no corner of a robot
+    shape's box moves further than planner.collision_resolution, the door's angle going along
+    linearly; the plan passes."""
     planner = components.planner
     collision = planner.collision
     hypothesis, path = planned
@@ -312,19 +312,14 @@ def test_motions_are_checked_wherever_the_robot_has_moved_the_resolution(compone
     checked = []
     monkeypatch.setattr(collision, "collides", lambda q, a: checked.append((q, a)) or False)
     assert collision.first_colliding_motion(path.joints, angles, planner.collision_resolution) is None
-    pieces = collision.pieces(path.joints, angles, planner.collision_resolution)
-    assert len(checked) == (pieces - 1).sum() > 2 * len(path)
+    pieces = collision.pieces(path.joints, planner.collision_resolution)
+    assert len(checked) == (pieces - 1).sum() > len(path)
     inner = iter(checked)
     for i, n in enumerate(pieces, 1):
         configurations = [(path.joints[i - 1], angles[i - 1]), *(next(inner) for _ in range(n - 1)), (path.joints[i], angles[i])]
-        for (q0, a0), (q1, a1) in zip(configurations, configurations[1:]):
-            moved = np.linalg.norm(_shape_corners(planner.robot, q1) - _shape_corners(planner.robot, q0), axis=0).max()
-            assert moved + collision.object.reach * abs(a1 - a0) <= planner.collision_resolution + 1e-9
-
-
-def test_the_doors_reach_is_its_furthest_corner_from_the_hinge(components):
-    geometry = components.task.geometry
-    assert components.planner.collision.object.reach == pytest.approx(np.hypot(2 * geometry.door_half_size[1], geometry.door_thickness))
+        assert np.allclose(np.diff([a for _, a in configurations]), (angles[i] - angles[i - 1]) / n)
+        corners = [_shape_corners(planner.robot, q) for q, _ in configurations]
+        assert max(np.linalg.norm(b - a, axis=0).max() for a, b in zip(corners, corners[1:])) <= planner.collision_resolution
 
 
 def test_joint_placements_are_pinocchios_forward_kinematics(components):

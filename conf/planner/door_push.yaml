@@ -8,7 +8,7 @@ approach_waypoints: 8
 insert_waypoints: 4
 push_waypoints: 24
 max_joint_jump: 0.3              # rad between consecutive waypoints
-collision_resolution: 0.01       # m (> 0): the motions between waypoints are checked for collisions wherever a point of the robot has moved this far relative to the object
+collision_resolution: 0.01       # m (> 0): the motions between waypoints are checked for collisions wherever a point of the robot has moved this far
 max_attempts: 20                 # contact samples per hypothesis
 contact_links: [panda_hand, panda_leftfinger, panda_rightfinger]   # may touch the door
 velocity_scale: 0.5              # of the Panda's joint velocity limits

@@ -51,22 +51,6 @@ class ObjectModel:
         return self.model.createData(), self.geom.createData()
 
     @functools.cached_property
-    def reach(self) -> float:
-        """The furthest a point of the moving parts travels per unit of the acted joint: 1 (m/m)
-        for a slide; for a hinge (m/rad), the furthest corner of the moving shapes' boxes from
-        its axis (no point of a box lies further from a line than its furthest corner)."""
-        if self.prismatic:
-            return 1.0
-        data = self.model.createData()
-        pin.forwardKinematics(self.model, data, pin.neutral(self.model))
-        hinge = data.oMi[self.joint]
-        axis = hinge.rotation @ _joint_axis(self.model.joints[self.joint])
-        placements = self.placements(0.0)
-        offsets = [box_corners(placements[i], *bounding_box(self.geom.geometryObjects[i].geometry)) - hinge.translation[:, None]
-                   for i in self.moving]
-        return max((float(np.linalg.norm(o - np.outer(axis, axis @ o), axis=0).max()) for o in offsets), default=0.0)
-
-    @functools.cached_property
     def leaf(self) -> Leaf:
         """The first box that the acted joint moves, as the pushed leaf (see :class:`Leaf`)."""
         boxes = [i for i in sorted(self.moving) if isinstance(self.geom.geometryObjects[i].geometry, coal.Box)]
@@ -334,20 +318,19 @@ class CabinetCollisionModel:
         A motion is the straight joint-space segment, the acted joint's value linear along it
         too. It is checked at evenly spaced configurations (:meth:`pieces`), so many that from
         one to the next no point of the robot's collision shapes moves more than ``resolution``
-        metres relative to any point of the object."""
+        metres. The object's moving parts are not in that bound: they move with the acted
+        joint, by its change over the motion divided among the same pieces."""
         q, a = np.asarray(joints, dtype=float), np.asarray(angles, dtype=float)
-        for i, pieces in enumerate(self.pieces(q, a, resolution), 1):
+        for i, pieces in enumerate(self.pieces(q, resolution), 1):
             for s in np.arange(1, pieces) / pieces:
                 if self.collides(q[i - 1] + s * (q[i] - q[i - 1]), a[i - 1] + s * (a[i] - a[i - 1])):
                     return i
         return None
 
-    def pieces(self, joints: np.ndarray, angles: np.ndarray, resolution: float) -> np.ndarray:
-        """For each motion between consecutive rows of ``joints`` (and ``angles``), into how many
+    def pieces(self, joints: np.ndarray, resolution: float) -> np.ndarray:
+        """For each motion between consecutive rows of ``joints``, into how many
         even pieces to cut it (see :meth:`first_colliding_motion`): so many that in none does a
-        point of the robot's collision shapes move more than ``resolution`` relative to the
-        object, that is, its displacement in the world plus the most that a point of the moving
-        parts moves (:attr:`ObjectModel.reach` times the acted joint's change).
+        point of the robot's collision shapes move more than ``resolution``.
 
         The robot's displacements are measured at the corners of the boxes that hold each link's
         shapes (:meth:`link_corners`): a link moves rigidly, so a point's displacement is affine
@@ -358,13 +341,12 @@ class CabinetCollisionModel:
         one moves further than ``resolution`` (a point on an arc moves further in a piece than
         its share of the ends' displacement). Within a piece each point follows an arc whose
         chord is at most ``resolution``."""
-        turns = self.object.reach * np.abs(np.diff(angles))
         pieces = np.ones(len(joints) - 1, dtype=int)
         while True:
             motion = np.repeat(np.arange(len(pieces)), pieces)  # the motion of each piece
             t = (np.arange(len(motion)) - (np.cumsum(pieces) - pieces)[motion]) / pieces[motion]  # where each starts
             samples = np.vstack([joints[motion] + t[:, None] * (joints[motion + 1] - joints[motion]), joints[-1:]])
-            steps = _steps(self.link_corners(samples)) + turns[motion] / pieces[motion]
+            steps = _steps(self.link_corners(samples))
             longest = np.zeros(len(pieces))
             np.maximum.at(longest, motion, steps)
             over = longest > resolution

@@ -26,7 +26,7 @@ Pinocchio damped least squares, warm-started along the path, within joint limits
 whose joints jump more than ``max_joint_jump`` rad from the last, or a collision with the
 hypothesised cabinet (the ``contact_links`` may touch the leaf) at a waypoint or on the straight
 joint-space motion between two (the acted joint moving linearly with it; checked wherever a point
-of the robot has moved ``collision_resolution`` metres relative to the object, see
+of the robot has moved ``collision_resolution`` metres, see
 :meth:`plugins.push.collision.CabinetCollisionModel.first_colliding_motion`), rejects the contact
 sample and another is drawn, up to ``max_attempts``. (The tracking policy follows toppra's cubic
 spline through the same waypoints, :mod:`plugins.push.policy`, which keeps close to, not on, these
