@@ -110,7 +110,7 @@ class DrawerCloseTask(CabinetTask):
         drawer_mass: float = 2.0,
         object: dict | None = None,
     ) -> None:
-        self.geometry = self.geometry_type(**geometry) if isinstance(geometry, dict) else geometry
+        self.geometry = geometry if isinstance(geometry, CabinetBody) else self.geometry_type(**geometry)
         self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
         self._user = user_object(object or {})
         self.assets = object_assets(object or {})

@@ -22,6 +22,7 @@ sliding door's free edge.
 from __future__ import annotations
 
 import functools
+import itertools
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, replace
 
@@ -226,14 +227,18 @@ def _closing_faces(closed: pin.SE3, near: pin.SE3, center: np.ndarray, half: np.
     return faces
 
 
-def _corners(placement: pin.SE3, center: np.ndarray, half: np.ndarray) -> np.ndarray:
-    """The eight corners of a box (``center``, ``half`` in its frame) at ``placement``, (8, 3)."""
-    signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
-    return (center + signs * half) @ placement.rotation.T + placement.translation
+#: The signs of a box's eight corners, (3, 8).
+_CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=3))).T
+
+
+def box_corners(placement: pin.SE3, center: np.ndarray, half: np.ndarray) -> np.ndarray:
+    """The corners, (3, 8), of the box ``center`` +- ``half`` in a frame placed at ``placement``."""
+    return placement.rotation @ (center[:, None] + half[:, None] * _CORNERS) + placement.translation[:, None]
 
 
 def _box_corners(obj: ObjectModel, indices, placements: list[pin.SE3]) -> np.ndarray:
-    return np.vstack([_corners(placements[i], *bounding_box(obj.geom.geometryObjects[i].geometry)) for i in indices])
+    """The corners of the boxes of collision objects ``indices`` at ``placements``, (8 n, 3)."""
+    return np.hstack([box_corners(placements[i], *bounding_box(obj.geom.geometryObjects[i].geometry)) for i in indices]).T
 
 
 def _outside(points: np.ndarray, low: np.ndarray, high: np.ndarray) -> float:
