@@ -96,6 +96,26 @@ class ObjectModel:
         """The pushed leaf (:func:`pushed_leaf`)."""
         return pushed_leaf(self)
 
+    @functools.cached_property
+    def reliefs(self) -> np.ndarray:
+        """What stands out of the pushed face (a handle): per other shape the acted joint moves
+        whose box stands out of it, its extent over the face and how far out, in the face's
+        numbers (distance from the hinge's edge, height from the bottom edge): rows of
+        (distance lo, hi, height lo, hi, out), (n, 5)."""
+        leaf = self.leaf
+        placements = self.placements(0.0)
+        to_leaf = placements[leaf.index].inverse()
+        rows = []
+        for i in sorted(self.moving - {leaf.index}):
+            corners = box_corners(to_leaf * placements[i], *bounding_box(self.geom.geometryObjects[i].geometry)).T
+            face = (corners - leaf.center) * leaf.signs
+            distance = face[:, leaf.width] + leaf.half[leaf.width]
+            height = face[:, leaf.height] + leaf.half[leaf.height]
+            out = float(face[:, leaf.normal].max() - leaf.half[leaf.normal])
+            if out > 1e-3:
+                rows.append((distance.min(), distance.max(), height.min(), height.max(), out))
+        return np.array(rows).reshape(-1, 5)
+
 
 def bounding_box(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, np.ndarray]:
     """A shape's box (centre, half-sizes) in its own frame: a box itself, any other its local AABB."""

@@ -55,3 +55,24 @@ def test_a_push_on_a_front_flush_with_its_neighbours_stops_at_the_goal():
     assert np.all(np.diff(path.object_joints[-c.planner.n_push // 2:, 0]) < 0)  # still pushing towards closed
     c.simulator.reset(0)
     assert follow_true_pose_plan(c.simulator, c.planner, c.task) < c.task.success_threshold
+
+
+def test_the_hand_pushes_on_a_handle_squarely_or_not_at_all():
+    """Meta-World's drawer: a U handle (two posts 0.02-0.04 m out, a bar to 0.069 m) stands out
+    of its front. On the bar the hand stands off by the bar's height; with the paddle's edge
+    over the bar but its centre beside it (the bar's rounded side, where the hand slid past and
+    stalled on a post 2 cm short of closed), the contact sample is rejected."""
+    from plugins.push.planner import Contact
+
+    c = _built("object=metaworld_drawer", "simulator=pybullet")
+    planner, cabinet = c.planner, c.task.estimate
+    reliefs = planner.collision.object.reliefs
+    bar = reliefs[np.argmax(reliefs[:, 4])]
+    assert bar[4] == pytest.approx(0.069, abs=1e-3) and len(reliefs) == 3
+    middle, height = (bar[0] + bar[1]) / 2, (bar[2] + bar[3]) / 2
+    assert planner._relief(cabinet, Contact(middle, min(height, 0.06))) == pytest.approx(bar[4])
+    assert planner._relief(cabinet, Contact(bar[1] + 0.02, 0.06)) is None
+    c.simulator.reset(0)
+    assert c.simulator.estimate().object_joints[0] > 0.1
+    result = planner._plan_contact(c.simulator.estimate(), c.task.goal, Contact(bar[1] + 0.02, 0.06))
+    assert str(result) == "a handle's edge under the hand at the contact"

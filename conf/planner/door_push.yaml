@@ -28,6 +28,7 @@ entry_waypoints: 6               # waypoints of the entry's straight line (with 
 paddle:
   offset: 0.100                  # the pushing face's distance from the hand frame (m)
   center: 0.02                   # its centre along the hand's z (m)
+  size: [0.064, 0.092]           # its extent across the hand and along its z (m): what stands out of the face under it (a handle) is pushed instead
 controller:                      # waypoint tracking (plugins.push.policy.TrackingPolicy)
   kp: 0.5
   ki: 1.0

@@ -96,16 +96,19 @@ class Paddle:
     """The face of the hand that pushes: the end of the gripper housing on the hand's +y side.
 
     ``offset`` is that face's distance from the hand frame along +y, ``center`` the height of
-    its middle along the hand's z. It reaches further out than the wrist (links 6 and 7, about
-    0.045-0.06 m from the wrist axis), so the hand, not the wrist, touches the door.
+    its middle along the hand's z, ``size`` its extent across the hand (its x) and along its z.
+    It reaches further out than the wrist (links 6 and 7, about 0.045-0.06 m from the wrist axis),
+    so the hand, not the wrist, touches the door.
     """
 
     offset: float = 0.100
     center: float = 0.02
+    size: tuple[float, float] = (0.064, 0.092)
 
     def __post_init__(self) -> None:
         number("planner.paddle.offset", self.offset, 0)
         number("planner.paddle.center", self.center)
+        object.__setattr__(self, "size", tuple(vector("planner.paddle.size", self.size, 2)))
 
 
 def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
@@ -222,7 +225,10 @@ class PushPlanner:
         cabinet: Cabinet = hypothesis.objects
         self.collision.set_cabinet(cabinet)
         start_angle = float(hypothesis.object_joints[0])
-        first, *targets = self._line_targets(cabinet, start_angle, contact)
+        relief = self._relief(cabinet, contact)
+        if relief is None:
+            return Failure("a handle's edge under the hand", "at the contact")
+        first, *targets = self._line_targets(cabinet, start_angle, contact, relief)
         entry = 0 if self.entry_offset is None else self.n_entry  # the lines' first waypoints that are the entry's
         segments = ["on the approach"] * (self.n_approach + 1) + [f"on the {'entry' if j + 1 < entry else 'insert'}"
                                                                   for j in range(len(targets))]
@@ -237,7 +243,7 @@ class PushPlanner:
         end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
         # The push's targets are made as the IK reaches them: a sample rejected early makes no more.
-        pushes = (self._hand_target(cabinet, a, contact, 0.0) for a in push_angles)
+        pushes = (self._hand_target(cabinet, a, contact, relief) for a in push_angles)
         angles += list(push_angles)
         segments += ["on the push"] * self.n_push
         for target in itertools.chain(targets, pushes):
@@ -309,10 +315,10 @@ class PushPlanner:
         placement = self.collision.world_placements(cabinet, angle)[leaf.index]
         return np.array([placement.act(leaf.point(d, h, self.face)) for d in (0.0, width) for h in (0.0, height)])
 
-    def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact) -> list[pin.SE3]:
+    def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact, relief: float) -> list[pin.SE3]:
         """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
         any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
-        insert = [self._hand_target(cabinet, angle, contact, self.approach_offset * (1 - t))
+        insert = [self._hand_target(cabinet, angle, contact, relief + self.approach_offset * (1 - t))
                   for t in np.linspace(0, 1, self.n_insert + 1)]
         if self.entry_offset is None:
             return insert
@@ -329,6 +335,23 @@ class PushPlanner:
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
+
+    def _relief(self, cabinet: Cabinet, contact: Contact) -> float | None:
+        """How far what stands out of the outer face under the paddle (a handle:
+        :attr:`plugins.object_model.ObjectModel.reliefs`) keeps the paddle off the face: the hand
+        pushes on the tallest such part. None where the contact point is not on that part: the
+        paddle's edge would meet it, on a box that only bounds it (a bar's rounded side), and slip."""
+        reliefs = self.collision.model_of(cabinet).reliefs
+        if self.face != 1 or not len(reliefs):
+            return 0.0
+        width, height = (size / 2 for size in self.paddle.size)
+        d, h = contact.distance, contact.height
+        overlaps = (reliefs[:, 0] < d + width) & (reliefs[:, 1] > d - width) & (reliefs[:, 2] < h + height) & (reliefs[:, 3] > h - height)
+        under = reliefs[overlaps]
+        if not len(under):
+            return 0.0
+        d0, d1, h0, h1, out = under[np.argmax(under[:, 4])]
+        return float(out) if d0 <= d <= d1 and h0 <= h <= h1 else None
 
     def _ghost(self, cabinet: Cabinet, angle: float) -> list[dict]:
         """The hypothesised object's boxes (for recordings; a shape other than a box as its
