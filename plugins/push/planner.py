@@ -176,6 +176,7 @@ class PushPlanner:
             (lo * extent, hi * extent) for (lo, hi), extent in zip(self.contact_fractions, size))
         self._face = size
         self._checked = self.widen is None  # the ranges are checked on the estimate at the first plan
+        self._clear: dict[tuple, bool] = {}  # _clear_samples' answers
 
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
@@ -192,7 +193,7 @@ class PushPlanner:
             self._widen_unless_planned(hypothesis, goal)
         causes: Counter[Failure] = Counter()
         for _ in range(self.max_attempts):
-            contact = self._sample(rng)
+            contact = self._draw(hypothesis.objects, rng)
             path = self._plan_contact(hypothesis, goal, contact)
             if isinstance(path, Path):
                 return path
@@ -207,10 +208,21 @@ class PushPlanner:
         first plan (from the episode's start: the same in every worker)."""
         self._checked = True
         estimate, rng = replace(state, objects=self.task.estimate), np.random.default_rng(0)
-        if not any(isinstance(self._plan_contact(estimate, goal, self._sample(rng)), Path) for _ in range(self.max_attempts)):
+        if not any(isinstance(self._plan_contact(estimate, goal, self._draw(estimate.objects, rng)), Path)
+                   for _ in range(self.max_attempts)):
             assert self.widen is not None
             lo, hi = self.widen
             self.contact_distance, self.contact_height = ((lo * extent, hi * extent) for extent in self._face)
+
+    def _draw(self, cabinet: Cabinet, rng: np.random.Generator) -> Contact:
+        """A contact sample where the paddle may push (:meth:`_relief`): drawn again, up to 100
+        times, where it may not, so that a handle narrows where contacts go rather than using up
+        ``max_attempts`` (the last draw is returned for the planner to reject)."""
+        for _ in range(100):
+            contact = self._sample(rng)
+            if self._relief(cabinet, contact) is not None:
+                break
+        return contact
 
     def _sample(self, rng: np.random.Generator) -> Contact:
         return Contact(distance=float(rng.uniform(*self.contact_distance)), height=float(rng.uniform(*self.contact_height)))
@@ -338,20 +350,37 @@ class PushPlanner:
 
     def _relief(self, cabinet: Cabinet, contact: Contact) -> float | None:
         """How far what stands out of the outer face under the paddle (a handle:
-        :attr:`plugins.object_model.ObjectModel.reliefs`) keeps the paddle off the face: the hand
-        pushes on the tallest such part. None where the contact point is not on that part: the
-        paddle's edge would meet it, on a box that only bounds it (a bar's rounded side), and slip."""
+        :attr:`plugins.object_model.ObjectModel.reliefs`) keeps the paddle off the face, or None
+        to reject the sample. The paddle keeps clear of handles where the contact ranges hold
+        samples clear of them all (a handle's round bar turns a push aside); where none are (a
+        drawer front that is mostly handle), it pushes squarely on the tallest part under it,
+        the contact point on that part: with only its edge over it, it would slip past the bar's
+        rounded side."""
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0
-        width, height = (size / 2 for size in self.paddle.size)
-        d, h = contact.distance, contact.height
-        overlaps = (reliefs[:, 0] < d + width) & (reliefs[:, 1] > d - width) & (reliefs[:, 2] < h + height) & (reliefs[:, 3] > h - height)
-        under = reliefs[overlaps]
+        under = reliefs[self._under(reliefs, contact.distance, contact.height)]
         if not len(under):
             return 0.0
+        if self._clear_samples(reliefs, self.contact_distance, self.contact_height):
+            return None
         d0, d1, h0, h1, out = under[np.argmax(under[:, 4])]
-        return float(out) if d0 <= d <= d1 and h0 <= h <= h1 else None
+        return float(out) if d0 <= contact.distance <= d1 and h0 <= contact.height <= h1 else None
+
+    def _under(self, reliefs: np.ndarray, distance, height) -> np.ndarray:
+        """Which ``reliefs`` the paddle, centred at the contact point(s), overlaps."""
+        width, half = (size / 2 for size in self.paddle.size)
+        return ((reliefs[:, 0] < distance + width) & (reliefs[:, 1] > distance - width)
+                & (reliefs[:, 2] < height + half) & (reliefs[:, 3] > height - half))
+
+    def _clear_samples(self, reliefs: np.ndarray, distance: tuple[float, float], height: tuple[float, float]) -> bool:
+        """Whether a 21 x 21 grid over the contact ranges holds a point whose paddle overlaps no
+        relief (kept per object model and ranges: asked at every sample)."""
+        key = (id(reliefs), distance, height)
+        if key not in self._clear:
+            grid = itertools.product(np.linspace(*distance, 21), np.linspace(*height, 21))
+            self._clear[key] = any(not self._under(reliefs, d, h).any() for d, h in grid)
+        return self._clear[key]
 
     def _ghost(self, cabinet: Cabinet, angle: float) -> list[dict]:
         """The hypothesised object's boxes (for recordings; a shape other than a box as its
