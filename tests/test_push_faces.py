@@ -44,10 +44,10 @@ def test_the_contact_ranges_widen_where_none_of_their_samples_plans_the_estimate
 
 
 def test_a_push_on_a_front_flush_with_its_neighbours_stops_at_the_goal():
-    """LIBERO's wooden cabinet: its top drawer's front closes flush with the middle one's, so
+    """LIBERO's short cabinet: its top drawer's 4 cm front closes flush with the middle one's, so
     pushing it 1 cm past closed would drive the hand into that front; the push ends once the
     opening is within the goal's tolerance, and the true-pose plan shuts the drawer."""
-    c = _built("object=libero_wooden_cabinet", "simulator=pybullet")
+    c = _built("object=libero_short_cabinet", "simulator=pybullet")
     c.simulator.reset(0)
     path = c.planner.plan(c.planner.sample_world(c.simulator.estimate(), stream(0)), c.task.goal, stream(1))
     end = float(path.object_joints[-1, 0])
@@ -76,3 +76,19 @@ def test_the_hand_pushes_on_a_handle_squarely_or_not_at_all():
     assert c.simulator.estimate().object_joints[0] > 0.1
     result = planner._plan_contact(c.simulator.estimate(), c.task.goal, Contact(bar[1] + 0.02, 0.06))
     assert str(result) == "a handle's edge under the hand at the contact"
+
+
+def test_contacts_keep_clear_of_a_handle_where_the_ranges_allow():
+    """Franka Kitchen's left door: its handle's round bar (0.105 m out, near the free edge) turned
+    pushes on it aside; the door's face has room clear of it, so a contact under the handle is
+    refused and every drawn contact keeps the paddle off it."""
+    from plugins.push.planner import Contact
+
+    c = _built("object=kitchen_left_door", "simulator=pybullet")
+    planner, cabinet = c.planner, c.task.estimate
+    bar = planner.collision.object.reliefs[np.argmax(planner.collision.object.reliefs[:, 4])]
+    assert bar[4] == pytest.approx(0.105, abs=1e-3)
+    assert planner._relief(cabinet, Contact((bar[0] + bar[1]) / 2, (bar[2] + bar[3]) / 2)) is None
+    rng = stream(0)
+    drawn = [planner._draw(cabinet, rng) for _ in range(50)]
+    assert all(planner._relief(cabinet, contact) == 0.0 for contact in drawn)
