@@ -353,9 +353,9 @@ class PushPlanner:
         :attr:`plugins.object_model.ObjectModel.reliefs`) keeps the paddle off the face, or None
         to reject the sample. The paddle keeps clear of handles where the contact ranges hold
         samples clear of them all (a handle's round bar turns a push aside); where none are (a
-        drawer front that is mostly handle), it pushes squarely on the tallest part under it,
-        the contact point on that part: with only its edge over it, it would slip past the bar's
-        rounded side."""
+        drawer front that is mostly handle), it pushes squarely on the tallest part under it, the
+        contact point within the middle half of that part's box: nearer its edge, the paddle
+        meets a post's or a bar's rounded side (the box only bounds it) and slips past."""
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0
@@ -365,7 +365,8 @@ class PushPlanner:
         if self._clear_samples(reliefs, self.contact_distance, self.contact_height):
             return None
         d0, d1, h0, h1, out = under[np.argmax(under[:, 4])]
-        return float(out) if d0 <= contact.distance <= d1 and h0 <= contact.height <= h1 else None
+        central = abs(contact.distance - (d0 + d1) / 2) <= (d1 - d0) / 4 and abs(contact.height - (h0 + h1) / 2) <= (h1 - h0) / 4
+        return float(out) if central else None
 
     def _under(self, reliefs: np.ndarray, distance, height) -> np.ndarray:
         """Which ``reliefs`` the paddle, centred at the contact point(s), overlaps."""
