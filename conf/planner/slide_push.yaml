@@ -8,6 +8,6 @@ defaults:
 contact_distance: [0.6, 0.9]
 contact_height: [0.3, 0.7]
 push_past: 0.01                  # the last waypoint pushes the edge this far past closed (m)
-max_attempts: 5
+max_attempts: 20                 # contact samples per hypothesis: on a 6 cm edge few plan (Kitchen's slide cabinet)
 controller:
   object_weight: 2.0             # weight of the door's opening (m) when locating the robot on the plan
