@@ -40,7 +40,7 @@ def env():
 
 
 def test_every_skill_is_registered():
-    assert SKILLS == ["door_close", "door_open", "drawer_close"]
+    assert SKILLS == ["door_close", "door_open", "drawer_close", "slide_close"]
     assert {mpl.gym.env_id(s) for s in SKILLS} <= set(gym.registry)
     assert mpl.gym.env_id("drawer_close") == "mpl/DrawerClose-v0"
 
