@@ -64,8 +64,6 @@ class Layout:
     def root(self, position: np.ndarray, yaw: float) -> tuple[np.ndarray, float]:
         """The root frame's position and yaw in the world where the object frame stands at
         ``position`` and ``yaw`` (the same values for the identity layout)."""
-        if self.yaw == 0.0 and not any(self.origin):
-            return position, yaw
         return np.asarray(position) - rot_z(yaw) @ np.asarray(self.origin), yaw - self.yaw
 
 

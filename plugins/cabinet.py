@@ -126,7 +126,7 @@ class Environment:
         (:meth:`plugins.articulated.Layout.root`)."""
         pose = self.cabinet.pose
         position, yaw = self.object.layout.root(pose.position, pose.yaw)
-        return pose if position is pose.position else CabinetPose(position, yaw)
+        return CabinetPose(position, yaw)
 
     @property
     def objects(self) -> Cabinet:

@@ -5,8 +5,9 @@ hulls, capsules added apart) that the planner collides the Panda with. :func:`la
 from the same model, what the task needs to drive any file alike (:class:`plugins.articulated.Layout`):
 
 - **closed limit**: of the acted joint's two limits, the one where the parts it moves stand
-  nearest the object's static part (the shapes fixed to its root) (the mean distance of their bounding boxes' corners from the
-  static part's bounding box: 0 inside it); ``task.object.closed=lower|upper`` overrides;
+  nearest the object's static part, the shapes fixed to its root (the mean distance of their
+  bounding boxes' corners from the static part's bounding box: 0 inside it);
+  ``task.object.closed=lower|upper`` overrides;
 - **front**: the normal of the pushed part's largest face, turned to the side it opens towards
   (for a part that opens along that face, a sliding door, away from the static part's bounding
   box's centre); ``task.object.front=+x|-x|+y|-y`` overrides. The object frame's origin is the
@@ -67,10 +68,8 @@ class ObjectModel:
 
     def raw_placements(self, joint_value: float) -> list[pin.SE3]:
         """:meth:`placements` with the acted joint at ``joint_value`` as the file numbers it."""
-        q = np.array(self.rest)
-        q[self.model.joints[self.joint].idx_q] = joint_value
         data, gdata = self._data
-        pin.forwardKinematics(self.model, data, q)
+        pin.forwardKinematics(self.model, data, self._configuration(joint_value))
         pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
         return [gdata.oMg[i].copy() for i in range(self.geom.ngeoms)]
 
@@ -83,12 +82,16 @@ class ObjectModel:
         """The link that collision object ``index`` belongs to."""
         return self.model.frames[self.geom.geometryObjects[index].parentFrame].name
 
+    def _configuration(self, joint_value: float) -> np.ndarray:
+        """The object's configuration: the acted joint at ``joint_value``, every other at rest."""
+        q = np.array(self.rest)
+        q[self.model.joints[self.joint].idx_q] = joint_value
+        return q
+
     def joint_placement(self) -> pin.SE3:
         """The acted joint's frame in the root frame, the object closed."""
         data = self.model.createData()
-        q = np.array(self.rest)
-        q[self.model.joints[self.joint].idx_q] = self.layout.value(0.0)
-        pin.forwardKinematics(self.model, data, q)
+        pin.forwardKinematics(self.model, data, self._configuration(self.layout.value(0.0)))
         return data.oMi[self.joint].copy()
 
     @functools.cached_property
@@ -127,9 +130,9 @@ def bounding_box(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, np.ndarr
 
 
 def _joint_axis(joint: pin.JointModel) -> np.ndarray:
-    """A revolute or prismatic joint's axis in its own frame."""
+    """A revolute joint's axis in its own frame."""
     name = joint.shortname()
-    if name.startswith(("JointModelR", "JointModelP")) and name[-1] in "XYZ":
+    if name.startswith("JointModelR") and name[-1] in "XYZ":
         return np.eye(3)[("XYZ").index(name[-1])]
     if hasattr(joint, "extract"):
         joint = joint.extract()
@@ -271,6 +274,12 @@ def _static(obj: ObjectModel) -> list[int]:
     return [i for i, g in enumerate(obj.geom.geometryObjects) if g.parentJoint == 0]
 
 
+def _reference(obj: ObjectModel) -> list[int]:
+    """What the front and the object frame are read against: the static part, else (a file with
+    no shape on its root) every collision object."""
+    return _static(obj) or list(range(obj.geom.ngeoms))
+
+
 def closed_limit(obj: ObjectModel, lower: float, upper: float, closed: str, source: str) -> float:
     """The acted joint's closed limit (see the module docstring)."""
     if closed != "auto":
@@ -299,7 +308,7 @@ def _front_yaw(obj: ObjectModel, leaf: Leaf, front: str, source: str) -> float:
     if abs(normal @ opens) > 0.1 * np.linalg.norm(opens):  # the side it opens towards
         normal *= np.sign(normal @ opens)
     else:  # it opens along its face (a sliding door): the side away from the root's shapes
-        corners = _box_corners(obj, _static(obj) or range(obj.geom.ngeoms), obj.placements(0.0))
+        corners = _box_corners(obj, _reference(obj), obj.placements(0.0))
         normal *= 1.0 if normal @ (centre - (corners.min(axis=0) + corners.max(axis=0)) / 2) >= 0 else -1.0
     if np.hypot(normal[0], normal[1]) < 0.5:
         raise ConfigError(f"task.object.front: the pushed part of {source} faces up or down; give one of {list(FRONTS)[1:]}")
@@ -310,8 +319,7 @@ def _front_yaw(obj: ObjectModel, leaf: Leaf, front: str, source: str) -> float:
 
 def _origin(obj: ObjectModel, yaw: float) -> tuple[float, float, float]:
     """The bottom centre of the static part's front, in the root frame turned by ``yaw``."""
-    static = _static(obj) or range(obj.geom.ngeoms)
-    corners = _box_corners(obj, static, obj.placements(0.0)) @ rot_z(yaw)  # rows: rot_z(yaw).T @ corner
+    corners = _box_corners(obj, _reference(obj), obj.placements(0.0)) @ rot_z(yaw)  # rows: rot_z(yaw).T @ corner
     low, high = corners.min(axis=0), corners.max(axis=0)
     return float(high[0]), float((low[1] + high[1]) / 2), float(low[2])
 

@@ -152,6 +152,7 @@ class CabinetCollisionModel:
             for p, res in zip(self.geom.collisionPairs, self.data.collisionResults)
             if res.isCollision()
         ]
+
     def first_colliding_motion(self, joints: Sequence[np.ndarray], angles: Sequence[float],
                                resolution: float) -> int | None:
         """The first ``i`` whose motion from waypoint ``i - 1`` to ``i`` collides between them, or

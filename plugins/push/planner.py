@@ -376,8 +376,8 @@ class PushPlanner:
 
     def _clear_samples(self, reliefs: np.ndarray, distance: tuple[float, float], height: tuple[float, float]) -> bool:
         """Whether a 21 x 21 grid over the contact ranges holds a point whose paddle overlaps no
-        relief (kept per object model and ranges: asked at every sample)."""
-        key = (id(reliefs), distance, height)
+        relief (kept per reliefs and ranges: asked at every sample)."""
+        key = (reliefs.tobytes(), distance, height)
         if key not in self._clear:
             grid = itertools.product(np.linspace(*distance, 21), np.linspace(*height, 21))
             self._clear[key] = any(not self._under(reliefs, d, h).any() for d, h in grid)
