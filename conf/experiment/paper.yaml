@@ -31,3 +31,7 @@ paper:
   image_method: learned_f3  # the image pipeline's method (features f3), set against paper.method
   image_goals: [[0.10, 0.99], [0.15, 0.95]]   # its goals: [uncertainty, success] pairs
   compare_at: 0.10          # the task.uncertainty where the reports make their single comparisons (the paper's +-10 cm)
+  # The per-object pipeline's (+experiment=objects):
+  objects: null             # object= options (conf/object/, or an outside package's) to run; null: every one
+  simulators: [sapien, mujoco, pybullet]   # simulator= options it runs each in
+  objects_at: 0.05          # the task.uncertainty of its ablation, collection and learned method

@@ -15,6 +15,7 @@ from omegaconf import DictConfig
 
 from mpl.jobs import baselines, efficiency
 from mpl.jobs.images import IMAGES
+from mpl.jobs.objects import OBJECTS
 from mpl.jobs.paper import PAPER
 from mpl.jobs.steps import Pipeline, chain, run_pipeline
 from mpl.jobs.transfer import TRANSFER
@@ -23,6 +24,7 @@ PIPELINES: dict[str, Pipeline] = {
     "paper": PAPER,
     "transfer": TRANSFER,
     "images": IMAGES,
+    "objects": OBJECTS,
     "data_efficiency": efficiency.EFFICIENCY,
     "baselines": Pipeline(chain(baselines.baseline_steps, efficiency.efficiency_steps),  # "collect" is the same step
                           functools.partial(baselines.write_baseline_report, appendix=efficiency.appendix)),

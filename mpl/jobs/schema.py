@@ -188,9 +188,15 @@ class Paper:
     image_method: str = MISSING
     image_goals: list[list[float]] = MISSING
     compare_at: float = MISSING
+    objects: Optional[list[str]] = MISSING
+    simulators: list[str] = MISSING
+    objects_at: float = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
+        number("paper.objects_at", self.objects_at, 0)
+        if not self.simulators:
+            raise ConfigError("paper.simulators must name at least one simulator= option, got []")
         integer("paper.cores", self.cores, 1, optional=True)
         number("paper.compare_at", self.compare_at, 0)
         if not self.methods:
