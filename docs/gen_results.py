@@ -74,6 +74,8 @@ RESULTS: dict[str, Result] = {
                        "outputs/paper/cabinet_door/transfer_report.md"),
     "images": Result("Depth images (F3), closing a door", ("+experiment=images",),
                      "outputs/paper/cabinet_door/images_report.md"),
+    "objects": Result("The method on each object", ("+experiment=objects", "tracking.enabled=false"),
+                      "outputs/paper/cabinet_door/objects_report.md"),
     "ablation-mujoco": _sweep("Ablation in MuJoCo, closing a door", "ablation-mujoco", "+experiment=ablation", "simulator=mujoco"),
     "ablation-pybullet": _sweep("Ablation in PyBullet, closing a door", "ablation-pybullet", "+experiment=ablation",
                                 "simulator=pybullet"),

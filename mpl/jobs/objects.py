@@ -116,14 +116,14 @@ def simulator_table(results: Results, table_rows: list[tuple[str, str, list[str]
     against RandProgress, and the true-pose episode time (s, and against its skill's generated object)."""
     folders = tuple(results.folders.items())
     head = ["object", "skill", "true pose", *ARMS.values(), learned.label, f"{learned.label} - 10, progress",
-            "episode s (x generated)"]
+            "episode time (s)", "episode time (x generated)"]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for name, skill, _ in table_rows:
         c, ref = _cells(folders, name, sim, learned), _cells(folders, f"generated_{skill}", sim, learned)
         versus = part("", paired_bootstrap(sample(c["learned"], "success"), sample(c["arms"]["multi/progress"], "success")), "+.2f")
         lines.append(f"| {name} | {skill} | {c['true']:.2f} | " + " | ".join(
             f"{c['arms'][a]['success_rate']:.2f}" for a in ARMS) + f" | {c['learned']['success_rate']:.2f} | "
-            f"{versus.text}: {versus.verdict} | {c['time']:.3f} (x{c['time'] / ref['time']:.2f}) |")
+            f"{versus.text}: {versus.verdict} | {c['time']:.3f} | x{c['time'] / ref['time']:.2f} |")
     return lines
 
 
