@@ -51,6 +51,7 @@ class LearnedSelector:
         self.features = features
         self.history = features.history
         self.image_shape = self.model.image_shape
+        self._numpy = self.model.numpy_predict()  # a selection's few rows: numpy's forward pass, a tenth of torch's
 
     def best(
         self, history: Sequence[Observation], ensemble: Sequence[PlanPolicy], rng: np.random.Generator
@@ -63,7 +64,8 @@ class LearnedSelector:
             depth = history[-1].depth
             assert depth is not None, "a selector that reads images is built with a camera (check_images)"
             image = self.features.image(depth[None])
-        return self.model.predict(self.features(windows, contexts), image)
+        x = self.features(windows, contexts)
+        return self.model.predict(x, image) if self._numpy is None else self._numpy(x)
 
 
 class OracleSelector:

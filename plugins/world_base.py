@@ -6,8 +6,17 @@ object's URDF and root pose), the acted joint's initial value and the robot's es
 Here: one fresh world per ``reset(seed)``, the robot's estimate (and, apart, the privileged
 truth that only ceilings read), and the control period: one
 timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
-``round(control_dt / timestep)`` physics steps, across which the joint-drive targets move
-linearly from the last action to the new one.
+``round(control_dt / timestep)`` physics steps. The control law (``simulator.control``, one of
+:data:`CONTROLS`) says what the arm's drives do across them:
+
+- ``drive`` (the default): the engine's own joint drives get the action as their targets once
+  per timestep, and the engine steps all its physics steps in one go; gravity on the robot is the
+  engine's business (each engine says how). What Python does per timestep does not grow with
+  the number of physics steps.
+- ``substep``: the joint-drive targets move linearly from the last action to the new one, set
+  anew at every physics step (:meth:`ArticulatedObjectWorld._substep`; in PyBullet a Python drive
+  law with its gravity torques at every physics step): the law the project ran before ``drive``,
+  kept for comparison.
 
 Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;
 given a ``camera`` (:class:`plugins.sensors.DepthCamera`, ``sensors=depth``) its observations then
@@ -29,11 +38,14 @@ from typing import ClassVar
 import numpy as np
 
 from mpl.core.checks import ConfigError, number, vector
-from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldSnapshot, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
 from plugins.sensors import DepthCamera
+
+
+#: The control laws (``simulator.control``): see the module docstring.
+CONTROLS = ("drive", "substep")
 
 
 def without_visuals(text: str) -> str:
@@ -64,17 +76,22 @@ class ArticulatedObjectWorld(ABC):
         stiffness: float = 1000.0,
         damping: float = 100.0,
         force_limit: float = 100.0,
+        control: str = "drive",
         camera: DepthCamera | None = None,
     ) -> None:
         if camera is not None and not self.renders:
             raise ConfigError(f"{type(self).__name__} cannot render ({self.no_render_reason}): it takes no camera")
         self.camera = camera
         self.task = task
+        self._reference = np.asarray(task.reference_orientation, dtype=float)
         self.home = np.array(vector("simulator.home", home, len(panda.ARM_JOINTS)))
         self.timestep = number("simulator.timestep", timestep, 0, ends="(]")
         self.substeps = max(1, round(number("simulator.control_dt", control_dt, self.timestep) / self.timestep))
         self.control_dt = self.substeps * self.timestep
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
+        if control not in CONTROLS:
+            raise ConfigError(f"simulator.control must be one of {list(CONTROLS)}, got {control!r}")
+        self.control = control
         self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
                            (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
         self.env: ObjectEnvironment | None = None
@@ -85,9 +102,13 @@ class ArticulatedObjectWorld(ABC):
         self._actions: list[np.ndarray] = []  # executed since the reset: what a replay repeats
 
     def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
-        """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
-        quat = hemisphere(np.asarray(quat_wxyz, dtype=float), self.task.reference_orientation)
-        return np.concatenate([np.asarray(position, dtype=float), quat])
+        """The observed end-effector pose, its quaternion in the task's reference hemisphere
+        (:func:`mpl.core.geometry.hemisphere`'s, for one quaternion at a third of its cost)."""
+        pose = np.empty(7)
+        pose[:3], pose[3:] = position, quat_wxyz
+        if pose[3:] @ self._reference < 0:
+            pose[3:] *= -1.0
+        return pose
 
     def reset(self, seed: int) -> None:
         """A fresh world for environment ``seed``: the robot at home, the object at its initial joint value."""
@@ -133,14 +154,17 @@ class ArticulatedObjectWorld(ABC):
         return WorldState(obs.joints, obs.object_joints, self.env.objects)
 
     def execute(self, action: np.ndarray) -> None:
-        """One timestep: drive the arm towards the joint targets ``action``."""
-        action = np.asarray(action, dtype=float)
+        """One timestep: drive the arm towards the joint targets ``action`` (under ``control``)."""
+        action = np.array(action, dtype=float)  # a copy: the world keeps it
         if action.shape != self.home.shape or not np.isfinite(action).all():
             raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
-        targets = self._target + self._fractions[:, None] * (action - self._target)  # np.outer's values
-        for row in targets.tolist():
-            self._substep(row)
-        self._target = action.copy()
+        if self.control == "drive":
+            self._drive(action.tolist())
+        else:
+            targets = self._target + self._fractions[:, None] * (action - self._target)  # np.outer's values
+            for row in targets.tolist():
+                self._substep(row)
+        self._target = action
         self._state_id += 1
         self._actions.append(self._target)
 
@@ -182,8 +206,13 @@ class ArticulatedObjectWorld(ABC):
         the task's ``initial_object_joints``."""
 
     @abstractmethod
+    def _drive(self, targets: list[float]) -> None:
+        """Control law ``drive``: set the arm's drive targets once and advance the physics by
+        ``substeps`` physics steps."""
+
+    @abstractmethod
     def _substep(self, targets: list[float]) -> None:
-        """Set the arm's drive targets and advance the physics by one ``timestep``."""
+        """Control law ``substep``: set the arm's drive targets and advance the physics by one ``timestep``."""
 
     def observe(self) -> Observation:
         """Algorithm 1's observe: the robot's and the object's state, and the camera's depth image if any."""

@@ -6,3 +6,4 @@ control_dt: 0.05             # one timestep of Algorithm 1: 200 timesteps are 10
 stiffness: 1000.0            # joint drive stiffness
 damping: 100.0               # joint drive damping
 force_limit: 100.0           # joint drive force limit
+control: drive                   # drive: PhysX's drive targets set once a timestep, 12 physics steps after it | substep: the targets interpolated and set at every physics step (the law before drive; plugins/world_base.py)

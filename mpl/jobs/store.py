@@ -22,7 +22,9 @@ its key promises, is a miss: it is deleted, recomputed and rewritten, and counte
 from __future__ import annotations
 
 import functools
+import hashlib
 import inspect
+import io
 import os
 import pickle
 import time
@@ -106,13 +108,19 @@ def _describe(meta: Mapping[str, Any]) -> str:
 Provenance = Callable[[], Mapping[str, Any]]
 
 
+def _hash(data: bytes | memoryview) -> bytes:
+    return hashlib.blake2b(data, digest_size=16).digest()
+
+
 class _PickleDir:
     """Entries written once: an entry is the pickle of its metadata (``identity``, a digest of
     the value's content, and ``provenance``: code, config digest, command, pid, time) followed by
     the pickle of the value. Writing under a key that holds a value of another identity raises
     :class:`KeyConflict`; one of the same identity is left as it is, or, with ``refresh``,
     replaced by the new value (equal in what it decides, e.g. a plan with what running it
-    computed)."""
+    computed). A refreshing store remembers a hash of each value's pickle it read or wrote in this
+    process: writing the very same bytes under that key again is skipped (a plan loaded and run
+    again computes nothing new, and re-saving it cost more than the rest of its episode's bookkeeping)."""
 
     def __init__(self, root: Path, valid: Callable[[str, Any], bool], packages: Iterable[str] = (),
                  identity: Callable[[Any], str] = value_digest, provenance: Provenance = dict,
@@ -124,6 +132,7 @@ class _PickleDir:
         self._provenance = provenance
         self.refresh = refresh
         self.unreadable = 0
+        self._held: dict[str, bytes] = {}  # key -> hash of the value's pickle this process read or wrote
 
     @functools.cached_property
     def provenance(self) -> Mapping[str, Any]:
@@ -138,9 +147,12 @@ class _PickleDir:
         """The entry for ``key``, or None: absent, unreadable, or not what ``key`` promises."""
         path = self._path(key)
         try:
-            with path.open("rb") as f:
+            with io.BytesIO(path.read_bytes()) as f:
                 _TrustedUnpickler(f, self.packages).load()  # the metadata
+                start = f.tell()
                 value = _TrustedUnpickler(f, self.packages).load()
+                if self.refresh:
+                    self._held[key] = _hash(f.getbuffer()[start:])
             if self.valid(key, value):
                 return value
         except FileNotFoundError:
@@ -177,6 +189,10 @@ class _PickleDir:
     def put(self, key: str, value: Any) -> None:
         """Write ``value`` under ``key`` once (see the class docstring), atomically: a reader sees
         a whole entry or none, and of two processes writing one key the second compares."""
+        data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+        held = _hash(data) if self.refresh else b""
+        if self.refresh and self._held.get(key) == held:
+            return
         path = self._path(key)
         provenance = {**self.provenance, "pid": os.getpid(), "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         meta = {"identity": self.identity(value), "provenance": provenance}
@@ -188,15 +204,18 @@ class _PickleDir:
         try:
             with tmp.open("wb") as f:
                 pickle.dump(meta, f, protocol=pickle.HIGHEST_PROTOCOL)
-                pickle.dump(value, f, protocol=pickle.HIGHEST_PROTOCOL)
+                f.write(data)
             if stored is None:
                 try:
                     os.link(tmp, path)  # fails if the key was written meanwhile
-                    return
                 except FileExistsError:
                     if self._keeps(key, self._meta(path), meta):
                         return
-            os.replace(tmp, path)  # an equal value refreshed, or an unreadable entry replaced
+                    os.replace(tmp, path)  # an equal value refreshed
+            else:
+                os.replace(tmp, path)  # an equal value refreshed, or an unreadable entry replaced
+            if self.refresh:
+                self._held[key] = held
         finally:
             tmp.unlink(missing_ok=True)
 

@@ -86,6 +86,13 @@ class Regressor(nn.Module):
         pixels = None if image is None else torch.as_tensor(image, dtype=torch.float32)
         return self(torch.as_tensor(np.atleast_2d(x), dtype=torch.float32), pixels).numpy()
 
+    def numpy_predict(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        """:meth:`predict` for a model that reads no image, as a numpy function of its weights as
+        they are now (eval mode: batch norm folded into the layer before it), in float64: on the
+        few rows of a selection it costs a tenth of torch's call; its numbers are torch's to float
+        tolerance. None where the model reads images (then :meth:`predict`)."""
+        return None
+
     def digest(self) -> str:
         """A hash of the spec and every weight: equal for equal models, wherever they were loaded from."""
         h = hashlib.sha256(json.dumps(self.spec(), sort_keys=True).encode())
@@ -136,6 +143,32 @@ class ProgressRegressor(Regressor):
             x = torch.cat([x, code.expand(len(x), -1)], dim=-1)
         return self.net(x).squeeze(-1)
 
+    def numpy_predict(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        if self.encoder is not None:
+            return None
+        layers: list[list[np.ndarray]] = []  # [weight (in, out), bias], one per Linear
+        for module in self.net:
+            if isinstance(module, nn.Linear):
+                layers.append([module.weight.detach().double().numpy().T.copy(), module.bias.detach().double().numpy()])
+            elif isinstance(module, nn.BatchNorm1d):  # y = (x - mean) * gamma / sqrt(var + eps) + beta
+                var = cast(torch.Tensor, module.running_var).double().numpy()
+                mean = cast(torch.Tensor, module.running_mean).double().numpy()
+                scale = module.weight.detach().double().numpy() / np.sqrt(var + module.eps)
+                weight, bias = layers[-1]
+                layers[-1] = [weight * scale, (bias - mean) * scale + module.bias.detach().double().numpy()]
+        mean, std = self.mean.double().numpy(), self.std.double().numpy()
+        last = len(layers) - 1
+
+        def predict(x: np.ndarray) -> np.ndarray:
+            h = (np.atleast_2d(x) - mean) / std
+            for i, (weight, bias) in enumerate(layers):
+                h = h @ weight + bias
+                if i < last:
+                    np.maximum(h, 0.0, out=h)
+            return h[:, 0]
+
+        return predict
+
     def spec(self) -> dict:
         return {"format": MODEL_FORMAT, "input_dim": self.input_dim, "hidden": self.hidden,
                 "layers": self.layers, "feature_set": self.feature_set, "history": self.history,
@@ -160,6 +193,12 @@ class AveragedRegressor(Regressor):
 
     def forward(self, x: torch.Tensor, image: torch.Tensor | None = None) -> torch.Tensor:
         return torch.stack([member(x, image) for member in self.members]).mean(0)
+
+    def numpy_predict(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        members = [cast(ProgressRegressor, m).numpy_predict() for m in self.members]
+        if any(m is None for m in members):
+            return None
+        return lambda x: np.mean([m(x) for m in members if m is not None], axis=0)
 
     def spec(self) -> dict:
         return {**cast(ProgressRegressor, self.members[0]).spec(), "format": AVERAGED_FORMAT, "members": len(self.members)}

@@ -1,7 +1,8 @@
 """An articulated-object task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
 
-The task plugin describes itself; see :class:`plugins.world_base.ArticulatedObjectWorld` for the
-control period. The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
+The task plugin describes itself; see :mod:`plugins.world_base` for the control period and
+laws (under ``drive`` the actuators' targets are set once and ``mj_step`` steps the whole
+timestep in one call). The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
 importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN does);
 joint-position actuators with the same stiffness, damping and force limit; gravity compensated
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
@@ -88,7 +89,7 @@ class MujocoWorld(ArticulatedObjectWorld):
     renders = True
 
     def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
-                 camera: DepthCamera | None = None, **settings: float) -> None:
+                 camera: DepthCamera | None = None, **settings: float | str) -> None:
         if camera is not None and (error := rendering_error()):
             raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
         super().__init__(task, home, camera=camera, **settings)
@@ -250,6 +251,10 @@ class MujocoWorld(ArticulatedObjectWorld):
             joints=d.qpos[self._arm_q].copy(),
             object_joints=self._opening(d.qpos[[self._acted_q]]),
         )
+
+    def _drive(self, targets: list[float]) -> None:
+        self.data.ctrl[: len(targets)] = targets
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _substep(self, targets: list[float]) -> None:
         self.data.ctrl[: len(targets)] = targets

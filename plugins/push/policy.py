@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import logging
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -130,6 +131,19 @@ class TrackingPolicy:
         return np.sqrt(np.add.reduce(offset * offset, axis=1)) + self._gains.object_weight * np.abs(
             objects - obs.object_joints
         ).sum(axis=1)
+
+    def __getstate__(self) -> dict:
+        """What a pickle (the plan cache) keeps: the plan and its reference, not where a run left
+        its tracking (entering a plan sets that anew), so that a plan loaded and run again pickles
+        to the bytes it was loaded from (:class:`mpl.jobs.store.PlanCache` then skips re-saving it)."""
+        return {**self.__dict__, "_k": 0, "_k_loc": 0, "_integral": np.zeros_like(self._integral)}
+
+    def __deepcopy__(self, memo: dict) -> TrackingPolicy:
+        """A copy that keeps its tracking (a hindsight rollout goes on with the running plan)."""
+        twin = object.__new__(type(self))
+        memo[id(self)] = twin
+        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
+        return twin
 
     @property
     def reference(self) -> tuple[np.ndarray, np.ndarray]:

@@ -1,15 +1,25 @@
 """An articulated-object task in PyBullet (``simulator=pybullet``), DIRECT mode, behind the same
 interface as SAPIEN and MuJoCo.
 
-The task plugin describes itself; see :class:`plugins.world_base.ArticulatedObjectWorld` for the
-control period. A fresh simulation per episode (a Panda without visuals loads in milliseconds).
+The task plugin describes itself; see :mod:`plugins.world_base` for the control period and
+laws. A fresh simulation per episode (a Panda without visuals loads in milliseconds).
 The same Panda, read from example-robot-data's URDF by PyBullet's importer (collision meshes as
-convex hulls; no self-collision, PyBullet's default). PyBullet's own position motors are a
-velocity-level constraint, not a spring, so the drives are computed here, in torque mode, every
-physics step: the joint-position drive of SAPIEN (PhysX), implicit in the next step's velocity,
-``tau = clip(k (target - q - dt v') - c v', +-force_limit)`` with ``v'`` the velocity that the
-robot's mass matrix and that torque give (contacts aside), plus the gravity torques (ideal
-gravity compensation, outside the force limit as in the other simulators).
+convex hulls; no self-collision, PyBullet's default). Its drives, by control law:
+
+- ``drive``: PyBullet's own position motors (``POSITION_CONTROL``), set once per timestep. They
+  are a velocity-level constraint, not a spring: each physics step the solver makes the joint
+  velocity ``v' = kp (target - q) / dt + kd (0 - v) + v`` as far as the force cap allows. With
+  ``kd = 1`` and ``kp = dt stiffness / damping`` that is ``v' = (stiffness / damping)
+  (target - q)``, the velocity of the other simulators' damping-dominated spring. The constraint
+  holds against gravity too, so the cap is the force limit plus the gravity torques at the
+  timestep's start (one inverse-dynamics call per timestep): gravity compensation outside the
+  force limit, as in the other simulators.
+- ``substep``: the drives are computed here, in torque mode, every physics step: the
+  joint-position drive of SAPIEN (PhysX), implicit in the next step's velocity,
+  ``tau = clip(k (target - q - dt v') - c v', +-force_limit)`` with ``v'`` the velocity that the
+  robot's mass matrix and that torque give (contacts aside), plus the gravity torques (ideal
+  gravity compensation, outside the force limit as in the other simulators).
+
 The articulated object is the environment's URDF (:mod:`plugins.articulated`), fixed at its pose;
 PyBullet keeps its joint limits and damping, and each joint's URDF friction becomes a velocity
 motor with target 0 whose force is capped at that friction (Coulomb friction, as MuJoCo's
@@ -93,7 +103,7 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     renders = True  # TinyRenderer, on the CPU
 
-    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: float) -> None:
+    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: float | str) -> None:
         super().__init__(task, home, camera=camera, **settings)
         # The camera is fixed: its view and projection matrices are made once, not per frame.
         self._camera_matrices = None if camera is None else (
@@ -106,6 +116,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         drives = len(panda.ARM_JOINTS) + len(panda.FINGER_JOINTS)
         self._implicit_drive = self.timestep * (damping + self.timestep * stiffness) * np.eye(drives)
         self._no_motion = [0.0] * drives
+        self._motor_gains = ([self.timestep * stiffness / damping] * drives, [1.0] * drives)  # law drive: kp, kd
         weakref.finalize(self, p.disconnect, self._client)  # one connection for all episodes (a new one costs ~15 ms)
 
     def _call(self, function, *args, **kwargs):
@@ -144,9 +155,12 @@ class PybulletWorld(ArticulatedObjectWorld):
         self._fingers = [panda.FINGER_POSITION] * len(panda.FINGER_JOINTS)
         for index, value in zip(self._drive_index, [*self.home, *self._fingers]):
             self._call(p.resetJointState, robot, index, value)
-        self._call(p.setJointMotorControlArray, robot, self._drive_index, p.VELOCITY_CONTROL,
-                   forces=[0.0] * len(names))  # off: the drives are torques (see the module docstring)
         self._robot, self._tcp = robot, links[panda.EE_FRAME]
+        if self.control == "drive":
+            self._drive_motors([*self.home, *self._fingers], [self.drive[2]] * len(names))
+        else:  # the velocity motors off: the drives are torques (see the module docstring)
+            self._call(p.setJointMotorControlArray, robot, self._drive_index, p.VELOCITY_CONTROL,
+                       forces=[0.0] * len(names))
 
     def _build_object(self, env: ObjectEnvironment) -> None:
         """The articulated object from its URDF, root fixed at the environment's pose, the acted
@@ -230,6 +244,20 @@ class PybulletWorld(ArticulatedObjectWorld):
         assert c is not None and matrices is not None, "only a world with a camera renders"
         _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, *matrices, renderer=p.ER_TINY_RENDERER)
         return c.linearize(np.reshape(buffer, (c.height, c.width)))
+
+    def _drive_motors(self, targets: list[float], forces: list[float]) -> None:
+        """PyBullet's position motors towards ``targets`` (arm and fingers), capped at ``forces``."""
+        self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.POSITION_CONTROL,
+                   targetPositions=targets, targetVelocities=self._no_motion, forces=forces,
+                   positionGains=self._motor_gains[0], velocityGains=self._motor_gains[1])
+
+    def _drive(self, targets: list[float]) -> None:
+        q = [s[0] for s in self._call(p.getJointStates, self._robot, self._drive_index)]
+        gravity = self._call(p.calculateInverseDynamics, self._robot, q, self._no_motion, self._no_motion)
+        force_limit = self.drive[2]
+        self._drive_motors([*targets, *self._fingers], [force_limit + abs(g) for g in gravity])
+        for _ in range(self.substeps):
+            self._call(p.stepSimulation)
 
     def _substep(self, targets: list[float]) -> None:
         states = self._call(p.getJointStates, self._robot, self._drive_index)

@@ -9,7 +9,8 @@ would only approximate at a cost), and the articulated object from the environme
 (:mod:`plugins.articulated`) as a fixed-base articulation, its joints with the URDF's damping
 and friction, its links colliding with each other but for a link and its parent.
 
-Control: see :class:`plugins.world_base.ArticulatedObjectWorld`.
+Control: see :mod:`plugins.world_base`; under either law the drives are PhysX's own
+joint-position drives, gravity-free links their ideal gravity compensation.
 """
 
 from __future__ import annotations
@@ -177,9 +178,18 @@ class SapienWorld(ArticulatedObjectWorld):
             object_joints=self._opening(np.asarray(self._object.qpos, dtype=float)[[self._acted]]),
         )
 
-    def _substep(self, targets: list[float]) -> None:
+    def _set_targets(self, targets: list[float]) -> None:
         for set_target, value in zip(self._drive_setters, targets):  # Python floats: cheapest for SAPIEN
             set_target(value)
+
+    def _drive(self, targets: list[float]) -> None:
+        self._set_targets(targets)
+        step = self._step
+        for _ in range(self.substeps):
+            step()
+
+    def _substep(self, targets: list[float]) -> None:
+        self._set_targets(targets)
         self._step()
 
 
