@@ -67,10 +67,13 @@ def raw_physics(cfg, seconds: float = 3.0) -> float:
 
 
 class Clock:
-    """Adds up the time spent in the given methods, patched in place (a call inside another counts once)."""
+    """Adds up the time spent in the given methods, patched in place (a call inside another counts
+    once), and their calls: ``count(kwargs)`` each (1 by default; MuJoCo's ``mj_step`` steps
+    ``nstep`` physics steps in one call)."""
 
-    def __init__(self, *methods: tuple[type, str]) -> None:
+    def __init__(self, *methods: tuple[type, str], count: Callable[[dict], int] = lambda kwargs: 1) -> None:
         self.seconds, self.calls, self._depth = 0.0, 0, 0
+        self._count = count
         for owner, name in methods:
             setattr(owner, name, self._timed(getattr(owner, name)))
 
@@ -84,7 +87,7 @@ class Clock:
                 self._depth -= 1
                 if not self._depth:
                     self.seconds += time.perf_counter() - start
-                    self.calls += 1
+                    self.calls += self._count(kwargs)
 
         return timed
 
@@ -118,7 +121,7 @@ def clocks(cfg) -> tuple[Clock, Clock]:
 
     planning = Clock((PushPlanner, "plan"), (PushPlanner, "make_policy"),
                      (TimeParameterisation, "__call__"), (PlanCache, "get"))
-    return Clock(physics_step(cfg)), planning
+    return Clock(physics_step(cfg), count=lambda kwargs: kwargs.get("nstep", 1)), planning
 
 
 def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label: str) -> None:

@@ -43,7 +43,6 @@ from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
 from plugins.sensors import DepthCamera
 
-
 #: The control laws (``simulator.control``): see the module docstring.
 CONTROLS = ("drive", "substep")
 

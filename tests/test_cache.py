@@ -165,3 +165,31 @@ def test_the_plans_an_episode_ran_are_saved_again_with_their_trajectory(tmp_path
     again, replay = run_one(build_components(cfg), cfg, 0)
     assert (again.success, again.steps, again.choices) == (record.success, record.steps, record.choices)
     assert (replay.observations == episode.observations).all()
+
+
+def test_a_plan_loaded_and_saved_unchanged_is_not_written_again(tmp_path, components):
+    """Saving again a plan whose pickle is the one read leaves its entry alone (a run that computed
+    nothing new); one that computed its trajectory meanwhile is written."""
+    from mpl.method.ensemble import create_ensemble
+
+    sim = components.simulator
+    sim.reset(2)
+    estimate, seed = sim.estimate(), (0, 2, "ensemble")
+    list(create_ensemble(components.planner, estimate, components.task.goal, 1, seed, cache=PlanCache(tmp_path, "b")))
+    cache = PlanCache(tmp_path, "b")  # another process's
+    key = cache.key(estimate, (*seed, 0))
+    entry = cache._path(key)
+    plan = cache.get(key)
+    plan.enter(sim.observe())  # computes its trajectory
+    plan.act(sim.observe())  # and moves its tracking on, which a pickle does not keep
+    written = entry.stat().st_mtime_ns
+    cache.put(key, plan)
+    assert entry.stat().st_mtime_ns != written and PlanCache(tmp_path, "b").get(key)._reference is not None
+    written = entry.stat().st_mtime_ns
+    again = PlanCache(tmp_path, "b")
+    loaded = again.get(key)
+    loaded.enter(sim.observe())
+    loaded.act(sim.observe())
+    os.utime(entry, ns=(written, written))
+    again.put(key, loaded)
+    assert entry.stat().st_mtime_ns == written

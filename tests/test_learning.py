@@ -320,3 +320,21 @@ def test_an_averaged_models_validation_mse_is_its_members_mean_in_the_summary_an
     (run,) = client.search_runs([client.get_experiment_by_name("train").experiment_id])
     assert run.data.metrics["best_val_loss"] == pytest.approx(summary["best_val_loss"])
     assert len(client.get_metric_history(run.info.run_id, "val_loss_1")) > 0
+
+
+def test_numpys_forward_pass_gives_torchs_predictions():
+    """The selector's numpy forward pass (batch norm folded in, float64) against torch's, on a
+    model whose batch norm has statistics of its own; none for a model that reads images."""
+    torch.manual_seed(0)
+    members = [ProgressRegressor(29, feature_set="F2") for _ in range(2)]
+    for model in members:
+        model.train()
+        for _ in range(3):
+            model(torch.randn(256, 29) * 3 + 1)
+        with torch.no_grad():
+            model.mean[:], model.std[:] = torch.randn(29), torch.rand(29) + 0.5
+        model.eval()
+    x = np.random.default_rng(0).normal(size=(10, 29)) * 2
+    for model in (members[0], AveragedRegressor(members)):
+        assert np.allclose(model.numpy_predict()(x), model.predict(x), rtol=1e-5, atol=1e-6)
+    assert ProgressRegressor(29, image_shape=[24, 32]).numpy_predict() is None

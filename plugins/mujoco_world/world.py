@@ -29,7 +29,7 @@ import copy
 import functools
 import os
 import re
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -89,7 +89,7 @@ class MujocoWorld(ArticulatedObjectWorld):
     renders = True
 
     def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
-                 camera: DepthCamera | None = None, **settings: float | str) -> None:
+                 camera: DepthCamera | None = None, **settings: Any) -> None:
         if camera is not None and (error := rendering_error()):
             raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
         super().__init__(task, home, camera=camera, **settings)

@@ -84,7 +84,8 @@ class TimeParameterisation:
             raise PlanningError("toppra could not time-parameterise the path")
         duration = float(trajectory.duration)
         samples = trajectory(np.append(np.arange(0.0, duration, self.dt), duration))
-        return samples[:, : path.joints.shape[1]], samples[:, path.joints.shape[1] :]
+        # Two arrays of their own, not views of one: a plan loaded from the cache pickles as it was saved.
+        return samples[:, : path.joints.shape[1]].copy(), samples[:, path.joints.shape[1] :].copy()
 
 
 class TrackingPolicy:

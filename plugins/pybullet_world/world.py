@@ -36,7 +36,7 @@ import functools
 import os
 import sys
 import weakref
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial import ConvexHull
@@ -103,7 +103,7 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     renders = True  # TinyRenderer, on the CPU
 
-    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: float | str) -> None:
+    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: Any) -> None:
         super().__init__(task, home, camera=camera, **settings)
         # The camera is fixed: its view and projection matrices are made once, not per frame.
         self._camera_matrices = None if camera is None else (
