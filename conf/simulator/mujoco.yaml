@@ -6,5 +6,5 @@ control_dt: 0.05                 # one timestep of Algorithm 1: 200 timesteps ar
 stiffness: 1000.0                # joint drive (position actuator) stiffness
 damping: 100.0                   # joint drive damping
 force_limit: 100.0               # joint drive force limit
-control: drive                   # drive: the actuators' targets set once a timestep, its 12 physics steps in one mj_step call | substep: the targets interpolated and set at every physics step (the law before drive; plugins/world_base.py)
+control: drive                   # drive: the arm's targets set once a timestep (as the velocity MuJoCo's integrated-velocity actuators move them at), its 12 physics steps in one mj_step call | substep: the targets interpolated and set at every physics step (the law before drive; plugins/world_base.py)
 integrator: implicitfast         # euler | implicit | implicitfast

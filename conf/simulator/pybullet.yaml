@@ -6,4 +6,4 @@ control_dt: 0.05                 # one timestep of Algorithm 1: 200 timesteps ar
 stiffness: 1000.0                # joint drive stiffness (control=drive: the motors' position gain timestep * stiffness / damping)
 damping: 100.0                   # joint drive damping
 force_limit: 100.0               # joint drive force limit
-control: drive                   # drive: PyBullet's position motors (gains from stiffness/damping), set once a timestep | substep: a Python implicit PD law with gravity torques at every physics step (the law before drive; plugins/pybullet_world/world.py)
+control: drive                   # drive: PyBullet's position motors (a target and a target velocity, gains from stiffness/damping) set once a timestep | substep: a Python implicit PD law with gravity torques at every physics step (the law before drive; plugins/pybullet_world/world.py)

@@ -1,8 +1,9 @@
 """An articulated-object task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
 
 The task plugin describes itself; see :mod:`plugins.world_base` for the control period and
-laws (under ``drive`` the actuators' targets are set once and ``mj_step`` steps the whole
-timestep in one call). The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
+laws (under ``drive`` the arm's targets are set once a timestep, as a velocity that MuJoCo's
+integrated-velocity actuators follow from the last action to the new one, and ``mj_step`` steps
+the whole timestep in one call). The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
 importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN does);
 joint-position actuators with the same stiffness, damping and force limit; gravity compensated
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
@@ -135,7 +136,11 @@ class MujocoWorld(ArticulatedObjectWorld):
             data.qpos[model.jnt_qposadr[model.joint(prefix + name).id]] = value
         data.qpos[self._arm_q] = self.home
         data.qpos[self._acted_q] = self.initial_joint
-        data.ctrl[: len(panda.ARM_JOINTS)] = self.home
+        arm = len(panda.ARM_JOINTS)
+        if self.control == "drive":
+            data.act[:arm] = self.home  # the arm's targets (see _add_actuators); their control, 0, holds them
+        else:
+            data.ctrl[:arm] = self.home
         mujoco.mj_forward(model, data)
         self.model, self.data = model, data
         self._tcp = model.body(panda.EE_FRAME).id
@@ -153,10 +158,17 @@ class MujocoWorld(ArticulatedObjectWorld):
                 spec.add_exclude(bodyname1=body.parent.name, bodyname2=body.name)
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
+        """Joint-position actuators of the drives' stiffness, damping and force limit. Under
+        ``control=drive`` the arm's hold their target in an activation that integrates the
+        control (MuJoCo's integrated-velocity actuator, the force from the activation after its
+        step): the control is the velocity that moves the target from the last action to the new
+        one over the timestep, so MuJoCo moves the targets as ``substep`` does, inside one call."""
         stiffness, damping, force_limit = self.drive
         for name in (*panda.ARM_JOINTS, *panda.FINGER_JOINTS):
             actuator = spec.add_actuator(name=f"drive_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
             actuator.set_to_position(kp=stiffness, kv=damping)
+            if self.control == "drive" and name in panda.ARM_JOINTS:
+                actuator.dyntype, actuator.actearly = mujoco.mjtDyn.mjDYN_INTEGRATOR, True
             actuator.forcelimited = True
             actuator.forcerange = [-force_limit, force_limit]
 
@@ -253,7 +265,9 @@ class MujocoWorld(ArticulatedObjectWorld):
         )
 
     def _drive(self, targets: list[float]) -> None:
-        self.data.ctrl[: len(targets)] = targets
+        arm = len(targets)
+        self.data.act[:arm] = self._target  # the last action, exactly: where the targets start
+        self.data.ctrl[:arm] = (np.asarray(targets) - self._target) / self.control_dt
         mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _substep(self, targets: list[float]) -> None:

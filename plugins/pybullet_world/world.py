@@ -8,12 +8,14 @@ convex hulls; no self-collision, PyBullet's default). Its drives, by control law
 
 - ``drive``: PyBullet's own position motors (``POSITION_CONTROL``), set once per timestep. They
   are a velocity-level constraint, not a spring: each physics step the solver makes the joint
-  velocity ``v' = kp (target - q) / dt + kd (0 - v) + v`` as far as the force cap allows. With
-  ``kd = 1`` and ``kp = dt stiffness / damping`` that is ``v' = (stiffness / damping)
-  (target - q)``, the velocity of the other simulators' damping-dominated spring. The constraint
-  holds against gravity too, so the cap is the force limit plus the gravity torques at the
-  timestep's start (one inverse-dynamics call per timestep): gravity compensation outside the
-  force limit, as in the other simulators.
+  velocity ``v' = v + kp (target - q) / dt + kd (target_velocity - v)`` as far as the force cap
+  allows. The target is the action, the target velocity the one that moves from the last action
+  to it in a timestep (what ``substep``'s interpolated targets move at), ``kd = 1`` and
+  ``kp = dt stiffness / damping``, so ``v' = target_velocity + (stiffness / damping) (target - q)``:
+  the plan's velocity plus the other simulators' damping-dominated spring's. The constraint holds
+  against gravity too, so the cap is the force limit plus the gravity torques at the timestep's
+  start (one inverse-dynamics call a timestep): gravity compensation outside the force limit, as
+  in the other simulators.
 - ``substep``: the drives are computed here, in torque mode, every physics step: the
   joint-position drive of SAPIEN (PhysX), implicit in the next step's velocity,
   ``tau = clip(k (target - q - dt v') - c v', +-force_limit)`` with ``v'`` the velocity that the
@@ -157,7 +159,7 @@ class PybulletWorld(ArticulatedObjectWorld):
             self._call(p.resetJointState, robot, index, value)
         self._robot, self._tcp = robot, links[panda.EE_FRAME]
         if self.control == "drive":
-            self._drive_motors([*self.home, *self._fingers], [self.drive[2]] * len(names))
+            self._drive_motors([*self.home, *self._fingers], self._no_motion, [self.drive[2]] * len(names))
         else:  # the velocity motors off: the drives are torques (see the module docstring)
             self._call(p.setJointMotorControlArray, robot, self._drive_index, p.VELOCITY_CONTROL,
                        forces=[0.0] * len(names))
@@ -245,17 +247,19 @@ class PybulletWorld(ArticulatedObjectWorld):
         _, _, _, buffer, _ = self._call(p.getCameraImage, c.width, c.height, *matrices, renderer=p.ER_TINY_RENDERER)
         return c.linearize(np.reshape(buffer, (c.height, c.width)))
 
-    def _drive_motors(self, targets: list[float], forces: list[float]) -> None:
-        """PyBullet's position motors towards ``targets`` (arm and fingers), capped at ``forces``."""
+    def _drive_motors(self, targets: list[float], velocities: list[float], forces: list[float]) -> None:
+        """PyBullet's position motors towards ``targets`` at ``velocities`` (arm and fingers), capped at ``forces``."""
         self._call(p.setJointMotorControlArray, self._robot, self._drive_index, p.POSITION_CONTROL,
-                   targetPositions=targets, targetVelocities=self._no_motion, forces=forces,
+                   targetPositions=targets, targetVelocities=velocities, forces=forces,
                    positionGains=self._motor_gains[0], velocityGains=self._motor_gains[1])
 
     def _drive(self, targets: list[float]) -> None:
         q = [s[0] for s in self._call(p.getJointStates, self._robot, self._drive_index)]
         gravity = self._call(p.calculateInverseDynamics, self._robot, q, self._no_motion, self._no_motion)
+        velocities = [(new - last) / self.control_dt for new, last in zip(targets, self._target.tolist())]
         force_limit = self.drive[2]
-        self._drive_motors([*targets, *self._fingers], [force_limit + abs(g) for g in gravity])
+        self._drive_motors([*targets, *self._fingers], velocities + self._no_motion[len(targets):],
+                           [force_limit + abs(g) for g in gravity])
         for _ in range(self.substeps):
             self._call(p.stepSimulation)
 
