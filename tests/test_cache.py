@@ -193,3 +193,18 @@ def test_a_plan_loaded_and_saved_unchanged_is_not_written_again(tmp_path, compon
     os.utime(entry, ns=(written, written))
     again.put(key, loaded)
     assert entry.stat().st_mtime_ns == written
+
+
+def test_a_plan_key_is_the_digest_of_its_base_estimate_and_stream(components):
+    """PlanCache.key puts the JSON together from its parts: the digest of the whole, for an
+    estimate asked again and for another."""
+    from mpl.jobs.keys import digest
+
+    cache, sim = PlanCache(Path("unused"), "base-x"), components.simulator
+    for seed in (1, 1, 2):
+        sim.reset(seed)
+        estimate = sim.estimate()
+        for stream_keys in ((0, seed, "ensemble", 0), (0, seed, "ensemble", 3)):
+            expected = digest({"base": "base-x", "estimate": estimate, "stream": list(stream_keys)})
+            assert cache.key(estimate, stream_keys) == expected
+    assert cache.key(estimate, (0, 2, "ensemble", 0)) != cache.key(estimate, (0, 2, "ensemble", 1))

@@ -71,9 +71,19 @@ def canonical(obj: Any, array: Callable[[np.ndarray], Any] = np.ndarray.tolist) 
     return obj
 
 
+def canonical_json(payload: Any) -> str:
+    """``payload``'s :func:`canonical` JSON form, keys sorted: what :func:`digest` hashes."""
+    return json.dumps(canonical(payload), sort_keys=True, default=str)
+
+
 def digest(payload: Any) -> str:
     """A short hash of ``payload``'s :func:`canonical` JSON form."""
-    return hashlib.sha256(json.dumps(canonical(payload), sort_keys=True, default=str).encode()).hexdigest()[:20]
+    return digest_json(canonical_json(payload))
+
+
+def digest_json(text: str) -> str:
+    """:func:`digest` of the payload whose :func:`canonical_json` is ``text``."""
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 def value_digest(value: Any) -> str:

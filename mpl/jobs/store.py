@@ -34,7 +34,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from mpl.jobs.keys import digest, result_key, value_digest
+from mpl.jobs.keys import canonical_json, digest_json, result_key, value_digest
 from mpl.method.interfaces import PlanPolicy
 
 #: Config sections that decide what an episode does (not how it is run, logged or recorded).
@@ -270,6 +270,13 @@ class PlanCache(_PickleDir):
         super().__init__(Path(root) / "plans", lambda _, v: is_plan_policy(v), packages, plan_identity, provenance,
                          refresh=True)
         self.base = base
+        self._estimate: tuple[Any, str] | None = None  # the last estimate keyed, and its JSON
 
     def key(self, estimate: Any, stream_keys: tuple) -> str:
-        return digest({"base": self.base, "estimate": estimate, "stream": list(stream_keys)})
+        """``digest({"base": base, "estimate": estimate, "stream": list(stream_keys)})``, its JSON
+        text put together from its parts' (keys in sorted order, as ``json.dumps`` sorts them):
+        an ensemble asks for the keys of one estimate once per plan, so its JSON is made once."""
+        if self._estimate is None or self._estimate[0] is not estimate:
+            self._estimate = (estimate, canonical_json(estimate))
+        return digest_json(f'{{"base": {canonical_json(self.base)}, "estimate": {self._estimate[1]}, '
+                           f'"stream": {canonical_json(list(stream_keys))}}}')
