@@ -1,7 +1,9 @@
 """An articulated-object task in MuJoCo (``simulator=mujoco``), behind the same interface as SAPIEN.
 
-The task plugin describes itself; see :class:`plugins.world_base.ArticulatedObjectWorld` for the
-control period. The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
+The task plugin describes itself; see :mod:`plugins.world_base` for the control period and
+laws (under ``drive`` the arm's targets are set once a timestep, as a velocity that MuJoCo's
+integrated-velocity actuators follow from the last action to the new one, and ``mj_step`` steps
+the whole timestep in one call). The same Panda, read from example-robot-data's URDF by MuJoCo's own URDF
 importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN does);
 joint-position actuators with the same stiffness, damping and force limit; gravity compensated
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
@@ -28,7 +30,7 @@ import copy
 import functools
 import os
 import re
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -88,7 +90,7 @@ class MujocoWorld(ArticulatedObjectWorld):
     renders = True
 
     def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
-                 camera: DepthCamera | None = None, **settings: float) -> None:
+                 camera: DepthCamera | None = None, **settings: Any) -> None:
         if camera is not None and (error := rendering_error()):
             raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
         super().__init__(task, home, camera=camera, **settings)
@@ -134,7 +136,11 @@ class MujocoWorld(ArticulatedObjectWorld):
             data.qpos[model.jnt_qposadr[model.joint(prefix + name).id]] = value
         data.qpos[self._arm_q] = self.home
         data.qpos[self._acted_q] = self.initial_joint
-        data.ctrl[: len(panda.ARM_JOINTS)] = self.home
+        arm = len(panda.ARM_JOINTS)
+        if self.control == "drive":
+            data.act[:arm] = self.home  # the arm's targets (see _add_actuators); their control, 0, holds them
+        else:
+            data.ctrl[:arm] = self.home
         mujoco.mj_forward(model, data)
         self.model, self.data = model, data
         self._tcp = model.body(panda.EE_FRAME).id
@@ -152,10 +158,17 @@ class MujocoWorld(ArticulatedObjectWorld):
                 spec.add_exclude(bodyname1=body.parent.name, bodyname2=body.name)
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
+        """Joint-position actuators of the drives' stiffness, damping and force limit. Under
+        ``control=drive`` the arm's hold their target in an activation that integrates the
+        control (MuJoCo's integrated-velocity actuator, the force from the activation after its
+        step): the control is the velocity that moves the target from the last action to the new
+        one over the timestep, so MuJoCo moves the targets as ``substep`` does, inside one call."""
         stiffness, damping, force_limit = self.drive
         for name in (*panda.ARM_JOINTS, *panda.FINGER_JOINTS):
             actuator = spec.add_actuator(name=f"drive_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
             actuator.set_to_position(kp=stiffness, kv=damping)
+            if self.control == "drive" and name in panda.ARM_JOINTS:
+                actuator.dyntype, actuator.actearly = mujoco.mjtDyn.mjDYN_INTEGRATOR, True
             actuator.forcelimited = True
             actuator.forcerange = [-force_limit, force_limit]
 
@@ -250,6 +263,12 @@ class MujocoWorld(ArticulatedObjectWorld):
             joints=d.qpos[self._arm_q].copy(),
             object_joints=self._opening(d.qpos[[self._acted_q]]),
         )
+
+    def _drive(self, targets: list[float]) -> None:
+        arm = len(targets)
+        self.data.act[:arm] = self._target  # the last action, exactly: where the targets start
+        self.data.ctrl[:arm] = (np.asarray(targets) - self._target) / self.control_dt
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _substep(self, targets: list[float]) -> None:
         self.data.ctrl[: len(targets)] = targets
