@@ -159,18 +159,29 @@ class MujocoWorld(ArticulatedObjectWorld):
 
     def _add_actuators(self, spec: mujoco.MjSpec) -> None:
         """Joint-position actuators of the drives' stiffness, damping and force limit. Under
-        ``control=drive`` the arm's hold their target in an activation that integrates the
-        control (MuJoCo's integrated-velocity actuator, the force from the activation after its
-        step): the control is the velocity that moves the target from the last action to the new
-        one over the timestep, so MuJoCo moves the targets as ``substep`` does, inside one call."""
+        ``control=drive`` each arm joint's drive is two actuators whose forces its joint caps at
+        the force limit together: a spring of the stiffness towards a target held in an activation
+        that integrates the control (MuJoCo's integrated-velocity actuator, the force from the
+        activation after its step), and a damper of the damping towards the same control as a
+        velocity. The control is the velocity that moves the target from the last action to the
+        new one over the timestep: the targets move as ``substep``'s do, inside one call, and the
+        damper pulls towards the plan's velocity rather than towards rest (PhysX's drive with a
+        velocity target)."""
         stiffness, damping, force_limit = self.drive
+        drive = self.control == "drive"
         for name in (*panda.ARM_JOINTS, *panda.FINGER_JOINTS):
             actuator = spec.add_actuator(name=f"drive_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-            actuator.set_to_position(kp=stiffness, kv=damping)
-            if self.control == "drive" and name in panda.ARM_JOINTS:
+            arm = drive and name in panda.ARM_JOINTS
+            actuator.set_to_position(kp=stiffness, kv=0.0 if arm else damping)
+            if arm:
                 actuator.dyntype, actuator.actearly = mujoco.mjtDyn.mjDYN_INTEGRATOR, True
-            actuator.forcelimited = True
-            actuator.forcerange = [-force_limit, force_limit]
+                joint = spec.joint(name)
+                joint.actfrclimited, joint.actfrcrange = True, [-force_limit, force_limit]
+            else:
+                actuator.forcelimited, actuator.forcerange = True, [-force_limit, force_limit]
+        if drive:  # after the others: controls [0, arm) and [arm + fingers, ...) both take the velocity
+            for name in panda.ARM_JOINTS:
+                spec.add_actuator(name=f"damp_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT).set_to_velocity(kv=damping)
 
     def _add_object(self, spec: mujoco.MjSpec, env: ObjectEnvironment) -> str:
         """Attach the articulated object at the environment's pose (its MJCF file where it came
@@ -267,7 +278,7 @@ class MujocoWorld(ArticulatedObjectWorld):
     def _drive(self, targets: list[float]) -> None:
         arm = len(targets)
         self.data.act[:arm] = self._target  # the last action, exactly: where the targets start
-        self.data.ctrl[:arm] = (np.asarray(targets) - self._target) / self.control_dt
+        self.data.ctrl[:arm] = self.data.ctrl[-arm:] = (np.asarray(targets) - self._target) / self.control_dt
         mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _substep(self, targets: list[float]) -> None:

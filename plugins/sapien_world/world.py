@@ -102,6 +102,7 @@ class SapienWorld(ArticulatedObjectWorld):
         robot.set_qpos(qpos)
         self._arm_index = np.array([robot.active_joints.index(j) for j in self._arm])
         self._drive_setters = [j.set_drive_target for j in self._arm]
+        self._velocity_setters = [j.set_drive_velocity_target for j in self._arm]
         self._robot = robot
         self._ee = robot.find_link_by_name(panda.EE_FRAME)
 
@@ -184,6 +185,8 @@ class SapienWorld(ArticulatedObjectWorld):
 
     def _drive(self, targets: list[float]) -> None:
         self._set_targets(targets)
+        for set_velocity, new, last in zip(self._velocity_setters, targets, self._target.tolist()):
+            set_velocity((new - last) / self.control_dt)
         step = self._step
         for _ in range(self.substeps):
             step()
