@@ -124,15 +124,19 @@ class PandaModel:
         configurations in a few array operations, where a call per configuration would cost
         more in reading its results than in computing them. Each joint turns about its z."""
         qs = np.atleast_2d(qs)
-        cos, sin = np.cos(qs)[:, :, None], np.sin(qs)[:, :, None]
-        out = np.empty((len(qs), len(self._chain) + 1, 4, 4))
-        out[:, 0] = np.eye(4)
+        n = len(qs)
+        cos, sin = np.cos(qs), np.sin(qs)
+        out = np.empty((len(self._chain) + 1, n, 4, 4))  # joint-major: each joint's rows are one block
+        out[0] = np.eye(4)
         for i, (parent, origin, k) in enumerate(self._chain, 1):
-            fixed = out[:, parent] @ origin  # the parent's placement, then the joint's origin
-            out[:, i] = fixed
-            out[:, i, :, 0] = fixed[:, :, 0] * cos[:, k] + fixed[:, :, 1] * sin[:, k]  # then the turn about z
-            out[:, i, :, 1] = fixed[:, :, 1] * cos[:, k] - fixed[:, :, 0] * sin[:, k]
-        return out
+            # The parent's placement, then the joint's origin: one (n x 4, 4) @ (4, 4) product.
+            fixed = np.dot(out[parent].reshape(4 * n, 4), origin).reshape(n, 4, 4)
+            c, s = cos[:, k, None], sin[:, k, None]
+            placed = out[i]
+            placed[:, :, 2:] = fixed[:, :, 2:]
+            placed[:, :, 0] = fixed[:, :, 0] * c + fixed[:, :, 1] * s  # then the turn about z
+            placed[:, :, 1] = fixed[:, :, 1] * c - fixed[:, :, 0] * s
+        return out.transpose(1, 0, 2, 3)
 
     def frame_pose(self, q: np.ndarray, frame: int | None = None) -> pin.SE3:
         frame = self.ee_frame if frame is None else frame

@@ -337,6 +337,17 @@ def test_joint_placements_are_pinocchios_forward_kinematics(components):
         assert np.allclose([m.homogeneous for m in robot.data.oMi], batch, atol=1e-12)
 
 
+def test_a_configurations_placements_and_corners_do_not_depend_on_its_batch(components):
+    """Each row's joint placements and link corners are bitwise the same computed alone or among
+    others: a motion's pieces (and so the configurations checked) do not depend on the path around it."""
+    collision = components.planner.collision
+    qs = np.random.default_rng(6).uniform(collision.robot.lower, collision.robot.upper, size=(9, 7))
+    placements, corners = collision.robot.joint_placements(qs), collision.link_corners(qs)
+    for i, q in enumerate(qs):
+        assert np.array_equal(collision.robot.joint_placements(q)[0], placements[i])
+        assert np.array_equal(collision.link_corners(qs[i:i + 3])[0], corners[i])
+
+
 def test_a_collision_resolution_must_be_positive(components):
     with pytest.raises(ConfigError, match=r"planner.collision_resolution must be a finite number > 0, got 0"):
         PushPlanner(components.task, 0.05, collision_resolution=0)

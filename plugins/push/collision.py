@@ -124,16 +124,18 @@ class CabinetCollisionModel:
         hinge's (slide origin's) edge, ``height`` from the bottom edge)."""
         leaf = self.model_of(cabinet).leaf
         placement = self.world_placements(cabinet, angle)[leaf.index]
-        return (placement.act(leaf.point(distance, height, face)), placement.rotation @ leaf.outward(face),
-                placement.rotation @ leaf.along())
+        rotation = placement.rotation
+        return placement.act(leaf.point(distance, height, face)), rotation @ leaf.outward(face), rotation @ leaf.along()
 
     def _place(self, angle: float) -> None:
         """Stand the placed cabinet's shapes at ``angle``: all after :meth:`set_cabinet`, then only
-        those that the acted joint moves, and none while it stays (a plan's checks mostly share one)."""
+        those that the acted joint moves, and none while it stays (a plan's checks mostly share one).
+        The placements at an angle that :meth:`world_placements` has not kept (one between two
+        waypoints) are not kept either: no other check asks for it."""
         assert self._cabinet is not None, "set_cabinet() first"
         if angle == self._angle:
             return
-        placements = self.world_placements(self._cabinet, angle)
+        placements = self._placed.get(angle) or self._world_placements(self._cabinet, angle)
         for k in range(len(self._ids)) if self._angle is None else self.object.moving:
             self.geom.geometryObjects[self._ids[k]].placement = placements[k]
         self._angle = angle
@@ -165,8 +167,10 @@ class CabinetCollisionModel:
         joint, by its change over the motion divided among the same pieces."""
         q, a = np.asarray(joints, dtype=float), np.asarray(angles, dtype=float)
         for i, pieces in enumerate(self.pieces(q, resolution), 1):
-            for s in np.arange(1, pieces) / pieces:
-                if self.collides(q[i - 1] + s * (q[i] - q[i - 1]), a[i - 1] + s * (a[i] - a[i - 1])):
+            if pieces > 1:
+                s = np.arange(1, pieces) / pieces
+                between = zip(q[i - 1] + s[:, None] * (q[i] - q[i - 1]), (a[i - 1] + s * (a[i] - a[i - 1])).tolist())
+                if any(self.collides(qs, angle) for qs, angle in between):
                     return i
         return None
 
@@ -200,8 +204,10 @@ class CabinetCollisionModel:
     def link_corners(self, joints: np.ndarray) -> np.ndarray:
         """The corners, (configurations, links, 3, 8), of the boxes that hold each moving link's
         collision shapes, in the world at each row of ``joints``."""
-        placements = self.robot.joint_placements(joints)[:, self._link_joints, :3]
-        return np.matmul(placements, self._link_boxes)
+        # Per link one (configurations x 3, 4) @ (4, 8) product: a stack of 3 x 4 ones costs four times as much.
+        placements = self.robot.joint_placements(joints).transpose(1, 0, 2, 3)[self._link_joints, :, :3]
+        links, n = placements.shape[:2]
+        return np.matmul(placements.reshape(links, 3 * n, 4), self._link_boxes).reshape(links, n, 3, 8).transpose(1, 0, 2, 3)
 
 
 def _steps(corners: np.ndarray) -> np.ndarray:

@@ -343,7 +343,7 @@ class PushPlanner:
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
         point, normal, _ = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
-        nx, ny, nz = normal
+        nx, ny, nz = normal.tolist()  # floats: an array of numpy scalars takes longer to build
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
