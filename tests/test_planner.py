@@ -348,6 +348,33 @@ def test_a_configurations_placements_and_corners_do_not_depend_on_its_batch(comp
         assert np.array_equal(collision.link_corners(qs[i:i + 3])[0], corners[i])
 
 
+def test_pairs_left_out_of_a_paths_checks_never_collide(components, planned):
+    """The pairs whose boxes stand apart (left out of a path's checks) are never among those coal
+    finds colliding, at 400 random configurations (many in self-collision, some in the cabinet);
+    on the default plan most pairs are left out, and the plan's verdict is the full check's."""
+    planner = components.planner
+    collision = planner.collision
+    hypothesis, path = planned
+    collision.set_cabinet(hypothesis.objects)
+    angles = path.object_joints[:, 0]
+    names = [g.name for g in collision.geom.geometryObjects]
+    index = {(names[p.first], names[p.second]): n for n, p in enumerate(collision.geom.collisionPairs)}
+    rng = np.random.default_rng(7)
+    qs = np.vstack([rng.uniform(collision.robot.lower, collision.robot.upper, size=(300, 7)),
+                    path.joints[rng.integers(len(path.joints), size=100)] + rng.normal(0, 0.3, size=(100, 7))])
+    seen = 0
+    for q in qs:
+        colliding = {index[pair] for pair in collision.colliding_pairs(q, angles[0])}
+        apart = set(collision._pairs_apart(collision.robot.joint_placements(q), float(angles[0])))
+        assert not colliding & apart
+        seen += len(colliding - apart)
+    assert seen > 50  # the test met collisions of the pairs it could have left out
+    _, placements = collision._pieces(path.joints, planner.collision_resolution)
+    assert len(collision._pairs_apart(placements, float(angles[0]))) > len(index) / 2
+    assert collision.first_collision(path.joints, angles, planner.collision_resolution) is None
+    assert all(collision.data.activeCollisionPairs)  # every pair is checked again after the path
+
+
 def test_a_collision_resolution_must_be_positive(components):
     with pytest.raises(ConfigError, match=r"planner.collision_resolution must be a finite number > 0, got 0"):
         PushPlanner(components.task, 0.05, collision_resolution=0)

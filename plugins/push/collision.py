@@ -38,6 +38,33 @@ def _link_boxes(robot: PandaModel) -> tuple[list[int], np.ndarray]:
     return joints, np.stack(boxes)
 
 
+def _shape_boxes(geom: pin.GeometryModel, ids: Iterable[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For collision objects ``ids`` of ``geom``, the boxes that hold them in their parent
+    joint's frame: rotations (n, 3, 3), centres (n, 3), half-sizes (n, 3)."""
+    boxes = [(g.placement, *bounding_box(g.geometry)) for g in (geom.geometryObjects[i] for i in ids)]
+    return (np.array([m.rotation for m, _, _ in boxes]), np.array([m.act(c) for m, c, _ in boxes]),
+            np.array([h for _, _, h in boxes]))
+
+
+def _apart(a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray], offset: np.ndarray,
+           gap: float) -> np.ndarray:
+    """Whether boxes ``a`` and ``b`` (rotations (n, 3, 3) and half-sizes (n, 3) in the world, b's
+    centre ``offset`` (n, 3) from a's) stand more than ``gap`` apart along the normal of one of
+    their faces: a separating axis, so whatever each holds is apart too. (The axes across pairs of
+    edges are not tried: a pair that only they would part is taken as near.)"""
+    (ra, ha), (rb, hb) = a, b
+    rotation = np.matmul(ra.transpose(0, 2, 1), rb)  # b's axes in a's frame
+    local = np.sum(ra * offset[:, :, None], axis=1)  # the offset in a's frame
+    spread = np.abs(rotation)
+    along_a = np.abs(local) > ha + np.sum(spread * hb[:, None, :], axis=2) + gap
+    along_b = np.abs(np.sum(local[:, :, None] * rotation, axis=1)) > np.sum(ha[:, :, None] * spread, axis=1) + hb + gap
+    return along_a.any(axis=1) | along_b.any(axis=1)
+
+
+#: How far apart (m) two shapes' boxes must stand for the pair to be left out of a path's checks.
+_GAP = 1e-3
+
+
 def _root(cabinet: Cabinet, layout: Layout) -> pin.SE3:
     """Where the root frame of ``cabinet``'s object (laid out by ``layout``) stands in the world."""
     position, yaw = layout.root(cabinet.pose.position, cabinet.pose.yaw)
@@ -75,10 +102,17 @@ class CabinetCollisionModel:
         self.geom = geom
         self.data = geom.createData()
         self._link_joints, self._link_boxes = _link_boxes(robot)
+        self._robot_ids = robot_ids
+        self._shape_joints = np.array([geom.geometryObjects[i].parentJoint for i in robot_ids])
+        self._shapes = _shape_boxes(geom, robot_ids)
+        # Per moving joint, its shapes and their boxes' centres in its frame (homogeneous, (4, shapes)).
+        self._centers = [(joint, shapes, np.vstack([self._shapes[1][shapes].T, np.ones((1, len(shapes)))]))
+                         for joint in np.unique(self._shape_joints) for shapes in [np.flatnonzero(self._shape_joints == joint)]]
         self._cabinet: Cabinet | None = None
         self._root: pin.SE3 | None = None  # the placed cabinet's (_root)
         self._placed: dict[float, list[pin.SE3]] = {}
         self._angle: float | None = None  # the acted joint's value that the shapes stand at (_place)
+        self._candidate_boxes: tuple | None = None  # _candidates'
 
     def set_cabinet(self, cabinet: Cabinet) -> None:
         """Place the hypothesised object; reload its shapes if its geometry gives another URDF."""
@@ -91,6 +125,7 @@ class CabinetCollisionModel:
         self._cabinet, self._root = cabinet, _root(cabinet, obj.layout)
         self._placed = {}
         self._angle = None
+        self._candidate_boxes = None
 
     def model_of(self, cabinet: Cabinet) -> ObjectModel:
         """The object model of ``cabinet``'s geometry. The last one is kept: a plan asks for it at
@@ -155,6 +190,84 @@ class CabinetCollisionModel:
             if res.isCollision()
         ]
 
+    def first_collision(self, joints: Sequence[np.ndarray], angles: Sequence[float], resolution: float) -> int | None:
+        """The first waypoint that :meth:`collides`, else :meth:`first_colliding_motion`'s answer.
+
+        The pairs that cannot collide at any configuration these checks visit are left out of
+        them (the verdicts stay the same; coal's work shrinks to the pairs that come near): a
+        pair of the robot's shapes, or of one of them and a part of the object that the acted
+        joint does not move, whose boxes stand apart (:func:`_apart`) at every waypoint and every
+        piece of the motions between them."""
+        q, a = np.asarray(joints, dtype=float), np.asarray(angles, dtype=float)
+        pieces, placements = self._pieces(q, resolution)
+        apart = self._pairs_apart(placements, float(a[0]))
+        for k in apart:
+            self.data.deactivateCollisionPair(k)
+        try:
+            hit = next((i for i, (qi, ai) in enumerate(zip(joints, angles)) if self.collides(qi, ai)), None)
+            return hit if hit is not None else self._first_colliding_motion(q, a, pieces)
+        finally:
+            for k in apart:
+                self.data.activateCollisionPair(k)
+
+    def _pairs_apart(self, placements: np.ndarray, angle: float) -> list[int]:
+        """The collision pairs, of the robot's shapes and of them with the object's static part
+        (placed as at ``angle``: at any), whose boxes stand apart at every one of the robot's joint
+        placements ``placements`` (configurations, joints, 4, 4)."""
+        index, first, second, reach, static, halves = self._candidates(angle)
+        if not len(index):
+            return []
+        n = len(placements)
+        by_joint = placements.transpose(1, 0, 2, 3)  # joint-major, as joint_placements makes them
+        centers = np.empty((n, len(halves), 3))
+        centers[:, len(self._shapes[0]):] = static[1]
+        for joint, shapes, points in self._centers:  # per joint one (configurations x 3, 4) @ (4, shapes) product
+            centers[:, shapes] = np.dot(by_joint[joint, :, :3].reshape(3 * n, 4), points).reshape(n, 3, -1).transpose(0, 2, 1)
+        # The balls around the boxes first: most pairs stand far apart; the boxes' faces where they do not.
+        offsets = centers[:, second] - centers[:, first]
+        near = np.einsum("npi,npi->np", offsets, offsets) <= reach
+        rows, columns = np.nonzero(near)
+        if len(rows):
+            a, b = first[columns], second[columns]
+            near[rows, columns] = ~_apart((self._rotations(placements, static[0], rows, a), halves[a]),
+                                          (self._rotations(placements, static[0], rows, b), halves[b]), offsets[rows, columns], _GAP)
+        return [int(k) for k in index[~near.any(axis=0)]]
+
+    def _rotations(self, placements: np.ndarray, static: np.ndarray, rows: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+        """The rotations in the world of ``boxes`` (robot shapes, then static ones) at
+        configurations ``rows`` of ``placements``."""
+        robot = len(self._shapes[0])
+        out = np.empty((len(rows), 3, 3))
+        mine = boxes < robot
+        out[mine] = np.matmul(placements[rows[mine], self._shape_joints[boxes[mine]], :3, :3], self._shapes[0][boxes[mine]])
+        out[~mine] = static[boxes[~mine] - robot]
+        return out
+
+    def _candidates(self, angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                                 tuple[np.ndarray, np.ndarray], np.ndarray]:
+        """What :meth:`_pairs_apart` tries, made once per placed cabinet: the pairs (their indices,
+        and their two boxes' in the list of the robot's shapes then the object's static ones), the
+        square of the distance of their boxes' centres beyond which the balls around them stand
+        :data:`_GAP` apart, the static boxes' rotations and centres in the world, and every box's
+        half-sizes."""
+        assert self._cabinet is not None, "set_cabinet() first"
+        if self._candidate_boxes is None:
+            static = [k for k in range(len(self._ids)) if k not in self.object.moving]
+            world = [self.world_placements(self._cabinet, angle)[k] for k in static]
+            boxes_static = [bounding_box(self.object.geom.geometryObjects[k].geometry) for k in static]
+            center, half = np.array([c for c, _ in boxes_static]).reshape(-1, 3), np.array([h for _, h in boxes_static])
+            boxes = {**{gid: i for i, gid in enumerate(self._robot_ids)},
+                     **{self._ids[k]: len(self._robot_ids) + i for i, k in enumerate(static)}}
+            pairs = np.array([(n, boxes[p.first], boxes[p.second]) for n, p in enumerate(self.geom.collisionPairs)
+                              if p.first in boxes and p.second in boxes], dtype=int).reshape(-1, 3)
+            placed = (np.array([m.rotation for m in world]).reshape(-1, 3, 3),
+                      np.array([m.act(c) for m, c in zip(world, center)]).reshape(-1, 3))
+            halves = np.concatenate([self._shapes[2], half.reshape(-1, 3)])
+            radii = np.sqrt(np.sum(halves * halves, axis=1))
+            reach = (radii[pairs[:, 1]] + radii[pairs[:, 2]] + _GAP) ** 2  # squared: the balls' centres further apart part them
+            self._candidate_boxes = (*pairs.T, reach, placed, halves)
+        return self._candidate_boxes
+
     def first_colliding_motion(self, joints: Sequence[np.ndarray], angles: Sequence[float],
                                resolution: float) -> int | None:
         """The first ``i`` whose motion from waypoint ``i - 1`` to ``i`` collides between them, or
@@ -166,7 +279,10 @@ class CabinetCollisionModel:
         metres. The object's moving parts are not in that bound: they move with the acted
         joint, by its change over the motion divided among the same pieces."""
         q, a = np.asarray(joints, dtype=float), np.asarray(angles, dtype=float)
-        for i, pieces in enumerate(self.pieces(q, resolution), 1):
+        return self._first_colliding_motion(q, a, self.pieces(q, resolution))
+
+    def _first_colliding_motion(self, q: np.ndarray, a: np.ndarray, counts: np.ndarray) -> int | None:
+        for i, pieces in enumerate(counts, 1):
             if pieces > 1:
                 s = np.arange(1, pieces) / pieces
                 between = zip(q[i - 1] + s[:, None] * (q[i] - q[i - 1]), (a[i - 1] + s * (a[i] - a[i - 1])).tolist())
@@ -175,6 +291,9 @@ class CabinetCollisionModel:
         return None
 
     def pieces(self, joints: np.ndarray, resolution: float) -> np.ndarray:
+        return self._pieces(joints, resolution)[0]
+
+    def _pieces(self, joints: np.ndarray, resolution: float) -> tuple[np.ndarray, np.ndarray]:
         """For each motion between consecutive rows of ``joints``, into how many
         even pieces to cut it (see :meth:`first_colliding_motion`): so many that in none does a
         point of the robot's collision shapes move more than ``resolution``.
@@ -193,19 +312,24 @@ class CabinetCollisionModel:
             motion = np.repeat(np.arange(len(pieces)), pieces)  # the motion of each piece
             t = (np.arange(len(motion)) - (np.cumsum(pieces) - pieces)[motion]) / pieces[motion]  # where each starts
             samples = np.vstack([joints[motion] + t[:, None] * (joints[motion + 1] - joints[motion]), joints[-1:]])
-            steps = _steps(self.link_corners(samples))
+            placements = self.robot.joint_placements(samples)
+            steps = _steps(self._corners(placements))
             longest = np.zeros(len(pieces))
             np.maximum.at(longest, motion, steps)
             over = longest > resolution
             if not over.any():
-                return pieces
+                return pieces, placements
             pieces[over] = np.ceil(pieces[over] * longest[over] / resolution).astype(int)
 
     def link_corners(self, joints: np.ndarray) -> np.ndarray:
         """The corners, (configurations, links, 3, 8), of the boxes that hold each moving link's
         collision shapes, in the world at each row of ``joints``."""
+        return self._corners(self.robot.joint_placements(joints))
+
+    def _corners(self, placements: np.ndarray) -> np.ndarray:
+        """:meth:`link_corners` from the joints' placements, (configurations, joints, 4, 4)."""
         # Per link one (configurations x 3, 4) @ (4, 8) product: a stack of 3 x 4 ones costs four times as much.
-        placements = self.robot.joint_placements(joints).transpose(1, 0, 2, 3)[self._link_joints, :, :3]
+        placements = placements.transpose(1, 0, 2, 3)[self._link_joints, :, :3]
         links, n = placements.shape[:2]
         return np.matmul(placements.reshape(links, 3 * n, 4), self._link_boxes).reshape(links, n, 3, 8).transpose(1, 0, 2, 3)
 

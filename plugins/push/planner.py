@@ -282,10 +282,7 @@ class PushPlanner:
     def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
         """The first waypoint in collision, else the first whose motion from the one before
         collides, or None. The waypoints go first: they are fewer, and most collisions show there."""
-        hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
-        if hit is None:
-            hit = self.collision.first_colliding_motion(joints, angles, self.collision_resolution)
-        return hit
+        return self.collision.first_collision(joints, angles, self.collision_resolution)
 
     def _ik_failure(self, q: np.ndarray, segment: str) -> Failure:
         """Why the IK found no solution: a joint it left at the end of its range, if any."""
