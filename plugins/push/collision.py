@@ -226,6 +226,15 @@ class CabinetCollisionModel:
         # The balls around the boxes first: most pairs stand far apart; the boxes' faces where they do not.
         offsets = centers[:, second] - centers[:, first]
         near = np.einsum("npi,npi->np", offsets, offsets) <= reach
+        # Against a static box (a cabinet's body: a ball around it is far too big), the robot shape's ball and the box itself.
+        robot = len(self._shapes[0])
+        fixed = np.flatnonzero(second >= robot)
+        if len(fixed):
+            box = second[fixed] - robot
+            local = np.einsum("npi,pij->npj", offsets[:, fixed], static[0][box])  # the ball's centre in the box's frame
+            outside = np.maximum(np.abs(local) - halves[second[fixed]], 0.0)
+            radius = np.sqrt(np.sum(halves[first[fixed]] ** 2, axis=1)) + _GAP
+            near[:, fixed] = np.einsum("npi,npi->np", outside, outside) <= radius ** 2
         rows, columns = np.nonzero(near)
         if len(rows):
             a, b = first[columns], second[columns]
