@@ -282,10 +282,7 @@ class PushPlanner:
     def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
         """The first waypoint in collision, else the first whose motion from the one before
         collides, or None. The waypoints go first: they are fewer, and most collisions show there."""
-        hit = next((i for i, (q, a) in enumerate(zip(joints, angles)) if self.collision.collides(q, a)), None)
-        if hit is None:
-            hit = self.collision.first_colliding_motion(joints, angles, self.collision_resolution)
-        return hit
+        return self.collision.first_collision(joints, angles, self.collision_resolution)
 
     def _ik_failure(self, q: np.ndarray, segment: str) -> Failure:
         """Why the IK found no solution: a joint it left at the end of its range, if any."""
@@ -343,7 +340,7 @@ class PushPlanner:
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
         point, normal, _ = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
-        nx, ny, nz = normal
+        nx, ny, nz = normal.tolist()  # floats: an array of numpy scalars takes longer to build
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
         position = point + (self.paddle.offset + standoff) * normal + self.paddle.center * _UP
         return pin.SE3(rot, position)
