@@ -199,6 +199,8 @@ class MujocoWorld(ArticulatedObjectWorld):
             child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
             for geom in child.geoms:
                 geom.contype, geom.conaffinity = _OBJECT_BITS
+            for joint in child.joints:  # a URDF's limits are hard: MuJoCo's stiffest stable ones (2 timesteps, impedance 0.99+)
+                joint.solref_limit, joint.solimp_limit = [2 * self.timestep, 1.0], [0.99, 0.999, 0.001, 0.5, 2.0]
             frame.attach_body(child.worldbody.first_body(), prefix, "")
         self._exclude_parents(spec, prefix)
         return prefix
