@@ -57,7 +57,7 @@ def _built_here() -> tuple[int, str | None]:
 def test_prestarted_workers_hold_the_job_plugins_before_its_first_episode(components):
     from mpl.jobs import executors
     from mpl.jobs.evaluation import _job, prestart
-    from mpl.jobs.store import digest
+    from mpl.jobs.keys import digest
 
     cfg = compose_config("ensemble.size=2", "eval.n_envs=4", "eval.workers=2")
     prestart(cfg, components)
