@@ -200,6 +200,22 @@ def _acted_joint(obj: ArticulatedObject) -> ET.Element:
     return next(j for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
 
 
+def moved_links(obj: ArticulatedObject) -> frozenset[str]:
+    """The links the acted joint moves: its child and every link below it (a handle, a knob)."""
+    children: dict[str, list[str]] = {}
+    for joint in ET.fromstring(obj.text()).findall("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if parent is not None and child is not None:
+            children.setdefault(parent.get("link", ""), []).append(child.get("link", ""))
+    acted = _acted_joint(obj).find("child")
+    todo, out = [acted.get("link", "") if acted is not None else ""], set()
+    while todo:
+        link = todo.pop()
+        out.add(link)
+        todo += children.get(link, [])
+    return frozenset(out)
+
+
 def acted_type(obj: ArticulatedObject) -> str:
     """The acted joint's URDF type (one of :data:`ACTED_TYPES`)."""
     return _acted_joint(obj).get("type", "")

@@ -20,8 +20,12 @@ ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
 EE_FRAME = "panda_hand_tcp"
 HAND_FRAME = "panda_hand"
-#: Closed fingers: the hand is used as a paddle, never to grasp.
+#: The finger links, whose contacts make a grasp (each finger joint moves its own).
+FINGER_LINKS = ("panda_leftfinger", "panda_rightfinger")
+#: Closed fingers: where they start, and where the planner's model holds them.
 FINGER_POSITION = 0.0
+#: How far each finger travels from closed (the URDF's finger joint limit): the hand opens 0.08 m.
+FINGER_TRAVEL = 0.04
 
 
 @functools.cache

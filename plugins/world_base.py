@@ -15,8 +15,15 @@ timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
   the number of physics steps.
 - ``substep``: the joint-drive targets move linearly from the last action to the new one, set
   anew at every physics step (:meth:`ArticulatedObjectWorld._substep`; in PyBullet a Python drive
-  law with its gravity torques at every physics step): the law the project ran before ``drive``,
-  kept for comparison.
+  law with its gravity torques at every physics step), for comparison: it costs Python work at
+  every physics step, and its drives lag the targets (docs/simulators.md).
+
+The gripper: an action of the arm's joint targets and one number more sets the Panda Hand's
+opening (m, 0 closed to 0.08 open; each finger half of it), which holds until an action sets it
+again (an action of the arm's targets alone leaves it). The fingers' drives are position drives
+of the arm's stiffness and damping capped at ``gripper_force`` (N): closing on a handle squeezes
+it at that force. Observations carry the finger positions and ``grasp``: both finger links in
+contact with the object's moving part (the acted joint's link and the links it carries).
 
 Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;
 given a ``camera`` (:class:`plugins.sensors.DepthCamera`, ``sensors=depth``) its observations then
@@ -38,6 +45,7 @@ from typing import ClassVar
 import numpy as np
 
 from mpl.core.checks import ConfigError, number, vector
+from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldSnapshot, WorldState
 from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment
@@ -45,6 +53,10 @@ from plugins.sensors import DepthCamera
 
 #: The control laws (``simulator.control``): see the module docstring.
 CONTROLS = ("drive", "substep")
+#: The least opening (m) at which the fingers can hold anything between them.
+GRASP_OPENING = 1e-3
+#: How near (m) a finger's contact with the moving part counts as touching it.
+TOUCH_DISTANCE = 1e-3
 
 
 def without_visuals(text: str) -> str:
@@ -76,6 +88,7 @@ class ArticulatedObjectWorld(ABC):
         damping: float = 100.0,
         force_limit: float = 100.0,
         control: str = "drive",
+        gripper_force: float = 70.0,
         camera: DepthCamera | None = None,
     ) -> None:
         if camera is not None and not self.renders:
@@ -93,20 +106,19 @@ class ArticulatedObjectWorld(ABC):
         self.control = control
         self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
                            (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
+        self.gripper_force = number("simulator.gripper_force", gripper_force, 0, ends="(]")
         self.env: ObjectEnvironment | None = None
         self._target = self.home.copy()
+        self._gripper = 2 * panda.FINGER_POSITION  # the hand's opening command
         self._recorded: dict | None = None
         self._state_id = 0  # counts the states the world has been in (executes and resets)
         self._seed: int | None = None
         self._actions: list[np.ndarray] = []  # executed since the reset: what a replay repeats
 
     def _ee_pose(self, position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
-        """The observed end-effector pose, its quaternion in the task's reference hemisphere
-        (:func:`mpl.core.geometry.hemisphere`'s, for one quaternion at a third of its cost)."""
+        """The observed end-effector pose, its quaternion in the task's reference hemisphere."""
         pose = np.empty(7)
-        pose[:3], pose[3:] = position, quat_wxyz
-        if pose[3:] @ self._reference < 0:
-            pose[3:] *= -1.0
+        pose[:3], pose[3:] = position, hemisphere(quat_wxyz, self._reference)
         return pose
 
     def reset(self, seed: int) -> None:
@@ -114,7 +126,7 @@ class ArticulatedObjectWorld(ABC):
         self.close()
         self.env = self.task.sample_environment(seed)
         self._build(self.env)
-        self._target = self.home.copy()
+        self._target, self._gripper = self.home.copy(), 2 * panda.FINGER_POSITION
         self._recorded = None
         self._state_id += 1
         self._seed, self._actions = seed, []
@@ -153,19 +165,37 @@ class ArticulatedObjectWorld(ABC):
         return WorldState(obs.joints, obs.object_joints, self.env.objects)
 
     def execute(self, action: np.ndarray) -> None:
-        """One timestep: drive the arm towards the joint targets ``action`` (under ``control``)."""
-        action = np.array(action, dtype=float)  # a copy: the world keeps it
-        if action.shape != self.home.shape or not np.isfinite(action).all():
-            raise ValueError(f"action must be {self.home.shape[0]} finite joint targets, got {action}")
+        """One timestep: drive the arm towards the joint targets ``action`` (under ``control``),
+        and where it holds one number more, the gripper to that opening."""
+        full = np.array(action, dtype=float)  # a copy: the world keeps it
+        arm = len(self.home)
+        if full.shape not in ((arm,), (arm + 1,)) or not np.isfinite(full).all():
+            raise ValueError(f"action must be {arm} finite joint targets, or those and the gripper's opening, got {full}")
+        if len(full) > arm:
+            self._set_gripper(float(full[arm]))
+        action = full[:arm]
         if self.control == "drive":
-            self._drive(action.tolist())
+            self._drive(action.tolist(), ((action - self._target) / self.control_dt).tolist())
         else:
             targets = self._target + self._fractions[:, None] * (action - self._target)  # np.outer's values
             for row in targets.tolist():
                 self._substep(row)
         self._target = action
         self._state_id += 1
-        self._actions.append(self._target)
+        self._actions.append(full)
+
+    def _set_gripper(self, opening: float) -> None:
+        if not 0.0 <= opening <= 2 * panda.FINGER_TRAVEL:
+            raise ValueError(f"the gripper's opening (an action's last number) must be in [0, {2 * panda.FINGER_TRAVEL}] m, "
+                             f"got {opening}")
+        if opening != self._gripper:
+            self._gripper = opening
+            self._grip(opening / 2)
+
+    def _grasp(self, fingers: np.ndarray) -> bool:
+        """Whether the fingers at ``fingers`` hold the object's moving part: apart (closed
+        fingers hold nothing between them, and cost no contact query) and both touching it."""
+        return float(fingers.sum()) > GRASP_OPENING and self._fingers_touch()
 
     # -- the hindsight ceiling's scratch copies (mpl.method.interfaces.Rewindable) -----------------
     def snapshot(self) -> WorldSnapshot:
@@ -188,7 +218,9 @@ class ArticulatedObjectWorld(ABC):
                 self.execute(action)
             return
         self._set_engine_state(engine)
-        self._target, self._actions = actions[-1] if actions else self.home.copy(), list(actions)
+        self._target, self._actions = actions[-1][: len(self.home)] if actions else self.home.copy(), list(actions)
+        openings = [a[-1] for a in actions if len(a) > len(self.home)]
+        self._gripper = float(openings[-1]) if openings else 2 * panda.FINGER_POSITION  # (the engine's state holds its drives)
         self._state_id += 1
 
     def _engine_state(self) -> object | None:
@@ -205,9 +237,19 @@ class ArticulatedObjectWorld(ABC):
         the task's ``initial_object_joints``."""
 
     @abstractmethod
-    def _drive(self, targets: list[float]) -> None:
-        """Control law ``drive``: set the arm's drive targets once and advance the physics by
-        ``substeps`` physics steps."""
+    def _drive(self, targets: list[float], velocities: list[float]) -> None:
+        """Control law ``drive``: set the arm's drive targets once, damped towards ``velocities``
+        (the straight line from the last action to ``targets`` in one timestep), and advance the
+        physics by ``substeps`` physics steps."""
+
+    @abstractmethod
+    def _grip(self, finger: float) -> None:
+        """Set each finger drive's target to ``finger`` (m from closed)."""
+
+    @abstractmethod
+    def _fingers_touch(self) -> bool:
+        """Whether both finger links (:data:`plugins.panda.FINGER_LINKS`) touch the object's moving
+        part (:func:`plugins.articulated.moved_links`) now."""
 
     @abstractmethod
     def _substep(self, targets: list[float]) -> None:

@@ -34,9 +34,22 @@ def test_objects_pipeline_tables_each_object_beside_its_skills_generated_object(
     ("paper.objects=[robosuite_door,nope]", "paper.objects: no object= option nope; the options: kitchen_left_door, "),
     ("paper.simulators=[mujoco,gazebo]", "paper.simulators: no simulator= option gazebo; the options: mujoco, pybullet, sapien"),
     ("paper.simulators=[]", "paper.simulators must name at least one simulator= option, got []"),
+    ("paper.simulators=[mujoco,mujoco]", "paper.simulators: each simulator= option once, got ['mujoco', 'mujoco']"),
 ])
 def test_an_unknown_object_or_simulator_is_refused_before_any_step(tmp_path, override, message):
+    _refused(tmp_path, "objects", override, message)
+
+
+@pytest.mark.parametrize("override,message", [
+    ("paper.simulators=[mujoco]", "paper.simulators: 2 or more simulator= options, got ['mujoco']; the options: "),
+    ("paper.simulators=[mujoco,gazebo]", "paper.simulators: no simulator= option gazebo; the options: mujoco, pybullet, sapien"),
+])
+def test_the_transfer_pipeline_takes_its_simulators_from_the_config(tmp_path, override, message):
+    _refused(tmp_path, "transfer", override, message)
+
+
+def _refused(tmp_path, experiment, override, message):
     root = tmp_path / "paper"
-    proc, out, _ = run_py(tmp_path, "+experiment=objects", f"paper.root={root}", override)
+    proc, out, _ = run_py(tmp_path, f"+experiment={experiment}", f"paper.root={root}", override)
     assert proc.returncode == 2 and message in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr and not root.exists()

@@ -213,7 +213,8 @@ def test_transfer_claims_carry_intervals(tmp_path):
     sims = ("sapien", "mujoco", "pybullet")
     arms = [({"method": f"LearnedF2-{a}", "simulator": s}, {"success": successes((0, 90 if a == s else 85))}) for a in sims for s in sims]
     rows = _sweep(tmp_path, arms + [({"method": "RandProgress", "simulator": s}, {"success": successes((0, 50))}) for s in sims])
-    summary, gaps, against = transfer_claims({(r["method"], r["simulator"]): r for r in rows}, "LearnedF2", "F2", "RandProgress")
+    cell = {(r["method"], r["simulator"]): r for r in rows}
+    summary, gaps, against = transfer_claims(cell, list(sims), "LearnedF2", "F2", "RandProgress")
     assert re.fullmatch(rf"- Trained and tested in the same simulator, F2 succeeds 0\.90 on average; tested in another, 0\.85; "
                         rf"the same simulator is better: \+0\.05 {BOUNDS}: \*\*holds\*\*\.", summary[0])
     assert len(gaps) == 6 and all(re.fullmatch(rf"- In \w+, trained there beats trained in \w+: gap 0\.85 -> 0\.90, {CI}: "

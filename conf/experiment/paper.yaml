@@ -33,5 +33,5 @@ paper:
   compare_at: 0.10          # the task.uncertainty where the reports make their single comparisons (the paper's +-10 cm)
   # The per-object pipeline's (+experiment=objects):
   objects: null             # object= options (conf/object/, or an outside package's) to run; null: every one
-  simulators: [sapien, mujoco, pybullet]   # simulator= options it runs each in
+  simulators: [sapien, mujoco, pybullet]   # simulator= options it runs each in (and the transfer pipeline's, two or more)
   objects_at: 0.05          # the task.uncertainty of its ablation, collection and learned method

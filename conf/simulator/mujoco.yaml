@@ -5,6 +5,7 @@ timestep: 0.004166666666666667   # 1/240 s
 control_dt: 0.05                 # one timestep of Algorithm 1: 200 timesteps are 10 s
 stiffness: 1000.0                # joint drive (position actuator) stiffness
 damping: 100.0                   # joint drive damping
-force_limit: 100.0               # joint drive force limit
+force_limit: 100.0               # joint drive force limit (N m; the fingers: gripper_force)
+gripper_force: 70.0          # the fingers' drive force limit (N): the Panda Hand's continuous grasping force
 control: drive                   # drive: the arm's targets set once a timestep (as the velocity MuJoCo's integrated-velocity actuators move them at), its 12 physics steps in one mj_step call | substep: the targets interpolated and set at every physics step (the law before drive; plugins/world_base.py)
 integrator: implicitfast         # euler | implicit | implicitfast

@@ -32,6 +32,8 @@ def hemisphere(quat: np.ndarray, reference: np.ndarray) -> np.ndarray:
     ``reference``. Works on single quaternions (4,) and on batches (..., 4)."""
     quat = np.asarray(quat, dtype=float)
     flip = quat @ np.asarray(reference, dtype=float) < 0  # a matmul: a third of np.sum's cost on one quaternion
+    if quat.ndim == 1:  # one quaternion (each observation's): a third of np.where's cost
+        return -quat if flip else quat.copy()
     return np.where(flip[..., None], -quat, quat)
 
 

@@ -52,7 +52,7 @@ class NaNSimulator(_Delegate):
         obs = self._inner.observe()
         if self._steps < NAN_FROM_STEP:
             return obs
-        return Observation(np.full_like(obs.ee_pose, np.nan), obs.joints, obs.object_joints)
+        return replace(obs, ee_pose=np.full_like(obs.ee_pose, np.nan), render=None)
 
 
 class NoIKPlanner(_Delegate):

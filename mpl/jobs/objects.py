@@ -25,7 +25,7 @@ from omegaconf import DictConfig
 from mpl.core.checks import ConfigError
 from mpl.core.options import group_options
 from mpl.jobs.claims import VERDICTS, part, sample, sweep_rows
-from mpl.jobs.steps import Method, Pipeline, Results, Step, common_args, method, search_path, steps_table, summary
+from mpl.jobs.steps import Method, Pipeline, Results, Step, common_args, method, search_path, simulators, steps_table, summary
 from mpl.records.plots import pyplot, save_figure
 from mpl.records.stats import paired_bootstrap
 
@@ -75,14 +75,6 @@ def row_steps(cfg: DictConfig, folders: dict[str, Path], name: str, choose: list
                                              f"models.{learned.features}={folders[f'train_{tag}'] / 'model.pt'}",
                                              *args, *common_args(cfg)]))
     return steps
-
-
-def simulators(cfg: DictConfig) -> list[str]:
-    """``paper.simulators``, each checked against the ``simulator=`` options there are."""
-    options, chosen = group_options("simulator"), [str(s) for s in cfg.paper.simulators]
-    if unknown := [s for s in chosen if s not in options]:
-        raise ConfigError(f"paper.simulators: no simulator= option {', '.join(unknown)}; the options: {', '.join(options)}")
-    return chosen
 
 
 def objects_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:

@@ -32,6 +32,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
+from mpl.core.options import group_options
 from mpl.jobs import keys
 from mpl.jobs.components import build_task
 from mpl.jobs.evaluation import resolve_workers
@@ -180,6 +181,18 @@ def skill_args(simulator: str | None = None) -> list[str]:
     simulator = choices["simulator"] if simulator is None else simulator
     return [f"task={choices['task']}", f"planner={choices['planner']}", *([f"simulator={simulator}"] if simulator else []),
             *search_path()]
+
+
+def simulators(cfg: DictConfig, least: int = 1) -> list[str]:
+    """``paper.simulators``, each checked against the ``simulator=`` options there are, and at least ``least`` of them."""
+    options, chosen = group_options("simulator"), [str(s) for s in cfg.paper.simulators]
+    if unknown := [s for s in chosen if s not in options]:
+        raise ConfigError(f"paper.simulators: no simulator= option {', '.join(unknown)}; the options: {', '.join(options)}")
+    if len(set(chosen)) < len(chosen):
+        raise ConfigError(f"paper.simulators: each simulator= option once, got {chosen}")
+    if len(chosen) < least:
+        raise ConfigError(f"paper.simulators: {least} or more simulator= options, got {chosen}; the options: {', '.join(options)}")
+    return chosen
 
 
 def search_path() -> list[str]:

@@ -28,6 +28,9 @@ class Observation:
     ``ee_pose`` is the end-effector position and quaternion (w, x, y, z; of its two signs, the
     one the task's orientation rule picks, so that it moves continuously),
     ``joints`` the arm's joint positions, ``object_joints`` the articulated object's joint values.
+    ``fingers`` are the gripper's finger positions (empty for a robot without one) and ``grasp``
+    whether the gripper holds the object's moving part (both fingers touch it): what a grasping
+    task and its plan policy read, outside the :meth:`vector`.
     :attr:`depth` is a camera's depth image where a sensor is configured (``sensors=...``; None
     otherwise), rendered by ``render`` when first read: most observations are never looked at
     (``best`` reads one per selection), and rendering costs more than the physics of a timestep.
@@ -37,6 +40,8 @@ class Observation:
     ee_pose: np.ndarray
     joints: np.ndarray
     object_joints: np.ndarray
+    fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    grasp: bool = False
     render: Callable[[], np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @cached_property

@@ -39,12 +39,12 @@ from mpl.core.checks import ConfigError
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, acted_dynamics, rot_z
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, acted_dynamics, moved_links, rot_z
 from plugins.held_joints import rest_positions
 from plugins.mjcf import MjcfFile
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
-from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text, without_visuals
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, panda_urdf_text, without_visuals
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, and the object's touch each
 #: other (a link and its parent excluded: :meth:`MujocoWorld._exclude_parents`); robot geoms do not.
@@ -131,6 +131,10 @@ class MujocoWorld(ArticulatedObjectWorld):
         model = spec.compile()
         data = mujoco.MjData(model)
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
+        self._finger_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.FINGER_JOINTS])
+        self._finger_bodies = [model.body(name).id for name in panda.FINGER_LINKS]
+        named = (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + link) for link in moved_links(env.object))
+        self._moved = {body for body in named if body >= 0}
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
         for name, value in rest_positions(env.object.text(), env.object.joint).items():  # not an MJCF joint's ref
             data.qpos[model.jnt_qposadr[model.joint(prefix + name).id]] = value
@@ -178,7 +182,8 @@ class MujocoWorld(ArticulatedObjectWorld):
                 joint = spec.joint(name)
                 joint.actfrclimited, joint.actfrcrange = True, [-force_limit, force_limit]
             else:
-                actuator.forcelimited, actuator.forcerange = True, [-force_limit, force_limit]
+                cap = self.gripper_force if name in panda.FINGER_JOINTS else force_limit
+                actuator.forcelimited, actuator.forcerange = True, [-cap, cap]
         if drive:  # after the others: controls [0, arm) and [arm + fingers, ...) both take the velocity
             for name in panda.ARM_JOINTS:
                 spec.add_actuator(name=f"damp_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT).set_to_velocity(kv=damping)
@@ -271,16 +276,30 @@ class MujocoWorld(ArticulatedObjectWorld):
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
     def _observe(self) -> Observation:
         d = self.data
+        fingers = d.qpos[self._finger_q]
         return Observation(
             ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),
-            joints=d.qpos[self._arm_q].copy(),
+            joints=d.qpos[self._arm_q],
             object_joints=self._opening(d.qpos[[self._acted_q]]),
+            fingers=fingers,
+            grasp=self._grasp(fingers),
         )
 
-    def _drive(self, targets: list[float]) -> None:
+    def _fingers_touch(self) -> bool:
+        n, contact = self.data.ncon, self.data.contact
+        pairs = self.model.geom_bodyid[contact.geom[:n][contact.dist[:n] <= TOUCH_DISTANCE]].tolist()
+        touching = {a if a in self._finger_bodies else b for a, b in pairs
+                    if (a in self._finger_bodies and b in self._moved) or (b in self._finger_bodies and a in self._moved)}
+        return len(touching) == len(self._finger_bodies)
+
+    def _grip(self, finger: float) -> None:
+        arm = len(self.home)
+        self.data.ctrl[arm : arm + len(panda.FINGER_JOINTS)] = finger
+
+    def _drive(self, targets: list[float], velocities: list[float]) -> None:
         arm = len(targets)
         self.data.act[:arm] = self._target  # the last action, exactly: where the targets start
-        self.data.ctrl[:arm] = self.data.ctrl[-arm:] = (np.asarray(targets) - self._target) / self.control_dt
+        self.data.ctrl[:arm] = self.data.ctrl[-arm:] = velocities
         mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
     def _substep(self, targets: list[float]) -> None:

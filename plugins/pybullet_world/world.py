@@ -46,11 +46,11 @@ from scipy.spatial import ConvexHull
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z, write_urdf
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rot_z, write_urdf
 from plugins.held_joints import rest_positions
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
-from plugins.world_base import ArticulatedObjectWorld, panda_urdf_text
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, panda_urdf_text
 
 _LIBC = ctypes.CDLL(None)
 
@@ -155,11 +155,13 @@ class PybulletWorld(ArticulatedObjectWorld):
         names = (*panda.ARM_JOINTS, *panda.FINGER_JOINTS)
         self._drive_index = [joints[name] for name in names]
         self._fingers = [panda.FINGER_POSITION] * len(panda.FINGER_JOINTS)
+        self._finger_links = [links[name] for name in panda.FINGER_LINKS]
+        self._caps = [self.drive[2]] * len(panda.ARM_JOINTS) + [self.gripper_force] * len(panda.FINGER_JOINTS)
         for index, value in zip(self._drive_index, [*self.home, *self._fingers]):
             self._call(p.resetJointState, robot, index, value)
         self._robot, self._tcp = robot, links[panda.EE_FRAME]
         if self.control == "drive":
-            self._drive_motors([*self.home, *self._fingers], self._no_motion, [self.drive[2]] * len(names))
+            self._drive_motors([*self.home, *self._fingers], self._no_motion, self._caps)
         else:  # the velocity motors off: the drives are torques (see the module docstring)
             self._call(p.setJointMotorControlArray, robot, self._drive_index, p.VELOCITY_CONTROL,
                        forces=[0.0] * len(names))
@@ -183,6 +185,8 @@ class PybulletWorld(ArticulatedObjectWorld):
             else:
                 self._call(p.resetJointState, body, index, rest[name])
         self._object, self._object_name = body, env.object.name
+        moved = moved_links(env.object)
+        self._moved = {j for j in range(self._call(p.getNumJoints, body)) if self._call(p.getJointInfo, body, j)[12].decode() in moved}
 
     def close(self) -> None:
         if p.isConnected(self._client):
@@ -232,13 +236,23 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
     def _observe(self) -> Observation:
-        arm = self._call(p.getJointStates, self._robot, self._drive_index[: len(self.home)])
+        drives = np.array([s[0] for s in self._call(p.getJointStates, self._robot, self._drive_index)])
         position, quat = self._link_pose(self._robot, self._tcp)
+        fingers = drives[len(self.home):]
         return Observation(
             ee_pose=self._ee_pose(position, _wxyz(quat)),
-            joints=np.array([s[0] for s in arm]),
+            joints=drives[: len(self.home)],
             object_joints=self._opening(np.array([self._call(p.getJointState, self._object, self._acted)[0]])),
+            fingers=fingers,
+            grasp=self._grasp(fingers),
         )
+
+    def _fingers_touch(self) -> bool:
+        return all(any(point[4] in self._moved and point[8] <= TOUCH_DISTANCE for point in self._call(
+            p.getContactPoints, bodyA=self._robot, bodyB=self._object, linkIndexA=finger)) for finger in self._finger_links)
+
+    def _grip(self, finger: float) -> None:
+        self._fingers = [finger] * len(panda.FINGER_JOINTS)
 
     def _render_depth(self) -> np.ndarray:
         """TinyRenderer's depth buffer (non-linear in [0, 1]) as metres along the optical axis."""
@@ -253,13 +267,11 @@ class PybulletWorld(ArticulatedObjectWorld):
                    targetPositions=targets, targetVelocities=velocities, forces=forces,
                    positionGains=self._motor_gains[0], velocityGains=self._motor_gains[1])
 
-    def _drive(self, targets: list[float]) -> None:
+    def _drive(self, targets: list[float], velocities: list[float]) -> None:
         q = [s[0] for s in self._call(p.getJointStates, self._robot, self._drive_index)]
         gravity = self._call(p.calculateInverseDynamics, self._robot, q, self._no_motion, self._no_motion)
-        velocities = [(new - last) / self.control_dt for new, last in zip(targets, self._target.tolist())]
-        force_limit = self.drive[2]
         self._drive_motors([*targets, *self._fingers], velocities + self._no_motion[len(targets):],
-                           [force_limit + abs(g) for g in gravity])
+                           [cap + abs(g) for cap, g in zip(self._caps, gravity)])
         for _ in range(self.substeps):
             self._call(p.stepSimulation)
 
@@ -269,7 +281,8 @@ class PybulletWorld(ArticulatedObjectWorld):
         v = np.array([s[1] for s in states])
         mass = np.array(self._call(p.calculateMassMatrix, self._robot, q))
         gravity = np.array(self._call(p.calculateInverseDynamics, self._robot, q, self._no_motion, self._no_motion))
-        stiffness, damping, force_limit = self.drive
+        stiffness, damping, _ = self.drive
+        force_limit = np.array(self._caps)
         error = np.array([*targets, *self._fingers]) - q
         dt = self.timestep
         v_next = panda.solve_damped(mass + self._implicit_drive, np.dot(mass, v) + dt * stiffness * error)

@@ -27,10 +27,10 @@ with warnings.catch_warnings():
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, rot_z
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rot_z
 from plugins.held_joints import rest_positions
 from plugins.shapes import tessellate
-from plugins.world_base import ArticulatedObjectWorld
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld
 
 sapien.set_log_level("off")
 
@@ -90,8 +90,9 @@ class SapienWorld(ArticulatedObjectWorld):
         joints = {j.name: j for j in robot.active_joints}
         stiffness, damping, force_limit = self.drive
         self._arm = [joints[name] for name in panda.ARM_JOINTS]
+        self._fingers = [joints[name] for name in panda.FINGER_JOINTS]
         for joint in robot.active_joints:
-            joint.set_drive_property(stiffness, damping, force_limit=force_limit)
+            joint.set_drive_property(stiffness, damping, force_limit=self.gripper_force if joint in self._fingers else force_limit)
         qpos = np.zeros(robot.dof)
         for i, joint in enumerate(robot.active_joints):
             if joint.name in panda.ARM_JOINTS:
@@ -101,6 +102,8 @@ class SapienWorld(ArticulatedObjectWorld):
             joint.set_drive_target(qpos[i])
         robot.set_qpos(qpos)
         self._arm_index = np.array([robot.active_joints.index(j) for j in self._arm])
+        self._finger_index = np.array([robot.active_joints.index(j) for j in self._fingers])
+        self._finger_links = [robot.find_link_by_name(name).entity for name in panda.FINGER_LINKS]
         self._drive_setters = [j.set_drive_target for j in self._arm]
         self._velocity_setters = [j.set_drive_velocity_target for j in self._arm]
         self._robot = robot
@@ -131,6 +134,8 @@ class SapienWorld(ArticulatedObjectWorld):
                 qpos[i] = rest[joint.name]
         articulated.set_qpos(qpos)
         self._object = articulated
+        moved = moved_links(env.object)
+        self._moved = [link.entity for link in articulated.links if link.name in moved]
 
     def close(self) -> None:
         self._scene = None
@@ -173,20 +178,38 @@ class SapienWorld(ArticulatedObjectWorld):
     # -- Algorithm 1's observe, and the physics of execute ---------------------------------
     def _observe(self) -> Observation:
         pose = self._ee.entity_pose
+        qpos = np.asarray(self._robot.qpos, dtype=float)
+        fingers = qpos[self._finger_index]
         return Observation(
             ee_pose=self._ee_pose(pose.p, pose.q),
-            joints=np.asarray(self._robot.qpos, dtype=float)[self._arm_index],
+            joints=qpos[self._arm_index],
             object_joints=self._opening(np.asarray(self._object.qpos, dtype=float)[[self._acted]]),
+            fingers=fingers,
+            grasp=self._grasp(fingers),
         )
+
+    def _fingers_touch(self) -> bool:
+        touching = set()
+        for contact in self.scene.get_contacts():
+            entities = [body.entity for body in contact.bodies]
+            for finger in self._finger_links:
+                if finger in entities and any(e in self._moved for e in entities) and \
+                        min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
+                    touching.add(finger.name)
+        return len(touching) == len(self._finger_links)
+
+    def _grip(self, finger: float) -> None:
+        for joint in self._fingers:
+            joint.set_drive_target(finger)
 
     def _set_targets(self, targets: list[float]) -> None:
         for set_target, value in zip(self._drive_setters, targets):  # Python floats: cheapest for SAPIEN
             set_target(value)
 
-    def _drive(self, targets: list[float]) -> None:
+    def _drive(self, targets: list[float], velocities: list[float]) -> None:
         self._set_targets(targets)
-        for set_velocity, new, last in zip(self._velocity_setters, targets, self._target.tolist()):
-            set_velocity((new - last) / self.control_dt)
+        for set_velocity, velocity in zip(self._velocity_setters, velocities):
+            set_velocity(velocity)
         step = self._step
         for _ in range(self.substeps):
             step()
