@@ -35,6 +35,7 @@ nav:
       - Closing a drawer: skills/drawer-close.md
       - Opening a door: skills/door-open.md
       - Closing a sliding door: skills/slide-close.md
+      - "Grasping: opening by a handle": skills/grasping.md
   - Objects:
       - objects.md
       - The object zoo: objects/zoo.md

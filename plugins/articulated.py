@@ -154,7 +154,8 @@ def cabinet_urdf(geometry, door_mass: float, friction: float, damping: float, jo
     return (
         '<?xml version="1.0"?>\n<robot name="cabinet">\n'
         + _box_link("body", g.body_center, g.body_size)
-        + _box_link("door", g.door_center_in_door, door_size, box_inertial(door_mass, g.door_center_in_door, door_size))
+        + _box_link("door", g.door_center_in_door, door_size, box_inertial(door_mass, g.door_center_in_door, door_size),
+                    more=tuple(g.handle_boxes))
         + f'  <joint name="{joint}" type="revolute">\n    <parent link="body"/><child link="door"/>\n'
         f'    <origin xyz="{_vec(g.hinge_origin)}"/><axis xyz="0 0 -1"/>\n'
         f'    <limit lower="0" upper="{_num(np.pi / 2)}" effort="0" velocity="0"/>\n'
@@ -171,7 +172,7 @@ def drawer_urdf(geometry, drawer_mass: float, friction: float, damping: float, j
     return (
         '<?xml version="1.0"?>\n<robot name="cabinet">\n'
         + _box_link("body", g.body_center, g.body_size)
-        + _box_link("drawer", front[0], front[1], box_inertial(drawer_mass, *front), more=(tray,))
+        + _box_link("drawer", front[0], front[1], box_inertial(drawer_mass, *front), more=(tray, *g.handle_boxes))
         + f'  <joint name="{joint}" type="prismatic">\n    <parent link="body"/><child link="drawer"/>\n'
         f'    <origin xyz="{_vec(g.slide_origin)}"/><axis xyz="1 0 0"/>\n'
         f'    <limit lower="0" upper="{_num(g.drawer_depth)}" effort="0" velocity="0"/>\n'

@@ -23,16 +23,53 @@ from plugins.object_file import UserObject, object_assets, user_object
 
 
 @dataclass(frozen=True)
+class Handle:
+    """A bar handle on a leaf's outer face (``task.geometry.handle``): a bar ``length`` long, of
+    square section ``thickness``, whose outer side stands ``standout`` out of the face, on a post at
+    each end. It lies level, its centre ``below_top`` under the leaf's top edge (so that a hand
+    closing on it from above stays clear of the leaf) and, on a door, ``inset`` in from the free
+    edge (on a drawer, across the front's middle)."""
+
+    length: float = 0.12
+    thickness: float = 0.012
+    standout: float = 0.04
+    inset: float = 0.08
+    below_top: float = 0.03
+
+    def __post_init__(self) -> None:
+        for name in ("length", "thickness", "standout", "inset", "below_top"):
+            number(f"task.geometry.handle.{name}", getattr(self, name), 0, ends="(]")
+        if self.standout <= self.thickness:
+            raise ConfigError(f"task.geometry.handle.standout ({self.standout}) must exceed its thickness ({self.thickness}): "
+                              "the posts stand the bar off the face")
+
+    def boxes(self, face: float, across: np.ndarray, center: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The bar's and the posts' boxes (centre, size) in the leaf's frame, whose x is the face's
+        normal, the face at x = ``face``; ``center`` the bar's centre on the face, ``across`` the
+        unit axis (y or z) it runs along."""
+        t, out = self.thickness, self.standout
+        bar = (center + np.array([face + out - t / 2, 0.0, 0.0]), np.array([t, t, t]) + (self.length - t) * across)
+        post_size = np.array([out - t, t, t])
+        posts = [(center + np.array([face + (out - t) / 2, 0.0, 0.0]) + side * (self.length - t) / 2 * across, post_size)
+                 for side in (-1, 1)]
+        return [bar, *posts]
+
+
+@dataclass(frozen=True)
 class CabinetBody:
-    """The cabinet's body, a box ``depth`` x ``width`` x ``height`` (m) behind its front face (x = 0)."""
+    """The cabinet's body, a box ``depth`` x ``width`` x ``height`` (m) behind its front face (x =
+    0); ``handle`` the leaf's (:class:`Handle`; None, the default: none)."""
 
     depth: float = 0.40
     width: float = 0.35
     height: float = 0.80
+    handle: Handle | None = None
 
     def __post_init__(self) -> None:
         for name in ("depth", "width", "height"):
             number(f"task.geometry.{name}", getattr(self, name), 0, ends="(]")
+        if isinstance(self.handle, dict):
+            object.__setattr__(self, "handle", Handle(**self.handle))
 
     @property
     def body_size(self) -> np.ndarray:
@@ -78,6 +115,15 @@ class CabinetGeometry(CabinetBody):
     def door_center_in_door(self) -> np.ndarray:
         """Door box centre in the door frame (origin on the hinge axis, bottom edge)."""
         return np.array([self.door_thickness / 2, self.door_width / 2, self.door_height / 2])
+
+    @property
+    def handle_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The handle's boxes in the door frame (none without one)."""
+        h = self.handle
+        if h is None:
+            return []
+        return h.boxes(self.door_thickness, np.array([0.0, 1.0, 0.0]),
+                       np.array([0.0, self.door_width - h.inset, self.door_height - h.below_top]))
 
 
 @dataclass(frozen=True)

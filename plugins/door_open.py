@@ -1,4 +1,5 @@
-"""The door-opening task: the cabinet's left door stands ajar and is swept open from behind.
+"""The door-opening task: the cabinet's left door, ajar or closed, is opened: swept open from
+behind (the hook, ``planner=door_hook``) or pulled by its handle (``planner=door_grasp``).
 
 The cabinet, its frames and its door are the door-closing task's (:mod:`plugins.cabinet`): door
 angle 0 closed, the hinge's upper limit (pi/2 for the generated cabinet) wide open. Between the
@@ -20,13 +21,15 @@ from plugins.cabinet import CabinetDoorTask
 
 
 class DoorOpenTask(CabinetDoorTask):
-    """Open a cabinet's left door that stands ajar, by sweeping it open from behind.
+    """Open a cabinet's left door, by sweeping it open from behind where it stands ajar, or by its handle.
 
     **Description.** A Franka Panda on a fixed base faces the door-closing task's cabinet
     (:class:`plugins.cabinet.CabinetDoorTask`), its left door (hinged on the robot's left) ajar at
-    ``initial_door_angle`` radians, the same in every environment. The robot must open it through
-    contact alone: the hand enters the gap behind the door's free edge and presses on the door's
-    inner face, in the opening direction; the fingers stay closed.
+    ``initial_door_angle`` radians, the same in every environment (0: closed). The robot must
+    open it: with the hook (``planner=door_hook``) the hand enters the gap behind the door's free
+    edge and presses on the door's inner face, in the opening direction, its fingers closed; with a
+    grasp (``planner=door_grasp``, the door given a handle: ``geometry.handle``) it closes its
+    fingers on the handle and pulls the door round its hinge.
 
     **Randomisations (per environment seed).** As the door-closing task's: the cabinet's position
     error U(+-uncertainty) m on each of x, y and z, the hinge's friction and damping drawn from
@@ -53,7 +56,7 @@ class DoorOpenTask(CabinetDoorTask):
         if not 0 < self.open_angle <= np.pi:
             raise ConfigError(f"task.object.joint: the hinge's upper limit, the open door, must lie in (0, pi] rad, "
                               f"got {self.open_angle}")
-        initial = number("task.initial_door_angle", initial, 0, self.open_angle, "()")
+        initial = number("task.initial_door_angle", initial, 0, self.open_angle, "[)")
         return initial, number("task.success_threshold", threshold, initial, self.open_angle, "()")
 
     @property

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mpl.core.checks import ConfigError, number
-from mpl.method.interfaces import ProgressVariable, Task, UncertaintyAxis
+from mpl.method.interfaces import Goal, ProgressVariable, Task, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, drawer_urdf
 from plugins.cabinet import CabinetBody, CabinetTask
 from plugins.object_file import object_assets, user_object
@@ -61,6 +61,14 @@ class DrawerGeometry(CabinetBody):
         """The front panel's centre (in the drawer frame) and size."""
         size = np.array([self.front_thickness, self.drawer_width, self.drawer_height])
         return np.array([size[0] / 2, size[1] / 2, size[2] / 2]), size
+
+    @property
+    def handle_boxes(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The handle's boxes in the drawer frame (none without one)."""
+        if self.handle is None:
+            return []
+        return self.handle.boxes(self.front_thickness, np.array([0.0, 1.0, 0.0]),
+                                 np.array([0.0, self.drawer_width / 2, self.drawer_height - self.handle.below_top]))
 
     @property
     def tray_box(self) -> tuple[np.ndarray, np.ndarray]:
@@ -114,9 +122,14 @@ class DrawerCloseTask(CabinetTask):
         self._set_common(nominal_position, nominal_yaw, uncertainty, friction, damping, reference_orientation)
         self._user = user_object(object or {})
         self.assets = object_assets(object or {})
-        self.initial_opening = number("task.initial_opening", initial_opening, 0, self._opening_span(self.geometry.travel), "(]")
-        self.success_threshold = number("task.success_threshold", success_threshold, 0, self.initial_opening, "()")
+        self.initial_opening, self.success_threshold = self._openings(initial_opening, success_threshold)
         self.drawer_mass = number("task.drawer_mass", drawer_mass, 0, ends="(]")
+
+    def _openings(self, initial: float, threshold: float) -> tuple[float, float]:
+        """``task.initial_opening`` and ``task.success_threshold``, checked: the drawer starts
+        open, and closed counts below that."""
+        initial = number("task.initial_opening", initial, 0, self._opening_span(self.geometry.travel), "(]")
+        return initial, number("task.success_threshold", threshold, 0, initial, "()")
 
     def articulated_object(self, geometry: CabinetBody, friction: float = 0.0, damping: float = 0.0) -> ArticulatedObject:
         """The user's ``task.object.file``, or the cabinet of ``geometry``, as URDF; its slide
@@ -133,5 +146,45 @@ class DrawerCloseTask(CabinetTask):
         return ProgressVariable("drawer opening", "m", bounds=(0.0, self.initial_opening))
 
 
+class DrawerOpenTask(DrawerCloseTask):
+    """Open a cabinet's closed drawer by pulling its handle.
+
+    **Description.** The drawer-closing task's cabinet (:class:`DrawerCloseTask`), its drawer
+    closed (``initial_opening`` 0 by default) and a handle on its front (``geometry.handle``). The
+    robot must grasp the handle and pull the drawer out along its slide.
+
+    **Randomisations (per environment seed).** As the drawer-closing task's.
+
+    **Success.** The opening rises to ``success_threshold`` metres or above (80% of the travel by
+    default) within the episode's step limit. The goal is the slide's travel (its upper limit) with
+    a tolerance of the travel less ``success_threshold``: the distance to goal is the opening still
+    to pull (an untouched drawer's: the travel less its initial opening).
+
+    **What the method sees**: as the drawer-closing task's, with the opening bounded by the travel.
+    """
+
+    @property
+    def travel(self) -> float:
+        """How far the slide opens: the generated drawer's depth, or the user's object's range."""
+        return self._opening_span(self.geometry.travel)
+
+    def _openings(self, initial: float, threshold: float) -> tuple[float, float]:
+        """The drawer starts closed or part open, below ``success_threshold``, which lies below the travel."""
+        initial = number("task.initial_opening", initial, 0, self.travel, "[)")
+        return initial, number("task.success_threshold", threshold, initial, self.travel, "()")
+
+    @property
+    def goal(self) -> Goal:
+        return Goal(object_joints=np.array([self.travel]), tolerance=self.travel - self.success_threshold)
+
+    @property
+    def initial_distance(self) -> float:
+        return self.travel - self.initial_opening
+
+    @property
+    def progress(self) -> ProgressVariable:
+        return ProgressVariable("drawer opening", "m", bounds=(0.0, self.travel))
+
+
 if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)
-    _tasks: list[type[Task]] = [DrawerCloseTask]
+    _tasks: list[type[Task]] = [DrawerCloseTask, DrawerOpenTask]

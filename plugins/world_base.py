@@ -21,8 +21,10 @@ timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 The gripper: an action of the arm's joint targets and one number more sets the Panda Hand's
 opening (m, 0 closed to 0.08 open; each finger half of it), which holds until an action sets it
 again (an action of the arm's targets alone leaves it). The fingers' drives are position drives
-of the arm's stiffness and damping capped at ``gripper_force`` (N): closing on a handle squeezes
-it at that force. Observations carry the finger positions and ``grasp``: both finger links in
+of the arm's stiffness and damping capped at ``gripper_force`` (N). An opening of 0 closes the
+hand at that force (the drives' targets past closed, as far as their stiffness needs to reach the
+limit), so that it squeezes a handle it closes on at ``gripper_force``; a wider one closes it to
+that width. Observations carry the finger positions and ``grasp``: both finger links in
 contact with the object's moving part (the acted joint's link and the links it carries).
 
 Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;
@@ -53,6 +55,8 @@ from plugins.sensors import DepthCamera
 
 #: The control laws (``simulator.control``): see the module docstring.
 CONTROLS = ("drive", "substep")
+#: How fast each finger closes (m/s): the Panda Hand's speed (Franka's datasheet).
+FINGER_SPEED = 0.05
 #: The least opening (m) at which the fingers can hold anything between them.
 GRASP_OPENING = 1e-3
 #: How near (m) a finger's contact with the moving part counts as touching it.
@@ -68,6 +72,29 @@ def without_visuals(text: str) -> str:
 def panda_urdf_text() -> str:
     """The published Panda URDF without visuals, its meshes at absolute paths (no package lookup)."""
     return without_visuals(panda.urdf_path().read_text().replace("package://", str(panda.package_dir()) + "/"))
+
+
+@dataclasses.dataclass(frozen=True)
+class Hand:
+    """The gripper's command: the ``opening`` last set (m), each finger drive's ``finger`` target
+    (m from closed), and whether it is closing at its force limit (``squeezing``)."""
+
+    opening: float = 2 * panda.FINGER_POSITION
+    finger: float = panda.FINGER_POSITION
+    squeezing: bool = False
+
+    def commanded(self, opening: float, dt: float, floor: float) -> Hand:
+        """The command a timestep (``dt``) later, ``opening`` set. A wider opening sets each finger's
+        target to half of it. Closing it (0) from open, the targets move on past closed at the
+        hand's speed (:data:`FINGER_SPEED`) down to ``floor``, as far as the drives' stiffness needs
+        to press at their force limit: the fingers close at that speed, then squeeze what they
+        close on ever harder, up to the limit (a target set past it at once would fling them
+        through a thin handle)."""
+        if opening > 0:
+            return Hand(opening, opening / 2, False)
+        if self.opening > 0 or self.squeezing:
+            return Hand(0.0, max(min(self.finger, panda.FINGER_TRAVEL) - FINGER_SPEED * dt, floor), True)
+        return self  # closed from the start: the drives hold the fingers at closed, as the pushing skills have them
 
 
 class ArticulatedObjectWorld(ABC):
@@ -109,7 +136,7 @@ class ArticulatedObjectWorld(ABC):
         self.gripper_force = number("simulator.gripper_force", gripper_force, 0, ends="(]")
         self.env: ObjectEnvironment | None = None
         self._target = self.home.copy()
-        self._gripper = 2 * panda.FINGER_POSITION  # the hand's opening command
+        self._hand = Hand()
         self._recorded: dict | None = None
         self._state_id = 0  # counts the states the world has been in (executes and resets)
         self._seed: int | None = None
@@ -126,7 +153,7 @@ class ArticulatedObjectWorld(ABC):
         self.close()
         self.env = self.task.sample_environment(seed)
         self._build(self.env)
-        self._target, self._gripper = self.home.copy(), 2 * panda.FINGER_POSITION
+        self._target, self._hand = self.home.copy(), Hand()
         self._recorded = None
         self._state_id += 1
         self._seed, self._actions = seed, []
@@ -171,8 +198,8 @@ class ArticulatedObjectWorld(ABC):
         arm = len(self.home)
         if full.shape not in ((arm,), (arm + 1,)) or not np.isfinite(full).all():
             raise ValueError(f"action must be {arm} finite joint targets, or those and the gripper's opening, got {full}")
-        if len(full) > arm:
-            self._set_gripper(float(full[arm]))
+        if len(full) > arm or self._hand.squeezing:
+            self._command_hand(float(full[arm]) if len(full) > arm else self._hand.opening)
         action = full[:arm]
         if self.control == "drive":
             self._drive(action.tolist(), ((action - self._target) / self.control_dt).tolist())
@@ -184,13 +211,14 @@ class ArticulatedObjectWorld(ABC):
         self._state_id += 1
         self._actions.append(full)
 
-    def _set_gripper(self, opening: float) -> None:
+    def _command_hand(self, opening: float) -> None:
         if not 0.0 <= opening <= 2 * panda.FINGER_TRAVEL:
             raise ValueError(f"the gripper's opening (an action's last number) must be in [0, {2 * panda.FINGER_TRAVEL}] m, "
                              f"got {opening}")
-        if opening != self._gripper:
-            self._gripper = opening
-            self._grip(opening / 2)
+        hand = self._hand.commanded(opening, self.control_dt, -self.gripper_force / self.drive[0])
+        if hand.finger != self._hand.finger:
+            self._grip(hand.finger)
+        self._hand = hand
 
     def _grasp(self, fingers: np.ndarray) -> bool:
         """Whether the fingers at ``fingers`` hold the object's moving part: apart (closed
@@ -219,8 +247,12 @@ class ArticulatedObjectWorld(ABC):
             return
         self._set_engine_state(engine)
         self._target, self._actions = actions[-1][: len(self.home)] if actions else self.home.copy(), list(actions)
-        openings = [a[-1] for a in actions if len(a) > len(self.home)]
-        self._gripper = float(openings[-1]) if openings else 2 * panda.FINGER_POSITION  # (the engine's state holds its drives)
+        self._hand = Hand()  # as the actions left it (the engine's state holds its drives' targets)
+        floor = -self.gripper_force / self.drive[0]
+        for action in actions:
+            if len(action) > len(self.home) or self._hand.squeezing:
+                self._hand = self._hand.commanded(float(action[-1]) if len(action) > len(self.home) else self._hand.opening,
+                                                  self.control_dt, floor)
         self._state_id += 1
 
     def _engine_state(self) -> object | None:

@@ -107,7 +107,7 @@ def follow_true_pose_plan(sim, planner, task) -> float:
     from mpl.core.rng import stream
 
     path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))
-    reference, _ = planner.parameterise(path)
+    reference, *_ = planner.parameterise(path)
     for q in [*reference, *[reference[-1]] * 10]:
         sim.execute(q)
     return float(sim.observe().object_joints[0])

@@ -77,7 +77,7 @@ def test_bad_door_opening_settings_get_one_clear_error(hook):
     common = (hook.task.geometry, [0.55, -0.225, 0], np.pi, 0.1, (0.02, 0.1), (0.2, 1.0))
     with pytest.raises(ConfigError, match=r"task.success_threshold must be a finite number in \(0.7, 1.57"):
         DoorOpenTask(*common, success_threshold=0.5, initial_door_angle=0.7)
-    with pytest.raises(ConfigError, match=r"task.initial_door_angle must be a finite number in \(0, 1.57"):
+    with pytest.raises(ConfigError, match=r"task.initial_door_angle must be a finite number in \[0, 1.57"):
         DoorOpenTask(*common, success_threshold=1.3, initial_door_angle=OPEN)
     with pytest.raises(InstantiationException, match=r"planner.face must be one of \['outer', 'inner'\], got 'side'"):
         build_components(compose_config("skill=door_open", "planner.face=side"))

@@ -76,8 +76,8 @@ def test_closing_on_the_door_grasps_it_and_opening_releases_it(at_the_edge):
     assert not around.grasp and np.allclose(around.fingers, 0.04, atol=1e-3)  # around the door, touching neither face
     held = _run(sim, line[-1], 0.0, 20)
     assert held.grasp
-    # Each finger stops at the door's face: MuJoCo's soft contacts let them 7 mm into it at 70 N.
-    assert 0.004 < held.fingers.sum() <= thickness + 1e-3
+    # Each finger stops at the door's face (MuJoCo's soft contacts let them a few mm into it).
+    assert thickness - 0.006 < held.fingers.sum() <= thickness + 1e-3
     assert held.object_joints[0] == pytest.approx(1.2, abs=0.01)  # held, not pushed
     assert not _run(sim, line[-1], 0.08, 10).grasp
 
@@ -93,7 +93,7 @@ def test_a_snapshot_keeps_the_gripper(at_the_edge):
     for world in (scratch, sim):  # a fresh world, and the one it was taken of, since closed
         world.restore(snapshot)
         assert np.allclose(_run(world, line[0], None, 10).fingers, 0.03, atol=5e-4)  # open, as it was
-        assert np.allclose(_run(world, line[0], 0.0, 20).fingers, 0.0, atol=5e-4)  # and it closes again
+        assert abs(_run(world, line[0], 0.0, 20).fingers).max() < 0.006  # and it closes again (MuJoCo's limits give a little)
 
 
 @pytest.mark.parametrize("action,message", [

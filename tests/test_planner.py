@@ -108,7 +108,7 @@ def test_toppra_trajectory_respects_velocity_limits(components, planned):
     planner = components.planner
     _, path = planned
     policy = planner.make_policy(path)
-    reference, _ = policy.reference
+    reference, *_ = policy.reference
     velocity = np.abs(np.diff(reference, axis=0)) / planner.control_dt
     assert np.all(velocity <= planner.velocity_limit / 0.98 * 1.005)
     assert np.allclose(reference[0], path.joints[0], atol=1e-6)

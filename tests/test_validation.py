@@ -49,6 +49,8 @@ BAD_INPUTS = [
     (["executor=ray", "executor.num_cpus=-1"], "executor.num_cpus must be a finite number >= 0"),
     (["executor.max_restarts=-1"], "executor.max_restarts must be an integer >= 0"),
     (["task.object.urdf=/no/such.urdf"], "task.object.urdf: no such file '/no/such.urdf'"),
+    (["skill=drawer_open", "task.geometry.handle.standout=0.01"],
+     "task.geometry.handle.standout (0.01) must exceed its thickness (0.012): the posts stand the bar off the face"),
     ([f"task.object.urdf={CONF.parent / 'tests/fixtures/cabinet.urdf'}", "task.object.joint=door"],
      "task.object.joint: no joint 'door' in task.object.urdf"),
 ]

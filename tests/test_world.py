@@ -61,7 +61,7 @@ def test_door_closes_under_a_scripted_push(world_components):
     truth = type(truth)(truth.joints, truth.object_joints, sim.env.cabinet)
     path = planner.plan_contact(truth, task.goal, Contact(distance=0.2, height=0.2))
     assert path is not None
-    reference, _ = planner.parameterise(path)
+    reference, *_ = planner.parameterise(path)
     quats = []
     for q in reference:
         sim.execute(q)

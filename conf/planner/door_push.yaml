@@ -37,3 +37,4 @@ controller:                      # waypoint tracking (plugins.push.policy.Tracki
   lead: 4                        # samples the reference may run ahead of the robot
   window: 10                     # samples searched ahead when locating the robot
   object_weight: 2.0             # weight of the door angle when locating the robot (chosen on the val split)
+grasp: null                      # null: push; else grasp the handle and pull (door_grasp.yaml, drawer_grasp.yaml)

@@ -187,7 +187,9 @@ class Path:
     """A geometric path: waypoints of robot joints, object joints and end-effector pose.
 
     The first waypoint is the state the plan starts from; the last satisfies the goal in the
-    world the path was planned for. ``info`` holds planner metadata: ``info["hypothesis"]`` is
+    world the path was planned for. ``gripper`` is the gripper's opening at each waypoint, for a
+    plan that grasps (None: the gripper is no part of the plan, and its actions hold only the
+    arm's targets). ``info`` holds planner metadata: ``info["hypothesis"]`` is
     that world (the :class:`WorldState` given to ``plan``), and a planner may add more (e.g. the contact).
     """
 
@@ -195,11 +197,14 @@ class Path:
     object_joints: np.ndarray  # (N, n_object_joints)
     ee_poses: np.ndarray  # (N, 7)
     info: dict[str, Any] = field(default_factory=dict)
+    gripper: np.ndarray | None = None  # (N,)
 
     def __post_init__(self) -> None:
         n = len(self.joints)
         if n < 2 or len(self.object_joints) != n or len(self.ee_poses) != n:
             raise ValueError("a path needs at least 2 waypoints with joints, object joints and poses each")
+        if self.gripper is not None and np.shape(self.gripper) != (n,):
+            raise ValueError(f"a path's gripper openings are one per waypoint ({n}), got shape {np.shape(self.gripper)}")
 
     def __len__(self) -> int:
         return len(self.joints)
@@ -218,7 +223,8 @@ class PlanPolicy(Protocol):
         """Start (or restart) tracking from ``obs``, e.g. after the plan was (re)selected."""
 
     def act(self, obs: Observation) -> np.ndarray:
-        """The action (arm joint targets) for one timestep."""
+        """The action for one timestep: the arm's joint targets, and the gripper's opening after
+        them where the plan has one (:attr:`Path.gripper`)."""
 
     @property
     def phase(self) -> float:

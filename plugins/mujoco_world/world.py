@@ -117,6 +117,8 @@ class MujocoWorld(ArticulatedObjectWorld):
                 body.gravcomp = 1.0
             for geom in spec.geoms:
                 geom.contype, geom.conaffinity = _ROBOT_BITS
+            for name in panda.FINGER_JOINTS:  # closed at the gripper's force, MuJoCo's default limits let the light fingers through
+                self._hard_limit(spec.joint(name))
             self._add_actuators(spec)
             self._panda = spec
         return self._panda.copy()
@@ -150,6 +152,10 @@ class MujocoWorld(ArticulatedObjectWorld):
         self._tcp = model.body(panda.EE_FRAME).id
         if self.camera is not None:
             self._renderer = self._depth_renderer(model, self.camera)
+
+    def _hard_limit(self, joint: mujoco.MjsJoint) -> None:
+        """A URDF's limits are hard: MuJoCo's stiffest stable ones (2 timesteps, impedance 0.99+)."""
+        joint.solref_limit, joint.solimp_limit = [2 * self.timestep, 1.0], [0.99, 0.999, 0.001, 0.5, 2.0]
 
     @staticmethod
     def _exclude_parents(spec: mujoco.MjSpec, prefix: str) -> None:
@@ -204,8 +210,8 @@ class MujocoWorld(ArticulatedObjectWorld):
             child = mujoco.MjSpec.from_string(mujoco_urdf(env.object.text()))
             for geom in child.geoms:
                 geom.contype, geom.conaffinity = _OBJECT_BITS
-            for joint in child.joints:  # a URDF's limits are hard: MuJoCo's stiffest stable ones (2 timesteps, impedance 0.99+)
-                joint.solref_limit, joint.solimp_limit = [2 * self.timestep, 1.0], [0.99, 0.999, 0.001, 0.5, 2.0]
+            for joint in child.joints:
+                self._hard_limit(joint)
             frame.attach_body(child.worldbody.first_body(), prefix, "")
         self._exclude_parents(spec, prefix)
         return prefix

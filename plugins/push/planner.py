@@ -111,6 +111,24 @@ class Paddle:
         object.__setattr__(self, "size", tuple(vector("planner.paddle.size", self.size, 2)))
 
 
+@dataclass(frozen=True)
+class Grasp:
+    """``planner.grasp``: the plan closes the fingers on the object's handle and pulls it, where
+    without it pushes. The hand comes down onto a level bar, pointing down, its fingers either
+    side of the bar, closes them and pulls. ``span``: where along the bar the fingers close
+    (fractions of its length, clear of the posts at its ends); ``opening``: the hand's opening on
+    the approach (m); ``close_waypoints``: the waypoints over which the fingers close, the arm still."""
+
+    span: tuple[float, float] = (0.3, 0.7)
+    opening: float = 0.08
+    close_waypoints: int = 4
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "span", _fraction("planner.grasp.span", self.span))
+        number("planner.grasp.opening", self.opening, 0, 0.08, "(]")
+        integer("planner.grasp.close_waypoints", self.close_waypoints, 1)
+
+
 def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
     """A contact range: fractions of the pushed face's extent, 0 <= lo <= hi <= 1."""
     lo, hi = interval(key, value)
@@ -145,8 +163,10 @@ class PushPlanner:
         entry_waypoints: int = 6,
         widen: Sequence[float] | None = (0.05, 0.95),
         collision_resolution: float = 0.01,
+        grasp: dict | None = None,
     ) -> None:
         self.task = task
+        self.grasp = None if grasp is None else Grasp(**grasp)
         if face not in FACES:
             raise ConfigError(f"planner.face must be one of {list(FACES)}, got {face!r}")
         self.face = FACES[face]
@@ -169,6 +189,8 @@ class PushPlanner:
         self.gains = TrackingGains(**(controller or {}))
         self.control_dt = float(control_dt)
         self.robot = PandaModel(collision=True)
+        neutral = pin.neutral(self.robot.model)  # the hand in the frame of its tool centre point (fixed)
+        self._hand_in_tcp = self.robot.frame_pose(neutral).actInv(self.robot.frame_pose(neutral, self.robot.hand_frame))
         self.collision = CabinetCollisionModel(self.robot, task, contact_links)
         # The contact ranges in metres on the estimate's pushed face (a hypothesis of another width keeps them).
         size = self.collision.object.leaf.size
@@ -218,11 +240,32 @@ class PushPlanner:
         """A contact sample where the paddle may push (:meth:`_relief`): drawn again, up to 100
         times, where it may not, so that a handle narrows where contacts go rather than using up
         ``max_attempts`` (the last draw is returned for the planner to reject)."""
+        if self.grasp is not None:
+            return self._grasp_sample(cabinet, rng)
         for _ in range(100):
             contact = self._sample(rng)
             if self._relief(cabinet, contact) is not None:
                 break
         return contact
+
+    def _bar(self, cabinet: Cabinet) -> tuple[np.ndarray, bool] | None:
+        """The handle's bar: the box of what stands out of the outer face furthest
+        (:attr:`plugins.object_model.ObjectModel.reliefs`: distance and height ranges, how far out),
+        and whether it stands upright (a grasp from above cannot take it); None where nothing does."""
+        reliefs = self.collision.model_of(cabinet).reliefs
+        if not len(reliefs):
+            return None
+        bar = reliefs[np.argmax(reliefs[:, 4])]
+        return bar, bool(bar[3] - bar[2] >= bar[1] - bar[0])
+
+    def _grasp_sample(self, cabinet: Cabinet, rng: np.random.Generator) -> Contact:
+        """Where the fingers close: across the bar, within ``grasp.span`` along it."""
+        assert self.grasp is not None, "only a grasp samples the handle"
+        found = self._bar(cabinet)
+        if found is None:
+            return Contact(0.0, 0.0)  # :meth:`_relief` rejects it: no handle
+        (d0, d1, h0, h1, _), _ = found
+        return Contact(distance=d0 + float(rng.uniform(*self.grasp.span)) * (d1 - d0), height=(h0 + h1) / 2)
 
     def _sample(self, rng: np.random.Generator) -> Contact:
         return Contact(distance=float(rng.uniform(*self.contact_distance)), height=float(rng.uniform(*self.contact_height)))
@@ -239,17 +282,19 @@ class PushPlanner:
         start_angle = float(hypothesis.object_joints[0])
         relief = self._relief(cabinet, contact)
         if relief is None:
-            return Failure("a handle's edge under the hand", "at the contact")
+            return Failure("no level handle to grasp" if self.grasp is not None else "a handle's edge under the hand", "at the contact")
         first, *targets = self._line_targets(cabinet, start_angle, contact, relief)
+        closes = [] if self.grasp is None else [targets[-1]] * self.grasp.close_waypoints  # the arm still
         entry = 0 if self.entry_offset is None else self.n_entry  # the lines' first waypoints that are the entry's
         segments = ["on the approach"] * (self.n_approach + 1) + [f"on the {'entry' if j + 1 < entry else 'insert'}"
                                                                   for j in range(len(targets))]
+        segments += ["on the close"] * len(closes)
         solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300)
         if not solved.success:
             return self._ik_failure(solved.q, f"at the {'pre-entry' if entry else 'pre-contact'} pose")
         joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
                   for t in np.linspace(0, 1, self.n_approach + 1)]
-        angles = [start_angle] * (len(joints) + len(targets))
+        angles = [start_angle] * (len(joints) + len(targets) + len(closes))
         past = self.push_past if self.collision.object.prismatic else self.push_past / contact.distance
         goal_angle = float(goal.object_joints[0])
         end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
@@ -258,7 +303,7 @@ class PushPlanner:
         pushes = (self._hand_target(cabinet, a, contact, relief) for a in push_angles)
         angles += list(push_angles)
         segments += ["on the push"] * self.n_push
-        for target in itertools.chain(targets, pushes):
+        for target in itertools.chain(targets, closes, pushes):
             solved = self.robot.ik(target, joints[-1], self.robot.hand_frame)
             if not solved.success:
                 return self._ik_failure(solved.q, segments[len(joints)])
@@ -277,7 +322,16 @@ class PushPlanner:
             object_joints=np.array(angles)[:, None],
             ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
+            gripper=None if self.grasp is None else self._openings(len(joints), segments),
         )
+
+    def _openings(self, n: int, segments: list[str]) -> np.ndarray:
+        """The gripper's opening at each of a grasp's ``n`` waypoints: open up to the close, closing
+        over it, closed on the pull."""
+        assert self.grasp is not None, "only a grasp's path has openings"
+        closing = segments.index("on the close")
+        close = np.linspace(self.grasp.opening, 0.0, self.grasp.close_waypoints + 1)[1:]
+        return np.concatenate([np.full(closing, self.grasp.opening), close, np.zeros(len(segments))])[:n]
 
     def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
         """The first waypoint in collision, else the first whose motion from the one before
@@ -327,6 +381,10 @@ class PushPlanner:
     def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact, relief: float) -> list[pin.SE3]:
         """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
         any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
+        if self.grasp is not None:  # down onto the bar from approach_offset above it
+            grasp = self._hand_target(cabinet, angle, contact, relief)
+            return [pin.SE3(grasp.rotation, grasp.translation + self.approach_offset * (1 - t) * _UP)
+                    for t in np.linspace(0, 1, self.n_insert + 1)]
         insert = [self._hand_target(cabinet, angle, contact, relief + self.approach_offset * (1 - t))
                   for t in np.linspace(0, 1, self.n_insert + 1)]
         if self.entry_offset is None:
@@ -338,7 +396,13 @@ class PushPlanner:
                 for t in np.linspace(0, 1, self.n_entry + 1)[:-1]] + insert
 
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
+        """The hand frame's pose: pushing, its paddle ``standoff`` off the face at the contact point;
+        grasping, its fingertips' centre ``standoff`` out of the face there, the hand pointing down
+        and its fingers closing along the face's normal, across the bar."""
         point, normal, _ = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
+        if self.grasp is not None:
+            z = -_UP
+            return pin.SE3(np.column_stack([np.cross(normal, z), normal, z]), point + standoff * normal) * self._hand_in_tcp
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
         nx, ny, nz = normal.tolist()  # floats: an array of numpy scalars takes longer to build
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
@@ -353,6 +417,12 @@ class PushPlanner:
         drawer front that is mostly handle), it pushes squarely on the tallest part under it, the
         contact point within the middle half of that part's box: nearer its edge, the paddle
         meets a post's or a bar's rounded side (the box only bounds it) and slips past."""
+        if self.grasp is not None:  # the fingertips' centre on the bar's middle
+            found = self._bar(cabinet)
+            if found is None or found[1]:
+                return None
+            (_, _, h0, h1, out), _ = found
+            return float(out - (h1 - h0) / 2)
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0

@@ -14,11 +14,14 @@ import toppra.constraint
 
 from mpl.core.checks import integer, number
 from mpl.method.interfaces import Observation, Path, PlanningError, PlanPolicy
+from plugins import panda
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 
 #: Franka Panda joint acceleration limits (rad/s^2), from Franka's datasheet.
 PANDA_ACCELERATION_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+#: How fast the Panda Hand opens or closes (m/s of its opening: each finger at 0.05 m/s, Franka's datasheet).
+GRIPPER_SPEED = 0.1
 
 
 @dataclass(frozen=True)
@@ -47,12 +50,24 @@ def _clip(values: np.ndarray, low: np.ndarray | float, high: np.ndarray | float)
     return np.minimum(np.maximum(values, low), high)
 
 
+def _snapped(openings: np.ndarray, closed: float, opened: float) -> np.ndarray:
+    """A spline's gripper openings within the path's range, and those within a tenth of it of
+    either end at that end: the spline rings where the opening stops (a close that ends at 0
+    would otherwise command a sliver of an opening, which the hand takes as a width to close to)."""
+    margin = (opened - closed) / 10
+    out = np.clip(openings, closed, opened)
+    out[out <= closed + margin], out[out >= opened - margin] = closed, opened
+    return out
+
+
 class TimeParameterisation:
     """Samples the time-optimal trajectory along a path every ``dt`` seconds (toppra).
 
     The object joints ride along as extra coordinates with a loose velocity limit, so the
-    reference says which door angle the plan expects at each instant. The constraints depend
-    only on the limits, so they are built once here, not for every path.
+    reference says which door angle the plan expects at each instant; a path's gripper openings
+    (:attr:`Path.gripper`) ride along too, at the hand's own speed (:data:`GRIPPER_SPEED`), so that
+    closing on a handle takes the time the hand needs. The constraints depend only on the
+    limits, so they are built once here (with and without the gripper), not for every path.
     """
 
     def __init__(self, velocity_limit: np.ndarray, acceleration_limit: np.ndarray, dt: float, n_objects: int = 1,
@@ -60,19 +75,25 @@ class TimeParameterisation:
         self.dt, self.n_objects = float(dt), int(n_objects)
         vmax = np.concatenate([velocity_limit, np.full(n_objects, object_velocity_limit)])
         amax = np.concatenate([acceleration_limit, np.full(n_objects, 1e3 * object_velocity_limit)])
-        self.constraints = [
-            toppra.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
-            toppra.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1)),
-        ]
+        self.constraints = self._constraints(vmax, amax)
+        self.gripper_constraints = self._constraints(np.append(vmax, GRIPPER_SPEED), np.append(amax, 1e3 * GRIPPER_SPEED))
 
-    def __call__(self, path: Path) -> tuple[np.ndarray, np.ndarray]:
+    @staticmethod
+    def _constraints(vmax: np.ndarray, amax: np.ndarray) -> list:
+        return [toppra.constraint.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1)),
+                toppra.constraint.JointAccelerationConstraint(np.stack([-amax, amax], axis=1))]
+
+    def __call__(self, path: Path) -> tuple[np.ndarray, ...]:
+        """The reference: joints and object joints one sample per ``dt`` and, for a path with
+        gripper openings, the openings."""
         if path.object_joints.shape[1] != self.n_objects:
             raise ValueError(f"the path has {path.object_joints.shape[1]} object joints, expected {self.n_objects}")
-        coords = np.hstack([path.joints, path.object_joints])
+        parts = [path.joints, path.object_joints] + ([] if path.gripper is None else [path.gripper[:, None]])
+        coords = np.hstack(parts)
         steps = np.linalg.norm(np.diff(coords, axis=0), axis=1)
         ss = np.concatenate([[0.0], np.cumsum(np.maximum(steps, 1e-6))])
         instance = toppra.algorithm.TOPPRA(
-            self.constraints,
+            self.constraints if path.gripper is None else self.gripper_constraints,
             toppra.SplineInterpolator(ss, coords),
             # An even grid of twice the waypoints (at least 100): toppra's own gridpoint search
             # costs more than the parameterisation itself and changes nothing that matters here.
@@ -84,8 +105,12 @@ class TimeParameterisation:
             raise PlanningError("toppra could not time-parameterise the path")
         duration = float(trajectory.duration)
         samples = trajectory(np.append(np.arange(0.0, duration, self.dt), duration))
-        # Two arrays of their own, not views of one: a plan loaded from the cache pickles as it was saved.
-        return samples[:, : path.joints.shape[1]].copy(), samples[:, path.joints.shape[1] :].copy()
+        # Arrays of their own, not views of one: a plan loaded from the cache pickles as it was saved.
+        ends = np.cumsum([part.shape[1] for part in parts])
+        out = [samples[:, end - part.shape[1] : end].copy() for part, end in zip(parts, ends)]
+        if path.gripper is not None:
+            out[2] = _snapped(out[2], float(path.gripper.min()), float(path.gripper.max()))
+        return tuple(out)
 
 
 class TrackingPolicy:
@@ -119,7 +144,7 @@ class TrackingPolicy:
     ) -> None:
         self.path = path
         self._parameterise = parameterise
-        self._reference: tuple[np.ndarray, np.ndarray] | None = None
+        self._reference: tuple[np.ndarray, ...] | None = None
         self._dt = parameterise.dt
         self._gains = gains
         self._lower, self._upper = lower, upper
@@ -147,8 +172,9 @@ class TrackingPolicy:
         return twin
 
     @property
-    def reference(self) -> tuple[np.ndarray, np.ndarray]:
-        """The reference trajectory: joints and object joints, one sample per timestep."""
+    def reference(self) -> tuple[np.ndarray, ...]:
+        """The reference trajectory: joints and object joints, one sample per timestep (and the
+        gripper's openings, (samples, 1), for a plan that grasps)."""
         if self._reference is None:
             self._reference = self._parameterise(self.path)
         return self._reference
@@ -157,12 +183,12 @@ class TrackingPolicy:
         return int(np.argmin(self._distance(obs, self.path.joints, self.path.object_joints)))
 
     def enter(self, obs: Observation) -> None:
-        self._k = self._k_loc = int(np.argmin(self._distance(obs, *self.reference)))
+        self._k = self._k_loc = int(np.argmin(self._distance(obs, *self.reference[:2])))
         self._integral[:] = 0.0
 
     def act(self, obs: Observation) -> np.ndarray:
         g = self._gains
-        ref_q, ref_obj = self.reference
+        ref_q, ref_obj, *gripper = self.reference
         last = len(ref_q) - 1
         lo, hi = max(0, self._k - 2), min(last, self._k + g.window)
         self._k_loc = lo + int(np.argmin(self._distance(obs, ref_q[lo : hi + 1], ref_obj[lo : hi + 1])))
@@ -171,8 +197,10 @@ class TrackingPolicy:
         error = ref - obs.joints
         self._integral = _clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
         target = ref + g.kp * error + g.ki * self._integral
-        target = obs.joints + _clip(target - obs.joints, -g.max_step, g.max_step)
-        return _clip(target, self._lower, self._upper)
+        target = _clip(obs.joints + _clip(target - obs.joints, -g.max_step, g.max_step), self._lower, self._upper)
+        if not gripper:
+            return target
+        return np.append(target, min(max(float(gripper[0][self._k, 0]), 0.0), 2 * panda.FINGER_TRAVEL))  # the spline may overshoot
 
     @property
     def phase(self) -> float:

@@ -1,0 +1,5 @@
+# @package _global_
+# Skill preset: grasp a closed drawer's handle and pull it open (`python run.py skill=drawer_open`).
+defaults:
+  - override /task: drawer_open
+  - override /planner: drawer_grasp

@@ -1,0 +1,13 @@
+# The door-opening task from closed (plugins.door_open.DoorOpenTask), the door pulled open by a
+# handle. Every parameter as in door_open.yaml (and cabinet_door.yaml, documented there) but these.
+defaults:
+  - door_open
+  - _self_
+geometry:
+  handle:                    # a level bar near the free edge, under the top edge, on a post at each end (plugins.cabinet.Handle)
+    length: 0.12             # m
+    thickness: 0.012         # its square section (m)
+    standout: 0.05           # its outer side from the door (m)
+    inset: 0.08              # its centre from the door's free edge (m)
+    below_top: 0.03          # its centre under the door's top edge (m): a hand closing on it from above stays clear of the door
+initial_door_angle: 0.0      # rad: closed, in every environment

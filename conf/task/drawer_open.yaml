@@ -1,0 +1,18 @@
+# The drawer-opening task (plugins.drawer.DrawerOpenTask): the drawer-closing task's cabinet, its
+# drawer closed and a handle on its front, to be pulled open. Every parameter as in drawer_close.yaml
+# (documented there) but these.
+defaults:
+  - drawer_close
+  - _self_
+_target_: plugins.drawer.DrawerOpenTask
+geometry:
+  height: 0.46               # the body's top level with the drawer front's (0.30-0.46 m): the hand above the handle clears it
+  handle:                    # a bar across the front's middle, on a post at each end (plugins.cabinet.Handle)
+    length: 0.12             # m
+    thickness: 0.012         # its square section (m)
+    standout: 0.05           # its outer side from the front (m)
+    below_top: 0.03          # its centre under the front's top edge (m): a hand closing on it from above stays clear of the front
+initial_opening: 0.0         # m: closed, in every environment
+success_threshold: 0.272     # opening (m) at or above which the drawer counts as open: 80% of its 0.34 m travel
+# Nearer the robot than the closing task's (0.80 m): the hand reaches the handle from above.
+nominal_position: [0.65, 0.0, 0.0]

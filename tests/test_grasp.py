@@ -1,0 +1,123 @@
+"""Grasping skills: a handle on the generated cabinets, the push planner's grasp (down onto the
+handle's bar, close, pull along the joint), and the skills drawer_open and door_open_grasp."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import SIMULATORS, compose_config
+from hydra.errors import InstantiationException
+from hydra.utils import instantiate
+
+from mpl.core.rng import stream
+from mpl.jobs.components import build_components
+from mpl.method.interfaces import Path, PlanningError
+from plugins.cabinet import Handle
+from plugins.drawer import DrawerOpenTask
+from plugins.push.policy import _snapped
+
+SKILLS = ("drawer_open", "door_open_grasp")
+
+
+@pytest.fixture(scope="module", params=SKILLS)
+def skill(request):
+    """Each grasping skill's plugins (SAPIEN), the cabinet where the robot believes it, and a plan for it."""
+    components = build_components(compose_config(f"skill={request.param}", "task.uncertainty=0"))
+    sim, planner = components.simulator, components.planner
+    sim.reset(0)
+    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), components.task.goal, stream(1))
+    return request.param, components, path
+
+
+def test_the_presets_choose_a_grasping_planner_and_a_handled_cabinet(skill):
+    name, components, _ = skill
+    assert components.planner.grasp is not None
+    assert isinstance(components.task.geometry.handle, Handle)
+    assert components.task.initial_object_joints[0] == 0.0  # closed
+
+
+def test_a_grasp_comes_down_open_closes_with_the_arm_still_then_pulls(skill):
+    _, components, path = skill
+    planner, task = components.planner, components.task
+    opening = planner.grasp.opening
+    assert path.gripper[0] == opening and path.gripper[-1] == 0.0 and np.all(np.diff(path.gripper) <= 0)
+    closing = np.flatnonzero((path.gripper < opening) & (path.gripper > 0))
+    first, last = closing[0] - 1, closing[-1] + 1  # the grasp pose, and the last waypoint of the close
+    assert np.allclose(path.joints[first : last + 1], path.joints[first], atol=1e-6)
+    assert np.all(path.object_joints[: last + 1] == 0.0)
+    assert path.object_joints[-1, 0] == pytest.approx(task.goal.object_joints[0], abs=0.02)
+    # The fingertips' centre on the bar's centre line, the hand pointing down: above it on the way in.
+    (d0, d1, h0, h1, out), upright = planner._bar(task.estimate)
+    assert not upright
+    centre = planner._hand_target(task.estimate, 0.0, planner._grasp_sample(task.estimate, stream(0)),
+                                  planner._relief(task.estimate, None)) * planner._hand_in_tcp.inverse()
+    tcp = path.ee_poses[first, :3]
+    assert tcp[2] == pytest.approx(centre.translation[2], abs=2e-3)
+    assert path.ee_poses[1 + planner.n_approach - 1, 2] > tcp[2] + 0.05  # the pre-grasp pose stands above it
+    assert centre.rotation[:, 2] @ np.array([0.0, 0.0, -1.0]) == pytest.approx(1.0)
+
+
+def test_grasp_orientations_stay_in_the_reference_hemisphere(skill):
+    _, components, path = skill
+    assert np.all(path.ee_poses[:, 3:] @ components.task.reference_orientation > 0.2)
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+@pytest.mark.parametrize("name", SKILLS)
+def test_a_true_pose_grasp_holds_the_handle_and_opens_the_object(name, simulator):
+    components = build_components(compose_config(f"skill={name}", f"simulator={simulator}", "task.uncertainty=0"))
+    sim, planner, task = components.simulator, components.planner, components.task
+    sim.reset(0)
+    policy = planner.make_policy(planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1)))
+    obs = sim.observe()
+    policy.enter(obs)
+    held = []
+    for _ in range(150):
+        action = policy.act(obs)
+        assert action.shape == (8,)
+        sim.execute(action)
+        obs = sim.observe()
+        held.append(obs.grasp)
+        if task.goal.reached(obs):
+            break
+    assert task.goal.reached(obs)
+    assert sum(held) >= 10  # the fingers held the handle on the pull
+
+
+def test_without_a_handle_a_grasp_is_a_planning_error():
+    components = build_components(compose_config("skill=drawer_open", "task.uncertainty=0", "task.geometry.handle=null"))
+    sim, planner = components.simulator, components.planner
+    sim.reset(0)
+    with pytest.raises(PlanningError, match="no level handle to grasp at the contact"):
+        planner.plan(sim.estimate(), components.task.goal, stream(1))
+
+
+def test_the_drawer_opening_task_counts_open_from_its_threshold():
+    task = instantiate(compose_config("skill=drawer_open").task)
+    assert isinstance(task, DrawerOpenTask)
+    assert task.goal.object_joints[0] == pytest.approx(0.34) and task.goal.tolerance == pytest.approx(0.34 - 0.272)
+    assert task.initial_distance == pytest.approx(0.34) and task.progress.bounds == (0.0, pytest.approx(0.34))
+
+
+@pytest.mark.parametrize("override,message", [
+    ("task.success_threshold=0.34", "task.success_threshold must be a finite number in (0.0, 0.34), got 0.34"),
+    ("task.initial_opening=-0.1", "task.initial_opening must be a finite number in [0, 0.34), got -0.1"),
+    ("task.geometry.handle.standout=0.01", "task.geometry.handle.standout (0.01) must exceed its thickness (0.012)"),
+    ("task.geometry.handle.length=0", "task.geometry.handle.length must be a finite number > 0, got 0"),
+    ("planner.grasp.opening=0.1", "planner.grasp.opening must be a finite number in (0, 0.08], got 0.1"),
+])
+def test_bad_grasp_settings_get_one_clear_error(override, message):
+    with pytest.raises(InstantiationException) as error:
+        build_components(compose_config("skill=drawer_open", override))
+    assert message in str(error.value)
+
+
+def test_a_path_holds_one_opening_per_waypoint():
+    joints, objects, poses = np.zeros((3, 7)), np.zeros((3, 1)), np.zeros((3, 7))
+    with pytest.raises(ValueError, match=r"one per waypoint \(3\), got shape \(2,\)"):
+        Path(joints, objects, poses, gripper=np.zeros(2))
+
+
+def test_a_splines_openings_are_snapped_to_the_ends_they_ring_about():
+    ringing = np.array([0.04, 0.0412, 0.039, 0.02, 0.003, -0.004, 0.002, 0.0])
+    assert np.array_equal(_snapped(ringing, 0.0, 0.04), [0.04, 0.04, 0.04, 0.02, 0.0, 0.0, 0.0, 0.0])
