@@ -48,8 +48,8 @@ class DoorOpenTask(CabinetDoorTask):
 
     @functools.cached_property
     def open_angle(self) -> float:
-        """The hinge's upper limit in the task's URDF: the door wide open."""
-        return acted_limits(self.articulated_object(self.geometry))[1]
+        """The door wide open: the generated hinge's upper limit, or the user's object's range."""
+        return self._opening_span(acted_limits(self.articulated_object(self.geometry))[1])
 
     def _angles(self, initial: float, threshold: float) -> tuple[float, float]:
         """The door starts ajar, below ``success_threshold``, which lies below the hinge's limit."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -155,22 +155,28 @@ class DrawerOpenTask(DrawerCloseTask):
 
     **Randomisations (per environment seed).** As the drawer-closing task's.
 
-    **Success.** The opening rises to ``success_threshold`` metres or above (80% of the travel by
-    default) within the episode's step limit. The goal is the slide's travel (its upper limit) with
+    **Success.** The opening rises to ``success_threshold`` metres or above (null, the default:
+    ``success_fraction`` of the travel, 80%) within the episode's step limit. The goal is the slide's travel (its upper limit) with
     a tolerance of the travel less ``success_threshold``: the distance to goal is the opening still
     to pull (an untouched drawer's: the travel less its initial opening).
 
     **What the method sees**: as the drawer-closing task's, with the opening bounded by the travel.
     """
 
+    def __init__(self, *args: Any, success_fraction: float = 0.8, **kwargs: Any) -> None:
+        self.success_fraction = number("task.success_fraction", success_fraction, 0, 1, "()")
+        super().__init__(*args, **kwargs)
+
     @property
     def travel(self) -> float:
         """How far the slide opens: the generated drawer's depth, or the user's object's range."""
         return self._opening_span(self.geometry.travel)
 
-    def _openings(self, initial: float, threshold: float) -> tuple[float, float]:
-        """The drawer starts closed or part open, below ``success_threshold``, which lies below the travel."""
+    def _openings(self, initial: float, threshold: float | None) -> tuple[float, float]:
+        """The drawer starts closed or part open, below ``success_threshold`` (None: ``success_fraction``
+        of the travel), which lies below the travel."""
         initial = number("task.initial_opening", initial, 0, self.travel, "[)")
+        threshold = self.success_fraction * self.travel if threshold is None else threshold
         return initial, number("task.success_threshold", threshold, initial, self.travel, "()")
 
     @property

@@ -39,13 +39,15 @@ def test_the_presets_choose_a_grasping_planner_and_a_handled_cabinet(skill):
 def test_a_grasp_comes_down_open_closes_with_the_arm_still_then_pulls(skill):
     _, components, path = skill
     planner, task = components.planner, components.task
-    opening = planner.grasp.opening
-    assert path.gripper[0] == opening and path.gripper[-1] == 0.0 and np.all(np.diff(path.gripper) <= 0)
+    opening = planner.grasp.opening(0.012)  # the generated bar's thickness
+    assert opening == pytest.approx(0.04)
+    assert path.gripper[0] == pytest.approx(opening) and path.gripper[-1] == 0.0 and np.all(np.diff(path.gripper) <= 0)
     closing = np.flatnonzero((path.gripper < opening) & (path.gripper > 0))
     first, last = closing[0] - 1, closing[-1] + 1  # the grasp pose, and the last waypoint of the close
     assert np.allclose(path.joints[first : last + 1], path.joints[first], atol=1e-6)
     assert np.all(path.object_joints[: last + 1] == 0.0)
-    assert path.object_joints[-1, 0] == pytest.approx(task.goal.object_joints[0], abs=0.02)
+    goal = task.goal
+    assert goal.object_joints[0] - goal.tolerance < path.object_joints[-1, 0] < goal.object_joints[0]  # open enough, not at the stop
     # The fingertips' centre on the bar's centre line, the hand pointing down: above it on the way in.
     (d0, d1, h0, h1, out), upright = planner._bar(task.estimate)
     assert not upright
@@ -88,7 +90,7 @@ def test_without_a_handle_a_grasp_is_a_planning_error():
     components = build_components(compose_config("skill=drawer_open", "task.uncertainty=0", "task.geometry.handle=null"))
     sim, planner = components.simulator, components.planner
     sim.reset(0)
-    with pytest.raises(PlanningError, match="no level handle to grasp at the contact"):
+    with pytest.raises(PlanningError, match="no handle to grasp at the contact"):
         planner.plan(sim.estimate(), components.task.goal, stream(1))
 
 
@@ -104,7 +106,7 @@ def test_the_drawer_opening_task_counts_open_from_its_threshold():
     ("task.initial_opening=-0.1", "task.initial_opening must be a finite number in [0, 0.34), got -0.1"),
     ("task.geometry.handle.standout=0.01", "task.geometry.handle.standout (0.01) must exceed its thickness (0.012)"),
     ("task.geometry.handle.length=0", "task.geometry.handle.length must be a finite number > 0, got 0"),
-    ("planner.grasp.opening=0.1", "planner.grasp.opening must be a finite number in (0, 0.08], got 0.1"),
+    ("planner.grasp.clearance=0", "planner.grasp.clearance must be a finite number > 0, got 0"),
 ])
 def test_bad_grasp_settings_get_one_clear_error(override, message):
     with pytest.raises(InstantiationException) as error:

@@ -5,8 +5,8 @@ defaults:
   - door_push
   - _self_
 approach_offset: 0.08            # the pre-grasp pose: this far above the grasp (m)
-push_past: 0.0                   # the pull ends at the goal: the hinge's upper limit
+push_past: 0.03                  # the pull ends this far (m at the handle) past where the door counts as open
 grasp:
   span: [0.3, 0.7]               # where along the bar the fingers close (fractions of its length)
-  opening: 0.04                  # the hand's opening on the approach (m): its fingers either side of the bar, the inner one clear of the door
+  clearance: 0.014               # each finger's stand-off from the bar on the approach (m): the hand opens to its thickness and twice this (at most 0.08)
   close_waypoints: 4             # waypoints over which the fingers close, the arm still

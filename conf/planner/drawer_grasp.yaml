@@ -5,8 +5,8 @@ defaults:
   - drawer_push
   - _self_
 approach_offset: 0.08            # the pre-grasp pose's stand-off out of the bar (m)
-push_past: 0.01                  # the pull ends this far past the goal (m)
+push_past: 0.02                  # the pull ends this far past where the drawer counts as open (m)
 grasp:
   span: [0.3, 0.7]               # where along the bar the fingers close (fractions of its length)
-  opening: 0.04                  # the hand's opening on the approach (m): its fingers either side of the bar, the back one clear of the front
+  clearance: 0.014               # each finger's stand-off from the bar on the approach (m): the hand opens to its thickness and twice this (at most 0.08)
   close_waypoints: 4             # waypoints over which the fingers close, the arm still

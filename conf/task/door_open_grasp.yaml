@@ -11,3 +11,6 @@ geometry:
     inset: 0.08              # its centre from the door's free edge (m)
     below_top: 0.03          # its centre under the door's top edge (m): a hand closing on it from above stays clear of the door
 initial_door_angle: 0.0      # rad: closed, in every environment
+# End-effector quaternions (w, x, y, z) reach the features in this one's hemisphere (see cabinet_door.yaml):
+# the mean of the nominal grasps' from the close to the end of the pull (the hand pointing down, turning with the door).
+reference_orientation: [0.0, 0.4537769, -0.8911153, 0.0]

@@ -54,7 +54,7 @@ from mpl.core.geometry import hemisphere, quat_from_matrix
 from mpl.method.interfaces import Goal, Path, Planner, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
 from plugins.object_model import bounding_box
-from plugins.panda import PandaModel
+from plugins.panda import FINGER_TRAVEL, PandaModel
 from plugins.push.collision import CabinetCollisionModel
 from plugins.push.policy import (
     PANDA_ACCELERATION_LIMIT,
@@ -70,10 +70,12 @@ FACES = {"outer": 1, "inner": -1}
 
 @dataclass(frozen=True)
 class Contact:
-    """A sampled contact point on the pushed face (metres from the hinge's edge and the bottom)."""
+    """A sampled contact point on the pushed face (metres from the hinge's edge and the bottom);
+    for a grasp, ``turn``: the hand turned half a turn about its axis (its fingers swapped)."""
 
     distance: float
     height: float
+    turn: bool = False
 
 
 @dataclass(frozen=True)
@@ -87,6 +89,9 @@ class Failure:
         return f"{self.what} {self.segment}"
 
 
+#: Joints 2-7 of the postures a grasp's IK also starts from (:meth:`PushPlanner._grasp_seeds`):
+#: the forearm level and the hand forward, its wrist turned four ways.
+GRASP_POSTURES = tuple((0.0, 0.0, -2.0, 0.0, 2.6, wrist) for wrist in (0.785, 2.356, -0.785, -2.356))
 #: How near (rad) a joint that the IK left at the end of its range stands to it.
 _AT_LIMIT = 1e-6
 
@@ -114,19 +119,25 @@ class Paddle:
 @dataclass(frozen=True)
 class Grasp:
     """``planner.grasp``: the plan closes the fingers on the object's handle and pulls it, where
-    without it pushes. The hand comes down onto a level bar, pointing down, its fingers either
-    side of the bar, closes them and pulls. ``span``: where along the bar the fingers close
-    (fractions of its length, clear of the posts at its ends); ``opening``: the hand's opening on
-    the approach (m); ``close_waypoints``: the waypoints over which the fingers close, the arm still."""
+    without it pushes. The hand comes down onto a level bar, pointing down (or in along the face's
+    normal onto an upright one, pointing at the face), its fingers either side of the bar, closes
+    them and pulls. ``span``: where along the bar the fingers close (fractions of its length,
+    clear of the posts at its ends); ``clearance``: how far each finger stands off the bar on the
+    approach (m; the hand opens to the bar's thickness and twice this, at most its 0.08 m);
+    ``close_waypoints``: the waypoints over which the fingers close, the arm still."""
 
     span: tuple[float, float] = (0.3, 0.7)
-    opening: float = 0.08
+    clearance: float = 0.014
     close_waypoints: int = 4
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "span", _fraction("planner.grasp.span", self.span))
-        number("planner.grasp.opening", self.opening, 0, 0.08, "(]")
+        number("planner.grasp.clearance", self.clearance, 0, ends="(]")
         integer("planner.grasp.close_waypoints", self.close_waypoints, 1)
+
+    def opening(self, thickness: float) -> float:
+        """The hand's opening on the approach to a bar ``thickness`` across."""
+        return min(thickness + 2 * self.clearance, 2 * FINGER_TRAVEL)
 
 
 def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
@@ -251,21 +262,27 @@ class PushPlanner:
     def _bar(self, cabinet: Cabinet) -> tuple[np.ndarray, bool] | None:
         """The handle's bar: the box of what stands out of the outer face furthest
         (:attr:`plugins.object_model.ObjectModel.reliefs`: distance and height ranges, how far out),
-        and whether it stands upright (a grasp from above cannot take it); None where nothing does."""
+        and whether it stands upright; None where nothing does. Of the boxes within 5 mm of the
+        furthest out, the longest (a handle's posts stand as far out as its bar, round ones)."""
         reliefs = self.collision.model_of(cabinet).reliefs
         if not len(reliefs):
             return None
-        bar = reliefs[np.argmax(reliefs[:, 4])]
-        return bar, bool(bar[3] - bar[2] >= bar[1] - bar[0])
+        outer = reliefs[reliefs[:, 4] >= reliefs[:, 4].max() - 0.005]
+        bar = outer[np.argmax(np.maximum(outer[:, 1] - outer[:, 0], outer[:, 3] - outer[:, 2]))]
+        return bar, bool(bar[3] - bar[2] > bar[1] - bar[0])
 
     def _grasp_sample(self, cabinet: Cabinet, rng: np.random.Generator) -> Contact:
-        """Where the fingers close: across the bar, within ``grasp.span`` along it."""
+        """Where the fingers close: across the bar, within ``grasp.span`` along it (and, on an
+        upright bar, the hand either way about its axis)."""
         assert self.grasp is not None, "only a grasp samples the handle"
         found = self._bar(cabinet)
         if found is None:
             return Contact(0.0, 0.0)  # :meth:`_relief` rejects it: no handle
-        (d0, d1, h0, h1, _), _ = found
-        return Contact(distance=d0 + float(rng.uniform(*self.grasp.span)) * (d1 - d0), height=(h0 + h1) / 2)
+        (d0, d1, h0, h1, _), upright = found
+        along = float(rng.uniform(*self.grasp.span))
+        if upright:  # pointing at the face, the hand reaches either way round
+            return Contact((d0 + d1) / 2, h0 + along * (h1 - h0), bool(rng.integers(2)))
+        return Contact(d0 + along * (d1 - d0), (h0 + h1) / 2)
 
     def _sample(self, rng: np.random.Generator) -> Contact:
         return Contact(distance=float(rng.uniform(*self.contact_distance)), height=float(rng.uniform(*self.contact_height)))
@@ -282,7 +299,7 @@ class PushPlanner:
         start_angle = float(hypothesis.object_joints[0])
         relief = self._relief(cabinet, contact)
         if relief is None:
-            return Failure("no level handle to grasp" if self.grasp is not None else "a handle's edge under the hand", "at the contact")
+            return Failure("no handle to grasp" if self.grasp is not None else "a handle's edge under the hand", "at the contact")
         first, *targets = self._line_targets(cabinet, start_angle, contact, relief)
         closes = [] if self.grasp is None else [targets[-1]] * self.grasp.close_waypoints  # the arm still
         entry = 0 if self.entry_offset is None else self.n_entry  # the lines' first waypoints that are the entry's
@@ -290,6 +307,10 @@ class PushPlanner:
                                                                   for j in range(len(targets))]
         segments += ["on the close"] * len(closes)
         solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300)
+        for seed in self._grasp_seeds(first) if not solved.success else ():
+            solved = self.robot.ik(first, seed, self.robot.hand_frame, max_iters=300)
+            if solved.success:
+                break
         if not solved.success:
             return self._ik_failure(solved.q, f"at the {'pre-entry' if entry else 'pre-contact'} pose")
         joints = [hypothesis.joints + (solved.q - hypothesis.joints) * t
@@ -297,7 +318,10 @@ class PushPlanner:
         angles = [start_angle] * (len(joints) + len(targets) + len(closes))
         past = self.push_past if self.collision.object.prismatic else self.push_past / contact.distance
         goal_angle = float(goal.object_joints[0])
-        end_angle = goal_angle + np.sign(goal_angle - start_angle) * past
+        sign = np.sign(goal_angle - start_angle)
+        # A push drives the joint to the goal; a pull, to where the goal's tolerance begins (a door open enough, not
+        # swung to its stop, which may lie beyond the arm's reach): each push_past beyond.
+        end_angle = (goal_angle if self.grasp is None else goal_angle - sign * goal.tolerance) + sign * past
         push_angles = np.linspace(start_angle, end_angle, self.n_push + 1)[1:]
         # The push's targets are made as the IK reaches them: a sample rejected early makes no more.
         pushes = (self._hand_target(cabinet, a, contact, relief) for a in push_angles)
@@ -322,16 +346,29 @@ class PushPlanner:
             object_joints=np.array(angles)[:, None],
             ee_poses=self._ee_poses(joints_arr),
             info={"contact": contact, "hypothesis": hypothesis, "ghost": self._ghost(cabinet, start_angle)},
-            gripper=None if self.grasp is None else self._openings(len(joints), segments),
+            gripper=None if self.grasp is None else self._openings(len(joints), segments, cabinet),
         )
 
-    def _openings(self, n: int, segments: list[str]) -> np.ndarray:
+    def _openings(self, n: int, segments: list[str], cabinet: Cabinet) -> np.ndarray:
         """The gripper's opening at each of a grasp's ``n`` waypoints: open up to the close, closing
         over it, closed on the pull."""
         assert self.grasp is not None, "only a grasp's path has openings"
+        found = self._bar(cabinet)
+        assert found is not None, "a grasp's path has a handle"
+        (d0, d1, h0, h1, _), _ = found
+        opening = self.grasp.opening(min(d1 - d0, h1 - h0))
         closing = segments.index("on the close")
-        close = np.linspace(self.grasp.opening, 0.0, self.grasp.close_waypoints + 1)[1:]
-        return np.concatenate([np.full(closing, self.grasp.opening), close, np.zeros(len(segments))])[:n]
+        close = np.linspace(opening, 0.0, self.grasp.close_waypoints + 1)[1:]
+        return np.concatenate([np.full(closing, opening), close, np.zeros(len(segments))])[:n]
+
+    def _grasp_seeds(self, target: pin.SE3) -> list[np.ndarray]:
+        """Where else a grasp's IK starts for its pre-grasp pose, when from the start state it
+        finds none (the hand turned to point at a face is far from a pushing hand's pose): the arm
+        turned towards ``target``, in the postures of :data:`GRASP_POSTURES`. None for a push."""
+        if self.grasp is None:
+            return []
+        turn = float(np.arctan2(target.translation[1], target.translation[0]))
+        return [np.array([turn, *posture]) for posture in GRASP_POSTURES]
 
     def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
         """The first waypoint in collision, else the first whose motion from the one before
@@ -381,7 +418,8 @@ class PushPlanner:
     def _line_targets(self, cabinet: Cabinet, angle: float, contact: Contact, relief: float) -> list[pin.SE3]:
         """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
         any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
-        if self.grasp is not None:  # down onto the bar from approach_offset above it
+        found = self._bar(cabinet) if self.grasp is not None else None
+        if found is not None and not found[1]:  # down onto a level bar from approach_offset above it
             grasp = self._hand_target(cabinet, angle, contact, relief)
             return [pin.SE3(grasp.rotation, grasp.translation + self.approach_offset * (1 - t) * _UP)
                     for t in np.linspace(0, 1, self.n_insert + 1)]
@@ -397,12 +435,15 @@ class PushPlanner:
 
     def _hand_target(self, cabinet: Cabinet, angle: float, contact: Contact, standoff: float) -> pin.SE3:
         """The hand frame's pose: pushing, its paddle ``standoff`` off the face at the contact point;
-        grasping, its fingertips' centre ``standoff`` out of the face there, the hand pointing down
-        and its fingers closing along the face's normal, across the bar."""
-        point, normal, _ = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
+        grasping, its fingertips' centre ``standoff`` out of the face there, its fingers closing
+        across the bar: pointing down onto a level bar, the fingers along the face's normal, or
+        pointing at the face for an upright one, the fingers along the leaf."""
+        point, normal, along = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
         if self.grasp is not None:
-            z = -_UP
-            return pin.SE3(np.column_stack([np.cross(normal, z), normal, z]), point + standoff * normal) * self._hand_in_tcp
+            found = self._bar(cabinet)
+            z, y = (-normal, along) if found is not None and found[1] else (-_UP, normal)
+            y = -y if contact.turn else y
+            return pin.SE3(np.column_stack([np.cross(y, z), y, z]), point + standoff * normal) * self._hand_in_tcp
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
         nx, ny, nz = normal.tolist()  # floats: an array of numpy scalars takes longer to build
         rot = np.array([[ny, -nx, 0.0], [-nx, -ny, 0.0], [0.0, -nz, -1.0]])
@@ -419,10 +460,10 @@ class PushPlanner:
         meets a post's or a bar's rounded side (the box only bounds it) and slips past."""
         if self.grasp is not None:  # the fingertips' centre on the bar's middle
             found = self._bar(cabinet)
-            if found is None or found[1]:
+            if found is None:
                 return None
-            (_, _, h0, h1, out), _ = found
-            return float(out - (h1 - h0) / 2)
+            (d0, d1, h0, h1, out), _ = found
+            return float(out - min(d1 - d0, h1 - h0) / 2)
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0
