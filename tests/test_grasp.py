@@ -11,7 +11,7 @@ from hydra.utils import instantiate
 
 from mpl.core.rng import stream
 from mpl.jobs.components import build_components
-from mpl.method.interfaces import Path, PlanningError
+from mpl.method.interfaces import Observation, Path, PlanningError
 from plugins.cabinet import Handle
 from plugins.drawer import DrawerOpenTask
 from plugins.push.policy import _snapped
@@ -123,3 +123,22 @@ def test_a_path_holds_one_opening_per_waypoint():
 def test_a_splines_openings_are_snapped_to_the_ends_they_ring_about():
     ringing = np.array([0.04, 0.0412, 0.039, 0.02, 0.003, -0.004, 0.002, 0.0])
     assert np.array_equal(_snapped(ringing, 0.0, 0.04), [0.04, 0.04, 0.04, 0.02, 0.0, 0.0, 0.0, 0.0])
+
+
+def _commands(policy, offset: float) -> list[float]:
+    """The hand's commands of ``policy`` for a robot that follows its reference ``offset`` rad off on joint 1."""
+    ref_q, ref_obj, _ = policy.reference
+    last = len(ref_q) - 1
+
+    def observed(k: int) -> Observation:
+        return Observation(np.zeros(7), ref_q[min(k, last)] + offset * np.eye(7)[0], ref_obj[min(k, last)])
+
+    policy.enter(observed(0))
+    return [float(policy.act(observed(policy._k + 1))[-1]) for _ in range(len(ref_q) + 20)]
+
+
+def test_the_hand_closes_only_once_the_arm_has_arrived_where_the_plan_closes_it(skill):
+    _, components, path = skill
+    opening = float(path.gripper[0])
+    assert min(_commands(components.planner.make_policy(path), 0.0)) == 0.0  # on the reference: it closes
+    assert min(_commands(components.planner.make_policy(path), 0.05)) == opening  # 0.05 rad off: it waits, open

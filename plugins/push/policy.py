@@ -20,6 +20,8 @@ logging.getLogger("toppra").setLevel(logging.ERROR)
 
 #: Franka Panda joint acceleration limits (rad/s^2), from Franka's datasheet.
 PANDA_ACCELERATION_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+#: How near (rad, every joint) the arm must be to the reference before the hand closes.
+ARRIVAL = 0.02
 #: How fast the Panda Hand opens or closes (m/s of its opening: each finger at 0.05 m/s, Franka's datasheet).
 GRIPPER_SPEED = 0.1
 
@@ -128,8 +130,10 @@ class TrackingPolicy:
 
     Control. The reference index advances one sample per timestep but never more than ``lead``
     samples ahead of where the robot was located, so a blocked robot is not dragged along a
-    plan it cannot follow. The action (joint targets for the simulator's drives, which supply
-    the stiffness and damping) is ``q_ref + kp * e + ki * integral(e)`` with ``e = q_ref - q``,
+    plan it cannot follow; nor past a sample where the hand closes until the arm is within
+    :data:`ARRIVAL` of the reference there (a hand closing short of the handle grasps nothing).
+    The action (joint targets for the simulator's drives, which supply the stiffness and damping)
+    is ``q_ref + kp * e + ki * integral(e)`` with ``e = q_ref - q``,
     the integral clamped to ``integral_limit``, and the step from ``q`` clamped to ``max_step``
     rad, so that entering a plan far from the current state moves at a bounded rate.
     """
@@ -192,7 +196,11 @@ class TrackingPolicy:
         last = len(ref_q) - 1
         lo, hi = max(0, self._k - 2), min(last, self._k + g.window)
         self._k_loc = lo + int(np.argmin(self._distance(obs, ref_q[lo : hi + 1], ref_obj[lo : hi + 1])))
-        self._k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
+        k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
+        if gripper and k > self._k and gripper[0][k, 0] < gripper[0][self._k, 0] and \
+                np.abs(ref_q[self._k] - obs.joints).max() > ARRIVAL:
+            k = self._k  # the hand closes where the plan closes it: it waits to arrive there
+        self._k = k
         ref = ref_q[self._k]
         error = ref - obs.joints
         self._integral = _clip(self._integral + error * self._dt, -g.integral_limit, g.integral_limit)
