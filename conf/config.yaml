@@ -106,10 +106,12 @@ train:
 # An action is 7 numbers in [-1, 1], one per arm joint (components outside are clipped to it; a
 # non-finite one is an error): `delta` moves each joint's target from its position by up to
 # max_delta rad per timestep; `absolute` maps [-1, 1] onto the joint's range. Targets are then
-# clipped to the joint limits of `robot`.
+# clipped to the joint limits of `robot`. With `gripper` above 0 an eighth number in [-1, 1] sets the
+# hand's opening, [-1, 1] onto [0, gripper] m (the grasping skills' presets set it).
 gym:
   action: delta         # delta | absolute
   max_delta: 0.1        # rad per timestep (0.05 s): 2 rad/s, about the Panda's velocity limits (2.175-2.61 rad/s)
+  gripper: 0.0          # the hand's widest opening (m) the eighth action number maps onto; 0: no eighth number
   robot:                # whose `lower` and `upper` are the arm's joint limits (rad)
     _target_: plugins.panda.PandaModel
     collision: false

@@ -40,7 +40,7 @@ def env():
 
 
 def test_every_skill_is_registered():
-    assert SKILLS == ["door_close", "door_open", "drawer_close", "slide_close"]
+    assert SKILLS == ["door_close", "door_open", "door_open_grasp", "drawer_close", "drawer_open", "slide_close"]
     assert {mpl.gym.env_id(s) for s in SKILLS} <= set(gym.registry)
     assert mpl.gym.env_id("drawer_close") == "mpl/DrawerClose-v0"
 
@@ -52,7 +52,8 @@ def test_check_env(skill, simulator):
     try:
         assert checked(env) == []
         obs, info = env.reset(seed=1)
-        assert env.observation_space.contains(obs) and obs.shape == (env.unwrapped.task.observation_layout.dim,)
+        hand = 3 if env.unwrapped.actions.gripper else 0  # the grasping skills': fingers and grasp after the state
+        assert env.observation_space.contains(obs) and obs.shape == (env.unwrapped.task.observation_layout.dim + hand,)
         assert info["distance_to_goal"] == pytest.approx(env.unwrapped.task.initial_distance, abs=1e-3)
     finally:
         env.close()
@@ -172,6 +173,30 @@ def test_terminated_at_success_and_rewards_sum_to_progress():
         rewards.append(reward)
     assert terminated and not truncated and info["is_success"] and len(rewards) < 200
     assert sum(rewards) == pytest.approx(start - info["distance_to_goal"])
+    env.close()
+
+
+@pytest.mark.parametrize("skill", ["drawer_open", "door_open_grasp"])
+def test_a_grasping_skills_actions_open_and_close_the_hand_and_a_true_pose_plan_succeeds(skill):
+    """Its eighth action number is the hand's opening, its observations end with the fingers and
+    the grasp; a grasp plan for the true pose, sent as actions (absolute), opens the object."""
+    from hydra.utils import instantiate
+
+    env = mpl.gym.make_env(skill, ["task.uncertainty=0", "gym.action=absolute"])
+    unwrapped = env.unwrapped
+    assert env.action_space.shape == (8,) and env.observation_space.shape == (18,)
+    obs, _ = env.reset(options={"index": 0})
+    assert np.allclose(obs[15:17], 0.0, atol=1e-4) and obs[17] == 0.0  # closed, holding nothing
+    planner = instantiate(mpl.gym.env.compose_config([f"skill={skill}", "task.uncertainty=0"]).planner, task=unwrapped.task,
+                          control_dt=unwrapped.simulator.control_dt)
+    policy = planner.make_policy(planner.plan(unwrapped.simulator.estimate(), unwrapped.task.goal, np.random.default_rng(0)))
+    policy.enter(unwrapped.simulator.observe())
+    held, terminated, truncated = 0, False, False
+    while not (terminated or truncated):
+        targets = policy.act(unwrapped.simulator.observe())
+        obs, _, terminated, truncated, info = env.step(unwrapped.actions.actions(targets, targets[:7]))
+        held += obs[17] == 1.0
+    assert terminated and info["is_success"] and held >= 5
     env.close()
 
 

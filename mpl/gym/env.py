@@ -1,11 +1,14 @@
 """One Gymnasium environment over a composed config: the configured task in the configured simulator.
 
 Observation: the task's observation vector (:meth:`mpl.method.interfaces.Observation.vector`:
-end-effector pose, arm joints, object joints; float32), or, with a camera (``sensors=depth``), a dict
+end-effector pose, arm joints, object joints; float32; with ``gym.gripper`` above 0, the finger
+positions and the grasp (1 or 0) after it), or, with a camera (``sensors=depth``), a dict
 of that vector (``"state"``) and the depth image (``"depth"``, float32 metres, height x width).
 Action: 7 numbers in [-1, 1], one per arm joint, turned into joint-position targets as ``gym.action``
 says (``delta``: the joints' positions plus ``action * gym.max_delta`` rad; ``absolute``: the joint
-range scaled to [-1, 1]), then clipped to the robot's joint limits (``gym.robot``). Components outside
+range scaled to [-1, 1]), then clipped to the robot's joint limits (``gym.robot``); with
+``gym.gripper`` above 0 (the grasping skills), an eighth sets the hand's opening, [-1, 1] onto
+[0, ``gym.gripper``] m. Components outside
 [-1, 1] are clipped to it; an action of the wrong shape or with a non-finite component is refused with
 a ValueError before anything reaches the simulator. Reward: the task's progress in the step, the
 distance to goal before it minus after it (``task.goal.distance``). Terminated when the goal is
@@ -51,32 +54,42 @@ class JointActions:
     lower: np.ndarray
     upper: np.ndarray
     max_delta: float
+    gripper: float = 0.0  # the hand's widest opening (m); 0: actions hold no opening
 
     @property
     def dim(self) -> int:
-        return len(self.lower)
+        return len(self.lower) + (self.gripper > 0)
 
     def targets(self, action: Any, joints: np.ndarray) -> np.ndarray:
-        """The joint targets of ``action`` with the arm at ``joints``."""
+        """The joint targets of ``action`` with the arm at ``joints`` (and the hand's opening after them)."""
         action = np.asarray(action, dtype=float)
         if action.shape != (self.dim,):
-            raise ValueError(f"an action is {self.dim} numbers in [-1, 1] (one per arm joint), got shape {action.shape}")
+            what = "one per arm joint" + (" and the hand's opening" if self.gripper > 0 else "")
+            raise ValueError(f"an action is {self.dim} numbers in [-1, 1] ({what}), got shape {action.shape}")
         if not np.all(np.isfinite(action)):
             raise ValueError(f"an action must be finite, got {action.tolist()}: nothing was sent to the simulator")
         action = np.clip(action, -1.0, 1.0)
+        arm = action[: len(self.lower)]
         if self.mode == ActionMode.delta:
-            targets = joints + action * self.max_delta
+            targets = joints + arm * self.max_delta
         else:
-            targets = self.lower + (action + 1.0) / 2.0 * (self.upper - self.lower)
-        return np.clip(targets, self.lower, self.upper)
+            targets = self.lower + (arm + 1.0) / 2.0 * (self.upper - self.lower)
+        targets = np.clip(targets, self.lower, self.upper)
+        return targets if self.gripper == 0 else np.append(targets, (action[-1] + 1.0) / 2.0 * self.gripper)
 
     def actions(self, targets: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """The actions (in [-1, 1]) nearest to reaching ``targets`` from ``joints``: :meth:`targets`'
-        inverse where the targets are within reach, clipped where they are not (rows may be batched)."""
+        inverse where the targets are within reach, clipped where they are not (rows may be batched).
+        Targets with the hand's opening after the arm's give actions with it; without one, an
+        environment with a gripper gets the hand held closed (-1)."""
+        arm = targets[..., : len(self.lower)]
         if self.mode == ActionMode.delta:
-            action = (targets - joints) / self.max_delta
+            action = (arm - joints) / self.max_delta
         else:
-            action = 2.0 * (targets - self.lower) / (self.upper - self.lower) - 1.0
+            action = 2.0 * (arm - self.lower) / (self.upper - self.lower) - 1.0
+        if self.gripper > 0:
+            opening = targets[..., len(self.lower)] if targets.shape[-1] > len(self.lower) else np.zeros(arm.shape[:-1])
+            action = np.concatenate([action, (2.0 * opening / self.gripper - 1.0)[..., None]], axis=-1)
         return np.clip(action, -1.0, 1.0)
 
 
@@ -84,7 +97,8 @@ def joint_actions(cfg: DictConfig) -> JointActions:
     """The configured action mapping (``gym``): the robot's joint limits from ``gym.robot``."""
     robot = instantiate(cfg.gym.robot)
     lower, upper = np.asarray(robot.lower, dtype=float), np.asarray(robot.upper, dtype=float)
-    return JointActions(ActionMode(cfg.gym.action), lower, upper, number("gym.max_delta", cfg.gym.max_delta, 0, ends="(]"))
+    return JointActions(ActionMode(cfg.gym.action), lower, upper, number("gym.max_delta", cfg.gym.max_delta, 0, ends="(]"),
+                        number("gym.gripper", cfg.gym.gripper, 0))
 
 
 class MplEnv(gym.Env):
@@ -102,7 +116,8 @@ class MplEnv(gym.Env):
         self.n_envs = int(cfg.eval.n_envs)
         self.max_steps = int(cfg.eval.max_steps)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.actions.dim,), np.float32)
-        state = gym.spaces.Box(-np.inf, np.inf, (self.task.observation_layout.dim,), np.float32)
+        hand = 0 if self.actions.gripper == 0 else 3  # two fingers and the grasp
+        state = gym.spaces.Box(-np.inf, np.inf, (self.task.observation_layout.dim + hand,), np.float32)
         camera = self.simulator.camera
         self.observation_space = state if camera is None else gym.spaces.Dict(
             {"state": state, "depth": gym.spaces.Box(camera.near, camera.far, (camera.height, camera.width), np.float32)})
@@ -160,6 +175,8 @@ class MplEnv(gym.Env):
 
     def _observation(self, obs: Observation) -> np.ndarray | dict[str, np.ndarray]:
         state = obs.vector().astype(np.float32)
+        if self.actions.gripper > 0:
+            state = np.concatenate([state, obs.fingers, [float(obs.grasp)]]).astype(np.float32)
         if self.simulator.camera is None:
             return state
         assert obs.depth is not None, "a simulator with a camera observes its depth image"
