@@ -3,10 +3,13 @@ come from paired bootstrap intervals over the same test environments (:mod:`mpl.
 
 from __future__ import annotations
 
+import csv
 import json
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+from mpl.method.execution import ENDINGS
 from mpl.method.interfaces import UncertaintyAxis
 from mpl.records.stats import (
     BETTER,
@@ -67,6 +70,24 @@ class Part:
 
     text: str
     verdict: Verdict
+
+
+def endings_table(rows: list[dict], at: float, axis: UncertaintyAxis) -> list[str]:
+    """How each method's failed episodes at ``at`` ended (:func:`mpl.method.execution.ending`,
+    the ``ending`` of its ``episodes.csv``), counted; nothing where no row's episodes were analysed."""
+    counts = {}
+    for row in (r for r in rows if abs(r["uncertainty"] - at) < 1e-9):
+        with Path(row["episodes"]).open(newline="") as f:
+            counts[row["method"]] = Counter(r.get("ending", "") for r in csv.DictReader(f))
+    columns = [*ENDINGS, "error"]
+    if not any(set(c) - {""} for c in counts.values()):
+        return []
+    lines = [f"How the failed episodes ended at {axis.format(at)} (of each method's {len(next(iter(counts.values())))}):", "",
+             "| method | failed | " + " | ".join(columns) + " |", "|" + " --- |" * (len(columns) + 2)]
+    for method, c in counts.items():
+        failed = sum(n for e, n in c.items() if e != "success")
+        lines.append(f"| {method} | {failed} | " + " | ".join(str(c[e]) for e in columns) + " |")
+    return [*lines, ""]
 
 
 def sample(row: dict, metric: str) -> Sample:

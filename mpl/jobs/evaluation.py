@@ -11,6 +11,7 @@ import traceback
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
+import numpy as np
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 from tqdm import tqdm
@@ -23,7 +24,7 @@ from mpl.jobs.keys import provenance, value_digest
 from mpl.jobs.schema import Split
 from mpl.jobs.store import EpisodeStore, KeyConflict, episode_key
 from mpl.method.ensemble import create_ensemble, save_plans
-from mpl.method.execution import Episode, FailedEpisode, run_episode
+from mpl.method.execution import Episode, FailedEpisode, ending, run_episode
 from mpl.method.interfaces import PlanOutcomes, Task
 from mpl.records.recording import EpisodeRecorder
 from mpl.records.summary import EpisodeRecord
@@ -93,9 +94,17 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         wall_time=time.perf_counter() - start,
         recording=recording,
         any_plan_succeeds=components.selector.any_plan_succeeds if isinstance(components.selector, PlanOutcomes) else None,
+        ending=episode_ending(episode, components.task),
     )
     episode.info["unreadable_plans"] = _unreadable_plans(components) - unreadable
     return record, episode
+
+
+def episode_ending(episode: Episode, task: Task) -> str:
+    """How ``episode`` of ``task`` ended (:func:`mpl.method.execution.ending`)."""
+    layout = task.observation_layout
+    distances = np.array([task.goal.distance(layout.split(row)) for row in episode.observations])
+    return ending(episode, distances, layout.joints)
 
 
 def _unreadable_plans(components: Components) -> int:
@@ -127,7 +136,7 @@ def failed_record(cfg: DictConfig, task: Task, index: int, error: str) -> Episod
     (``task.initial_distance`` from the goal)."""
     env_seed = environment_seed(split_root(cfg, cfg.eval.split), index)
     return EpisodeRecord(index, env_seed, False, int(cfg.eval.max_steps), float(task.initial_distance), 0, "", "", 0.0,
-                         0.0, "", error)
+                         0.0, "", error, ending="error")
 
 
 def run_safely(components: Components, cfg: DictConfig, index: int, attempt: int, in_worker: bool):

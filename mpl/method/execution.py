@@ -74,6 +74,7 @@ class Episode:
     observations: np.ndarray
     info: dict = field(default_factory=dict)
     actions: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    grasps: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # Observation.grasp, one per row
 
     @property
     def choices(self) -> list[int]:
@@ -195,7 +196,7 @@ def run_episode(
     obs = sim.observe()
     if observer:
         observer(0, obs)
-    trace, actions = [obs.vector()], []
+    trace, actions, grasps = [obs.vector()], [], [obs.grasp]
     history: deque[Observation] = deque([obs], maxlen=max(1, selector.history))
     segments: list[Segment] = []
     policy: PlanPolicy | None = None
@@ -204,6 +205,7 @@ def run_episode(
 
     def seen(step: int, new: Observation, vector: np.ndarray, action: np.ndarray) -> None:
         actions.append(action)
+        grasps.append(new.grasp)
         if observer:
             observer(step, new)
         trace.append(vector)
@@ -235,4 +237,34 @@ def run_episode(
         segments=segments,
         observations=np.array(trace),
         actions=np.array(actions),
+        grasps=np.array(grasps, dtype=bool),
     )
+
+
+#: How a failed episode ended (:func:`ending`); a run also records "success", and "error" for an
+#: episode that raised.
+ENDINGS = ("slip", "missed grasp", "away from the goal", "stalled", "timeout")
+#: The last stretch of an episode (timesteps) in which an object still moving counts as "timeout".
+LAST_STRETCH = 20
+
+
+def ending(episode: Episode, distances: np.ndarray, arm: int) -> str:
+    """How ``episode`` ended (``distances``: the distance to goal at each of its observations;
+    ``arm``: how many of an action's numbers are the arm's, the hand's opening after them):
+    "success", or, for a failure, the first of :data:`ENDINGS` that holds: the hand held the
+    object's moving part and let go of it (a slip); it closed but never held it (a missed
+    grasp); the object ended further from the goal than it started (knocked away); it stopped
+    short, hardly moving over the last :data:`LAST_STRETCH` timesteps (stalled); or it was still
+    moving towards the goal when the time ran out (timeout)."""
+    if episode.success:
+        return "success"
+    grasps, actions = episode.grasps, episode.actions
+    if grasps.any() and not grasps[-1]:
+        return "slip"
+    closed = actions.ndim == 2 and actions.shape[1] > arm and bool(np.any((actions[1:, -1] == 0) & (actions[:-1, -1] > 0)))
+    if closed and not grasps.any():
+        return "missed grasp"
+    if distances[-1] > distances[0]:
+        return "away from the goal"
+    moved = distances[max(0, len(distances) - 1 - LAST_STRETCH)] - distances[-1]
+    return "timeout" if moved > 0.01 * distances[0] else "stalled"

@@ -34,6 +34,8 @@ class EpisodeRecord:
     #: Whether some plan of the ensemble, run alone from the start, reached the goal: known to a
     #: selector that tries them (:class:`mpl.method.interfaces.PlanOutcomes`); None otherwise.
     any_plan_succeeds: bool | None = None
+    #: How it ended: "success", one of :data:`mpl.method.execution.ENDINGS`, or "error" ("": not analysed).
+    ending: str = ""
 
 
 def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
