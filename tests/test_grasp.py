@@ -3,6 +3,9 @@ handle's bar, close, pull along the joint), and the skills drawer_open and door_
 
 from __future__ import annotations
 
+import io
+import pickle
+
 import numpy as np
 import pytest
 from conftest import SIMULATORS, compose_config
@@ -11,6 +14,7 @@ from hydra.utils import instantiate
 
 from mpl.core.rng import stream
 from mpl.jobs.components import build_components
+from mpl.jobs.store import TRUSTED_PACKAGES, _TrustedUnpickler
 from mpl.method.interfaces import Observation, Path, PlanningError
 from plugins.cabinet import Handle
 from plugins.drawer import DrawerOpenTask
@@ -142,3 +146,12 @@ def test_the_hand_closes_only_once_the_arm_has_arrived_where_the_plan_closes_it(
     opening = float(path.gripper[0])
     assert min(_commands(components.planner.make_policy(path), 0.0)) == 0.0  # on the reference: it closes
     assert min(_commands(components.planner.make_policy(path), 0.05)) == opening  # 0.05 rad off: it waits, open
+
+
+def test_a_grasp_plan_loads_from_the_plan_cache(skill):
+    """The cache's unpickler takes classes of trusted packages and numpy arrays only: a plan that
+    held a numpy scalar (the grasp's contact) was unreadable, so every run planned again."""
+    _, components, path = skill
+    policy = components.planner.make_policy(path)
+    loaded = _TrustedUnpickler(io.BytesIO(pickle.dumps(policy)), TRUSTED_PACKAGES).load()
+    assert np.array_equal(loaded.path.gripper, path.gripper) and loaded.path.info["contact"] == path.info["contact"]

@@ -278,7 +278,7 @@ class PushPlanner:
         found = self._bar(cabinet)
         if found is None:
             return Contact(0.0, 0.0)  # :meth:`_relief` rejects it: no handle
-        (d0, d1, h0, h1, _), upright = found
+        (d0, d1, h0, h1, _), upright = (float(x) for x in found[0]), found[1]  # floats: a plan pickles no numpy scalar
         along = float(rng.uniform(*self.grasp.span))
         if upright:  # pointing at the face, the hand reaches either way round
             return Contact((d0 + d1) / 2, h0 + along * (h1 - h0), bool(rng.integers(2)))
