@@ -210,6 +210,7 @@ class PushPlanner:
         self._face = size
         self._checked = self.widen is None  # the ranges are checked on the estimate at the first plan
         self._clear: dict[tuple, bool] = {}  # _clear_samples' answers
+        self._bars: dict[bytes, tuple[np.ndarray, bool] | None] = {}  # _bar's
 
         # toppra overshoots its limits by about 0.2%: keep a margin.
         self.velocity_limit = 0.98 * velocity_scale * self.robot.velocity_limit
@@ -265,11 +266,14 @@ class PushPlanner:
         and whether it stands upright; None where nothing does. Of the boxes within 5 mm of the
         furthest out, the longest (a handle's posts stand as far out as its bar, round ones)."""
         reliefs = self.collision.model_of(cabinet).reliefs
-        if not len(reliefs):
-            return None
-        outer = reliefs[reliefs[:, 4] >= reliefs[:, 4].max() - 0.005]
-        bar = outer[np.argmax(np.maximum(outer[:, 1] - outer[:, 0], outer[:, 3] - outer[:, 2]))]
-        return bar, bool(bar[3] - bar[2] > bar[1] - bar[0])
+        key = reliefs.tobytes()  # kept per reliefs: asked at every waypoint
+        if key not in self._bars:
+            self._bars[key] = None
+            if len(reliefs):
+                outer = reliefs[reliefs[:, 4] >= reliefs[:, 4].max() - 0.005]
+                bar = outer[np.argmax(np.maximum(outer[:, 1] - outer[:, 0], outer[:, 3] - outer[:, 2]))]
+                self._bars[key] = bar, bool(bar[3] - bar[2] > bar[1] - bar[0])
+        return self._bars[key]
 
     def _grasp_sample(self, cabinet: Cabinet, rng: np.random.Generator) -> Contact:
         """Where the fingers close: across the bar, within ``grasp.span`` along it (and, on an
@@ -306,7 +310,9 @@ class PushPlanner:
         segments = ["on the approach"] * (self.n_approach + 1) + [f"on the {'entry' if j + 1 < entry else 'insert'}"
                                                                   for j in range(len(targets))]
         segments += ["on the close"] * len(closes)
-        solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300)
+        # A grasp's pre-grasp pose is often far from the start's (the hand turned): its IK from there gets
+        # 100 iterations, not 300, before the postures are tried (failing calls were 3/4 of a grasp plan's iterations).
+        solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300 if self.grasp is None else 100)
         for seed in self._grasp_seeds(first) if not solved.success else ():
             solved = self.robot.ik(first, seed, self.robot.hand_frame, max_iters=300)
             if solved.success:
