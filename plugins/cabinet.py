@@ -265,6 +265,32 @@ class CabinetTask(ABC):
         return float(self.initial_object_joints[0])
 
 
+class OpeningTask(CabinetTask):
+    """What a task that opens its object shares (:class:`plugins.door_open.DoorOpenTask`,
+    :class:`plugins.drawer.DrawerOpenTask`): the goal is the acted joint at :attr:`open_end`, the
+    open end of its range, met from ``success_threshold`` on, so the distance to goal is the
+    opening still to go; the progress variable is the closing task's, bounded by that end. Listed
+    first among a task's bases, before the closing task whose object it opens."""
+
+    @property
+    @abstractmethod
+    def open_end(self) -> float:
+        """The acted joint's value wide open, as the task numbers it."""
+
+    @property
+    def goal(self) -> Goal:
+        return Goal(object_joints=np.array([self.open_end]), tolerance=self.open_end - self.success_threshold)
+
+    @property
+    def initial_distance(self) -> float:
+        return self.open_end - float(self.initial_object_joints[0])
+
+    @property
+    def progress(self) -> ProgressVariable:
+        closing: ProgressVariable = super().progress  # type: ignore[misc]  # the closing task's, after this in the MRO
+        return replace(closing, bounds=(0.0, self.open_end))
+
+
 class CabinetDoorTask(CabinetTask):
     """Close a cabinet's left door by pushing it.
 

@@ -15,12 +15,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mpl.core.checks import ConfigError, number
-from mpl.method.interfaces import Goal, ProgressVariable, Task
+from mpl.method.interfaces import Task
 from plugins.articulated import acted_limits
-from plugins.cabinet import CabinetDoorTask
+from plugins.cabinet import CabinetDoorTask, OpeningTask
 
 
-class DoorOpenTask(CabinetDoorTask):
+class DoorOpenTask(OpeningTask, CabinetDoorTask):
     """Open a cabinet's left door, by sweeping it open from behind where it stands ajar, or by its handle.
 
     **Description.** A Franka Panda on a fixed base faces the door-closing task's cabinet
@@ -60,16 +60,8 @@ class DoorOpenTask(CabinetDoorTask):
         return initial, number("task.success_threshold", threshold, initial, self.open_angle, "()")
 
     @property
-    def goal(self) -> Goal:
-        return Goal(object_joints=np.array([self.open_angle]), tolerance=self.open_angle - self.success_threshold)
-
-    @property
-    def initial_distance(self) -> float:
-        return self.open_angle - self.initial_door_angle
-
-    @property
-    def progress(self) -> ProgressVariable:
-        return ProgressVariable("door angle", "rad", bounds=(0.0, self.open_angle))
+    def open_end(self) -> float:
+        return self.open_angle
 
 
 if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)

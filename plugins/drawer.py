@@ -16,9 +16,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mpl.core.checks import ConfigError, number
-from mpl.method.interfaces import Goal, ProgressVariable, Task, UncertaintyAxis
+from mpl.method.interfaces import ProgressVariable, Task, UncertaintyAxis
 from plugins.articulated import ArticulatedObject, drawer_urdf
-from plugins.cabinet import CabinetBody, CabinetTask
+from plugins.cabinet import CabinetBody, CabinetTask, OpeningTask
 from plugins.object_file import object_assets, user_object
 
 
@@ -146,7 +146,7 @@ class DrawerCloseTask(CabinetTask):
         return ProgressVariable("drawer opening", "m", bounds=(0.0, self.initial_opening))
 
 
-class DrawerOpenTask(DrawerCloseTask):
+class DrawerOpenTask(OpeningTask, DrawerCloseTask):
     """Open a cabinet's closed drawer by pulling its handle.
 
     **Description.** The drawer-closing task's cabinet (:class:`DrawerCloseTask`), its drawer
@@ -180,16 +180,8 @@ class DrawerOpenTask(DrawerCloseTask):
         return initial, number("task.success_threshold", threshold, initial, self.travel, "()")
 
     @property
-    def goal(self) -> Goal:
-        return Goal(object_joints=np.array([self.travel]), tolerance=self.travel - self.success_threshold)
-
-    @property
-    def initial_distance(self) -> float:
-        return self.travel - self.initial_opening
-
-    @property
-    def progress(self) -> ProgressVariable:
-        return ProgressVariable("drawer opening", "m", bounds=(0.0, self.travel))
+    def open_end(self) -> float:
+        return self.travel
 
 
 if TYPE_CHECKING:  # the type checker holds it to the Protocol (mpl.method.interfaces.Task)
