@@ -5,6 +5,7 @@ defaults:
   - door_push
   - _self_
 approach_offset: 0.08            # the pre-grasp pose: this far above the grasp (m)
+velocity_scale: 0.25             # of the Panda's joint velocity limits: half door_push's, so that a handle held by friction alone (an upright bar) stays in the fingers on the pull
 push_past: 0.03                  # the pull ends this far (m at the handle) past where the door counts as open
 grasp:
   span: [0.3, 0.7]               # where along the bar the fingers close (fractions of its length)
