@@ -21,10 +21,10 @@ timestep (``control_dt``, 0.05 s by default: 200 timesteps are 10 s) holds
 The gripper: an action of the arm's joint targets and one number more sets the Panda Hand's
 opening (m, 0 closed to 0.08 open; each finger half of it), which holds until an action sets it
 again (an action of the arm's targets alone leaves it). The fingers' drives are position drives
-of the arm's stiffness and damping capped at ``gripper_force`` (N). An opening of 0 closes the
-hand at that force (the drives' targets past closed, as far as their stiffness needs to reach the
-limit), so that it squeezes a handle it closes on at ``gripper_force``; a wider one closes it to
-that width. Observations carry the finger positions and ``grasp``: both finger links in
+of the arm's stiffness and damping capped at ``gripper_force`` (N). A wider opening than 0 sets
+the hand to that width; 0 closes it at its force: the drives' targets move on past closed at the
+hand's speed (:class:`Hand`), so that it squeezes a handle it closes on ever harder, up to
+``gripper_force``. Observations carry the finger positions and ``grasp``: both finger links in
 contact with the object's moving part (the acted joint's link and the links it carries).
 
 Sensors: an engine that can render sets ``renders = True`` and implements :meth:`_render_depth`;

@@ -1,7 +1,10 @@
 """Planner plugins ``planner=door_push``, ``planner=drawer_push`` and ``planner=door_hook``:
 perpendicular pushes that drive an articulated object's acted joint, a door's hinge (revolute) or
 a drawer's slide (prismatic), to its goal: closing it on the leaf's outer face (the push), or
-opening a door from behind, on its inner face (the hook, ``face: inner``).
+opening a door from behind, on its inner face (the hook, ``face: inner``); and, with
+``planner.grasp`` (``planner=drawer_grasp``, ``planner=door_grasp``: :class:`Grasp`), grasps that
+close the fingers on the leaf's handle and pull it, in the same segments (the contact on the
+handle's bar, the fingers closing between the insert and the pull).
 
 ``plan`` samples a contact point on the pushed face (``face``: the leaf's outer face, the one a
 closing push touches, or its inner face; distance from the hinge's or the slide origin's edge,
