@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 from conftest import run_py
 
+from mpl.jobs.claims import endings_table
 from mpl.method.execution import ENDINGS, Episode, ending
+from mpl.method.interfaces import UncertaintyAxis
 
 STEPS = 60
 
@@ -50,3 +52,15 @@ def test_a_run_records_how_each_episode_ended(tmp_path):
     with (out / "episodes.csv").open(newline="") as f:
         endings = [row["ending"] for row in csv.DictReader(f)]
     assert len(endings) == 3 and set(endings) <= {"success", *ENDINGS}
+
+
+def test_the_report_counts_each_methods_endings(tmp_path):
+    rows = []
+    for method, endings in (("A", ["success", "slip", "slip", "missed grasp"]), ("B", ["stalled", "success", "success", "error"])):
+        path = tmp_path / f"{method}.csv"
+        path.write_text("index,ending\n" + "".join(f"{i},{e}\n" for i, e in enumerate(endings)))
+        rows.append({"method": method, "uncertainty": 0.1, "episodes": str(path)})
+    lines = endings_table(rows, 0.1, UncertaintyAxis("error", "u", "cm", 100))
+    assert lines[0] == "How the failed episodes ended at ±10 cm (of each method's 4):"
+    assert lines[2] == "| method | failed | slip | missed grasp | away from the goal | stalled | timeout | error |"
+    assert lines[4:6] == ["| A | 3 | 2 | 1 | 0 | 0 | 0 | 0 |", "| B | 2 | 0 | 0 | 0 | 1 | 0 | 1 |"]

@@ -82,7 +82,8 @@ def endings_table(rows: list[dict], at: float, axis: UncertaintyAxis) -> list[st
     columns = [*ENDINGS, "error"]
     if not any(set(c) - {""} for c in counts.values()):
         return []
-    lines = [f"How the failed episodes ended at {axis.format(at)} (of each method's {len(next(iter(counts.values())))}):", "",
+    episodes = sum(next(iter(counts.values())).values())
+    lines = [f"How the failed episodes ended at {axis.format(at)} (of each method's {episodes}):", "",
              "| method | failed | " + " | ".join(columns) + " |", "|" + " --- |" * (len(columns) + 2)]
     for method, c in counts.items():
         failed = sum(n for e, n in c.items() if e != "success")
