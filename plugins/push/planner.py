@@ -313,11 +313,11 @@ class PushPlanner:
         segments = ["on the approach"] * (self.n_approach + 1) + [f"on the {'entry' if j + 1 < entry else 'insert'}"
                                                                   for j in range(len(targets))]
         segments += ["on the close"] * len(closes)
-        # A grasp's pre-grasp pose is often far from the start's (the hand turned): its IK from there gets
-        # 100 iterations, not 300, before the postures are tried (failing calls were 3/4 of a grasp plan's iterations).
+        # A grasp's pre-grasp pose is often far from the start's (the hand turned): its IK gets 100 iterations, not 300,
+        # from the start and from each posture (failing calls were 3/4 of a grasp plan's iterations).
         solved = self.robot.ik(first, hypothesis.joints, self.robot.hand_frame, max_iters=300 if self.grasp is None else 100)
         for seed in self._grasp_seeds(first) if not solved.success else ():
-            solved = self.robot.ik(first, seed, self.robot.hand_frame, max_iters=300)
+            solved = self.robot.ik(first, seed, self.robot.hand_frame, max_iters=100)
             if solved.success:
                 break
         if not solved.success:
