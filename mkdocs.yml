@@ -55,6 +55,7 @@ nav:
       - results/index.md
       - Paper, closing a door: results/paper-door-close.md
       - Paper, closing a drawer: results/paper-drawer-close.md
+      - Paper, opening a door: results/paper-door-open.md
       - Paper, opening a drawer by its handle: results/paper-drawer-open.md
       - The method on each object, in MuJoCo: results/objects-mujoco.md
       - Ablation in MuJoCo: results/ablation-mujoco.md
