@@ -57,6 +57,7 @@ nav:
       - Paper, closing a drawer: results/paper-drawer-close.md
       - Paper, opening a door: results/paper-door-open.md
       - Paper, opening a drawer by its handle: results/paper-drawer-open.md
+      - Paper, opening a door by its handle: results/paper-door-open-grasp.md
       - The method on each object, in MuJoCo: results/objects-mujoco.md
       - Ablation in MuJoCo: results/ablation-mujoco.md
       - Ablation in PyBullet: results/ablation-pybullet.md
