@@ -221,7 +221,7 @@ class Gym:
     action: ActionMode = MISSING
     max_delta: float = MISSING
     robot: Any = MISSING  # a _target_ whose lower and upper are the arm's joint limits
-    gripper: float = 0.0  # the hand's widest opening (m) that an action's last component maps onto; 0: none
+    gripper: float = MISSING  # the hand's widest opening (m) that an action's last component maps onto; 0: none
 
     def __post_init__(self) -> None:
         number("gym.max_delta", self.max_delta, 0, ends="(]")
