@@ -2,8 +2,10 @@
 and ``features=f3`` (F2 and the depth image at the selection).
 
 Observation layout (15): end-effector position (0:3) and quaternion w,x,y,z (3:7), joints
-(7:14), door angle (14). Plan context (14): the plan's next end-effector waypoint (0:7) and its
-final one (7:14), as ``mpl.method.execution.plan_context`` gives them.
+(7:14), door angle (14). Plan context (14 + modes): the plan's next end-effector waypoint (0:7),
+its final one (7:14) and, for a planner of several contact modes, the plan's mode as a one-hot
+(14:14 + modes), as ``mpl.method.execution.plan_context`` gives them. Each set's ``dim`` counts
+the mode's numbers (``modes``, which the config sets from the planner's: ``${mpl_modes:}``).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mpl.core.checks import integer
 from mpl.core.geometry import interpolate_pose
 from mpl.method.dataset import IMAGE_DTYPE
 from mpl.method.interfaces import FeatureSet
@@ -19,12 +22,19 @@ from mpl.method.interfaces import FeatureSet
 EE = slice(0, 7)
 EE_POSITION = slice(0, 3)
 JOINTS = slice(7, 14)
+FINAL_EE = slice(7, 14)  # of a plan context
 
 
 class _Features:
-    """What the feature sets here share: the image input of one that reads images (``images``)."""
+    """What the feature sets here share: the mode one-hot's length (``modes``, in ``dim``) and the
+    image input of one that reads images (``images``)."""
 
     images = False
+    base_dim = 0
+
+    def __init__(self, modes: int = 0) -> None:
+        self.modes = integer("features.modes", modes, 0)
+        self.dim = self.base_dim + self.modes
 
     def image(self, depth: np.ndarray) -> np.ndarray:
         """The network's image input: float32 metres, rounded through float16 as datasets store
@@ -33,9 +43,10 @@ class _Features:
 
 
 class F1(_Features):
-    """F1 (29): the current observation (15), the next (7) and the final (7) end-effector waypoint."""
+    """F1 (29): the current observation (15), the next (7) and the final (7) end-effector waypoint
+    (and the plan's mode)."""
 
-    dim = 29
+    base_dim = 29
     history = 1
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
@@ -45,7 +56,8 @@ class F1(_Features):
 class F2(_Features):
     """F2 (175) = F1 (29) + plan-relative terms (21) + the 5 previous observations (5 x 25).
 
-    The paper lists F2's parts but not a layout that gives 175. This one:
+    The paper lists F2's parts but not a layout that gives 175. This one (for a planner of
+    several modes, F1's mode one-hot shifts what follows by ``modes``):
 
     - [0:29]    F1;
     - [29:36]   the midpoint end-effector pose between the current and the final one
@@ -61,12 +73,12 @@ class F2(_Features):
     repeating the first observation (differences 0).
     """
 
-    dim = 175
+    base_dim = 175
     history = 6
     previous = 5
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
-        current, next_ee, final_ee = window[..., -1, :], context[..., EE], context[..., 7:]
+        current, next_ee, final_ee = window[..., -1, :], context[..., EE], context[..., FINAL_EE]
         ee = current[..., EE]
         parts = [
             current,

@@ -35,3 +35,6 @@ paper:
   objects: null             # object= options (conf/object/, or an outside package's) to run; null: every one
   simulators: [sapien, mujoco, pybullet]   # simulator= options it runs each in (and the transfer pipeline's, two or more)
   objects_at: 0.05          # the task.uncertainty of its ablation, collection and learned method
+  # The contact-modes pipeline's (+experiment=modes):
+  mixes: null               # planner.weights values by name, e.g. {grasp: {grasp: 1, hook: 0}, ...}; null: each mode alone and the planner's own ("mix")
+  modes_at: [0.05, 0.10, 0.15]  # the task.uncertainty values each mix's selections run at

@@ -2,3 +2,4 @@
 # trained jointly with the best regressor (model.channels, model.embedding). Needs a camera:
 # sensors=depth, with simulator=mujoco or simulator=pybullet.
 _target_: plugins.features.F3
+modes: ${mpl_modes:}   # the planner's contact modes, whose one-hot plan contexts end with (0: one mode)

@@ -38,7 +38,8 @@ def collect(cfg: DictConfig, desc: str = "collect", components: Components | Non
     arrays = {k: np.asarray(v, dtype=dtypes.get(k, np.int64)) for k, v in columns.items()}
     metadata = {
         "schema_version": SCHEMA_VERSION,
-        "layout": layout_metadata(components.task.observation_layout, None if camera is None else (camera.height, camera.width)),
+        "layout": layout_metadata(components.task.observation_layout, None if camera is None else (camera.height, camera.width),
+                                  len(components.planner.modes)),
         "n_samples": len(arrays["progress"]),
         "n_episodes": len(records),
         "split": cfg.eval.split,

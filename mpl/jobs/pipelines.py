@@ -15,6 +15,7 @@ from omegaconf import DictConfig
 
 from mpl.jobs import baselines, efficiency
 from mpl.jobs.images import IMAGES
+from mpl.jobs.modes import MODES
 from mpl.jobs.objects import OBJECTS
 from mpl.jobs.paper import PAPER
 from mpl.jobs.steps import Pipeline, chain, run_pipeline
@@ -25,6 +26,7 @@ PIPELINES: dict[str, Pipeline] = {
     "transfer": TRANSFER,
     "images": IMAGES,
     "objects": OBJECTS,
+    "modes": MODES,
     "data_efficiency": efficiency.EFFICIENCY,
     "baselines": Pipeline(chain(baselines.baseline_steps, efficiency.efficiency_steps),  # "collect" is the same step
                           functools.partial(baselines.write_baseline_report, appendix=efficiency.appendix)),

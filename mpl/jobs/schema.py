@@ -191,10 +191,16 @@ class Paper:
     objects: Optional[list[str]] = MISSING
     simulators: list[str] = MISSING
     objects_at: float = MISSING
+    mixes: Optional[dict[str, dict[str, float]]] = MISSING
+    modes_at: list[float] = MISSING
 
     def __post_init__(self) -> None:
         integer("paper.collect_envs", self.collect_envs, 1)
         number("paper.objects_at", self.objects_at, 0)
+        if not self.modes_at:
+            raise ConfigError("paper.modes_at must hold at least one task.uncertainty, got []")
+        for u in self.modes_at:
+            number("paper.modes_at", u, 0)
         if not self.simulators:
             raise ConfigError("paper.simulators must name at least one simulator= option, got []")
         integer("paper.cores", self.cores, 1, optional=True)
@@ -383,9 +389,10 @@ def validate(cfg: DictConfig) -> None:
 
 
 def training_data(cfg: DictConfig, task: Task) -> Dataset:
-    """``train.dataset`` (collected with ``task``'s layout), cut to its first ``train.episodes``
-    episodes where that is set (:meth:`Dataset.first_episodes`)."""
-    dataset = Dataset.load(cfg.train.dataset, task.observation_layout)
+    """``train.dataset`` (collected with ``task``'s layout and the configured planner's contact
+    modes, ``features.modes``), cut to its first ``train.episodes`` episodes where that is set
+    (:meth:`Dataset.first_episodes`)."""
+    dataset = Dataset.load(cfg.train.dataset, task.observation_layout, int(cfg.features.modes))
     n = cfg.train.episodes
     if n is None:
         return dataset

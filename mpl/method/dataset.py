@@ -56,9 +56,10 @@ FIELDS = ("window", "context", "progress", *INTEGER_FIELDS)
 IMAGE_DTYPE = np.float16
 
 
-def layout_metadata(layout: ObservationLayout, image: tuple[int, int] | None = None) -> dict:
-    """The metadata's ``layout``: what the arrays' widths are made of (``image``: the camera's (height, width))."""
-    return {"observation": layout.sizes, "context": layout.context_dim, "image": None if image is None else list(image)}
+def layout_metadata(layout: ObservationLayout, image: tuple[int, int] | None = None, modes: int = 0) -> dict:
+    """The metadata's ``layout``: what the arrays' widths are made of (``image``: the camera's
+    (height, width); ``modes``: the planner's contact modes, whose one-hot ends each context)."""
+    return {"observation": layout.sizes, "context": layout.context_dim + modes, "image": None if image is None else list(image)}
 
 
 def field_shapes(layout: dict) -> dict[str, tuple[tuple[int | None, ...], type]]:
@@ -131,8 +132,9 @@ class Dataset:
         return path
 
     @classmethod
-    def load(cls, path: Path | str, layout: ObservationLayout | None = None) -> Dataset:
-        """The dataset at ``path``; with ``layout`` (the configured task's), one collected with it."""
+    def load(cls, path: Path | str, layout: ObservationLayout | None = None, modes: int = 0) -> Dataset:
+        """The dataset at ``path``; with ``layout`` (the configured task's), one collected with it
+        and a planner of ``modes`` contact modes (their one-hot ends each context)."""
         path = Path(path)
         if not path.is_file():
             raise DatasetError(f"dataset file not found: {path}")
@@ -152,7 +154,7 @@ class Dataset:
             metadata = {**metadata, "schema_version": SCHEMA_VERSION}
         _validate(contents, metadata, str(path))
         stated = {k: metadata["layout"][k] for k in ("observation", "context")}
-        if layout is not None and stated != (expected := {"observation": layout.sizes, "context": layout.context_dim}):
+        if layout is not None and stated != (expected := {"observation": layout.sizes, "context": layout.context_dim + modes}):
             raise DatasetError(f"dataset {path}: collected with the observation layout {stated}, "
                                f"the configured task's is {expected}")
         return cls({k: contents[k] for k in field_shapes(metadata["layout"])}, metadata)

@@ -26,9 +26,10 @@ from mpl.method.interfaces import (
 
 def plan_context(obs: Observation, policy: PlanPolicy) -> np.ndarray:
     """The plan as the paper's features see it from ``obs``: its next and its final
-    end-effector waypoints (two poses), the next being the one after where ``obs`` locates."""
+    end-effector waypoints (two poses), the next being the one after where ``obs`` locates, then
+    its contact mode (:attr:`Path.mode`, empty for a planner of one mode)."""
     poses = policy.path.ee_poses
-    return np.concatenate([poses[min(policy.locate(obs) + 1, len(poses) - 1)], poses[-1]])
+    return np.concatenate([poses[min(policy.locate(obs) + 1, len(poses) - 1)], poses[-1], policy.path.mode])
 
 
 @dataclass(frozen=True)

@@ -85,7 +85,8 @@ class ObservationLayout:
 
     @property
     def context_dim(self) -> int:
-        """The size of a plan's context (:func:`mpl.method.execution.plan_context`): two end-effector poses."""
+        """The size of a plan's context (:func:`mpl.method.execution.plan_context`): two end-effector
+        poses, before the mode one-hot of a planner of several modes (:attr:`FeatureSet.modes` more)."""
         return 2 * self.ee_pose
 
     def split(self, vector: np.ndarray) -> Observation:
@@ -189,7 +190,9 @@ class Path:
     The first waypoint is the state the plan starts from; the last satisfies the goal in the
     world the path was planned for. ``gripper`` is the gripper's opening at each waypoint, for a
     plan that grasps (None: the gripper is no part of the plan, and its actions hold only the
-    arm's targets). ``info`` holds planner metadata: ``info["hypothesis"]`` is
+    arm's targets). ``mode`` is the contact mode that made it, one-hot over its planner's
+    :attr:`Planner.modes` (empty for a planner of one mode): plan contexts end with it, so that a
+    learned ``best`` sees the mode. ``info`` holds planner metadata: ``info["hypothesis"]`` is
     that world (the :class:`WorldState` given to ``plan``), and a planner may add more (e.g. the contact).
     """
 
@@ -198,11 +201,14 @@ class Path:
     ee_poses: np.ndarray  # (N, 7)
     info: dict[str, Any] = field(default_factory=dict)
     gripper: np.ndarray | None = None  # (N,)
+    mode: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (len(Planner.modes),)
 
     def __post_init__(self) -> None:
         n = len(self.joints)
         if n < 2 or len(self.object_joints) != n or len(self.ee_poses) != n:
             raise ValueError("a path needs at least 2 waypoints with joints, object joints and poses each")
+        if np.ndim(self.mode) != 1:
+            raise ValueError(f"a path's mode is a one-hot vector, got shape {np.shape(self.mode)}")
         if self.gripper is not None and np.shape(self.gripper) != (n,):
             raise ValueError(f"a path's gripper openings are one per waypoint ({n}), got shape {np.shape(self.gripper)}")
 
@@ -335,7 +341,14 @@ class Privileged(Protocol):
 
 
 class Planner(Protocol):
-    """Builds plan policies: Algorithm 1, lines 3-5."""
+    """Builds plan policies: Algorithm 1, lines 3-5.
+
+    ``modes`` names the contact modes its plans may take (grasp the handle, hook the inner
+    face, ...), in the order of :attr:`Path.mode`'s one-hot; empty for a planner of one mode.
+    """
+
+    @property
+    def modes(self) -> tuple[str, ...]: ...
 
     def sample_world(self, estimate: WorldState, rng: np.random.Generator) -> WorldState:
         """Draw one world hypothesis from the uncertainty distribution around ``estimate``."""
@@ -397,11 +410,14 @@ class FeatureSet(Protocol):
     ``history`` is how many observations it reads (the current one and those before it).
     Inputs may carry leading batch dimensions. ``images`` says whether ``best`` also reads the
     depth image at the selection (:attr:`Observation.depth`); :meth:`image` is then its image input.
+    ``modes`` is the length of the mode one-hot that plan contexts end with (:attr:`Path.mode`;
+    0 for a planner of one mode).
     """
 
     dim: int
     history: int
     images: bool
+    modes: int
 
     def image(self, depth: np.ndarray) -> np.ndarray:
         """The model's image input for depth images ((..., height, width) metres); only called
@@ -410,8 +426,8 @@ class FeatureSet(Protocol):
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
         """``window``: (..., history, obs_dim) observations, oldest first, padded at an episode's
         start by repeating its first observation (see ``mpl.method.features.observation_window``);
-        ``context``: (..., context_dim) the plan's next and final end-effector waypoints
-        (``mpl.method.execution.plan_context``). Returns (..., dim)."""
+        ``context``: (..., context_dim + modes) the plan's next and final end-effector waypoints
+        and its mode (``mpl.method.execution.plan_context``). Returns (..., dim)."""
 
 
 class Selector(Protocol):

@@ -154,6 +154,8 @@ def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
 class PushPlanner:
     """See the module docstring."""
 
+    modes: tuple[str, ...] = ()  # one contact mode (plugins.modes.ModalPlanner mixes several)
+
     def __init__(
         self,
         task: CabinetTask,
