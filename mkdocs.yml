@@ -36,6 +36,7 @@ nav:
       - Opening a door: skills/door-open.md
       - Closing a sliding door: skills/slide-close.md
       - "Grasping: opening by a handle": skills/grasping.md
+      - Contact modes: skills/modes.md
   - Objects:
       - objects.md
       - The object zoo: objects/zoo.md

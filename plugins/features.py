@@ -30,11 +30,11 @@ class _Features:
     image input of one that reads images (``images``)."""
 
     images = False
-    base_dim = 0
+    dim = 0  # the class's: without modes (the paper's sizes)
 
     def __init__(self, modes: int = 0) -> None:
         self.modes = integer("features.modes", modes, 0)
-        self.dim = self.base_dim + self.modes
+        self.dim = type(self).dim + self.modes
 
     def image(self, depth: np.ndarray) -> np.ndarray:
         """The network's image input: float32 metres, rounded through float16 as datasets store
@@ -46,7 +46,7 @@ class F1(_Features):
     """F1 (29): the current observation (15), the next (7) and the final (7) end-effector waypoint
     (and the plan's mode)."""
 
-    base_dim = 29
+    dim = 29
     history = 1
 
     def __call__(self, window: np.ndarray, context: np.ndarray) -> np.ndarray:
@@ -73,7 +73,7 @@ class F2(_Features):
     repeating the first observation (differences 0).
     """
 
-    base_dim = 175
+    dim = 175
     history = 6
     previous = 5
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from mpl.core.checks import ConfigError
@@ -45,8 +46,7 @@ def mixes(cfg: DictConfig) -> dict[str, dict[str, float]]:
     weights = OmegaConf.select(cfg, "planner.weights")
     if not isinstance(weights, DictConfig) or len(weights) < 2:
         raise ConfigError("the modes pipeline needs a planner of two or more contact modes (planner.weights), got planner="
-                          f"{OmegaConf.select(cfg, 'hydra.runtime.choices.planner', default='?')}; "
-                          "e.g. skill=door_open_modes or skill=drawer_close_modes")
+                          f"{HydraConfig.get().runtime.choices['planner']} (the skills whose planners mix modes: docs/skills/modes.md)")
     names = list(weights)
     if cfg.paper.mixes is None:
         alone = {name: {other: float(other == name) for other in names} for name in names}

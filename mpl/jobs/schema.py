@@ -191,7 +191,7 @@ class Paper:
     objects: Optional[list[str]] = MISSING
     simulators: list[str] = MISSING
     objects_at: float = MISSING
-    mixes: Optional[dict[str, dict[str, float]]] = MISSING
+    mixes: Any = MISSING  # null or {name: {mode: weight}}; not typed Optional[dict]: OmegaConf cannot merge a dict into that node's null
     modes_at: list[float] = MISSING
 
     def __post_init__(self) -> None:
