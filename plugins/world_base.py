@@ -198,8 +198,13 @@ class ArticulatedObjectWorld(ABC):
         arm = len(self.home)
         if full.shape not in ((arm,), (arm + 1,)) or not np.isfinite(full).all():
             raise ValueError(f"action must be {arm} finite joint targets, or those and the gripper's opening, got {full}")
-        if len(full) > arm or self._hand.squeezing:
-            self._command_hand(float(full[arm]) if len(full) > arm else self._hand.opening)
+        if len(full) > arm and not 0.0 <= full[arm] <= 2 * panda.FINGER_TRAVEL:
+            raise ValueError(f"the gripper's opening (an action's last number) must be in [0, {2 * panda.FINGER_TRAVEL}] m, "
+                             f"got {full[arm]}")
+        hand = self._hand_after(full)
+        if hand.finger != self._hand.finger:
+            self._grip(hand.finger)
+        self._hand = hand
         action = full[:arm]
         if self.control == "drive":
             self._drive(action.tolist(), ((action - self._target) / self.control_dt).tolist())
@@ -211,14 +216,14 @@ class ArticulatedObjectWorld(ABC):
         self._state_id += 1
         self._actions.append(full)
 
-    def _command_hand(self, opening: float) -> None:
-        if not 0.0 <= opening <= 2 * panda.FINGER_TRAVEL:
-            raise ValueError(f"the gripper's opening (an action's last number) must be in [0, {2 * panda.FINGER_TRAVEL}] m, "
-                             f"got {opening}")
-        hand = self._hand.commanded(opening, self.control_dt, -self.gripper_force / self.drive[0])
-        if hand.finger != self._hand.finger:
-            self._grip(hand.finger)
-        self._hand = hand
+    def _hand_after(self, action: np.ndarray) -> Hand:
+        """The hand once ``action`` is executed: commanded to its opening where it holds one after
+        the arm's targets; else, while it squeezes, still closing at the same opening; else as it was."""
+        arm = len(self.home)
+        if len(action) <= arm and not self._hand.squeezing:
+            return self._hand
+        opening = float(action[arm]) if len(action) > arm else self._hand.opening
+        return self._hand.commanded(opening, self.control_dt, -self.gripper_force / self.drive[0])
 
     def _grasp(self, fingers: np.ndarray) -> bool:
         """Whether the fingers at ``fingers`` hold the object's moving part: apart (closed
@@ -248,11 +253,8 @@ class ArticulatedObjectWorld(ABC):
         self._set_engine_state(engine)
         self._target, self._actions = actions[-1][: len(self.home)] if actions else self.home.copy(), list(actions)
         self._hand = Hand()  # as the actions left it (the engine's state holds its drives' targets)
-        floor = -self.gripper_force / self.drive[0]
         for action in actions:
-            if len(action) > len(self.home) or self._hand.squeezing:
-                self._hand = self._hand.commanded(float(action[-1]) if len(action) > len(self.home) else self._hand.opening,
-                                                  self.control_dt, floor)
+            self._hand = self._hand_after(action)
         self._state_id += 1
 
     def _engine_state(self) -> object | None:

@@ -151,6 +151,11 @@ def _fraction(key: str, value: Sequence[float]) -> tuple[float, float]:
     return lo, hi
 
 
+def _thickness(bar: np.ndarray) -> float:
+    """A handle's bar's thickness: the lesser of its box's extents across the face (:meth:`PushPlanner._bar`)."""
+    return float(min(bar[1] - bar[0], bar[3] - bar[2]))
+
+
 class PushPlanner:
     """See the module docstring."""
 
@@ -366,8 +371,7 @@ class PushPlanner:
         assert self.grasp is not None, "only a grasp's path has openings"
         found = self._bar(cabinet)
         assert found is not None, "a grasp's path has a handle"
-        (d0, d1, h0, h1, _), _ = found
-        opening = self.grasp.opening(min(d1 - d0, h1 - h0))
+        opening = self.grasp.opening(_thickness(found[0]))
         closing = segments.index("on the close")
         close = np.linspace(opening, 0.0, self.grasp.close_waypoints + 1)[1:]
         return np.concatenate([np.full(closing, opening), close, np.zeros(len(segments))])[:n]
@@ -473,8 +477,7 @@ class PushPlanner:
             found = self._bar(cabinet)
             if found is None:
                 return None
-            (d0, d1, h0, h1, out), _ = found
-            return float(out - min(d1 - d0, h1 - h0) / 2)
+            return float(found[0][4] - _thickness(found[0]) / 2)
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0

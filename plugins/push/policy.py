@@ -14,7 +14,6 @@ import toppra.constraint
 
 from mpl.core.checks import integer, number
 from mpl.method.interfaces import Observation, Path, PlanningError, PlanPolicy
-from plugins import panda
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 
@@ -208,7 +207,7 @@ class TrackingPolicy:
         target = _clip(obs.joints + _clip(target - obs.joints, -g.max_step, g.max_step), self._lower, self._upper)
         if not gripper:
             return target
-        return np.append(target, min(max(float(gripper[0][self._k, 0]), 0.0), 2 * panda.FINGER_TRAVEL))  # the spline may overshoot
+        return np.append(target, gripper[0][self._k, 0])  # within the path's openings (_snapped)
 
     @property
     def phase(self) -> float:
