@@ -20,7 +20,8 @@ Pinocchio/coal model load what MuJoCo loads:
 Angles. MuJoCo reads angles in degrees unless ``<compiler angle="radian">``. Files written to
 be merged into another model (robosuite's objects) state no unit and mean the world's radians.
 ``angle`` decides: ``radian`` or ``degree`` for every file, or ``auto``: the file's own
-``<compiler angle>``, else radians if there are hinge ranges and every one lies within +-2 pi
+``<compiler angle>`` (the last that MuJoCo reads, its ``<include>``d files' too), else radians
+if there are hinge ranges and every one lies within +-2 pi
 (as degrees such a joint would move under 6.3 degrees), else degrees, MuJoCo's default
 (:func:`angle_unit`).
 
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import hashlib
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -125,25 +127,35 @@ def mjcf_assets(path: Path) -> tuple[str, ...]:
     """The files an MJCF file makes MuJoCo read: itself, the files it ``<include>``s (relative to
     its folder, as MuJoCo resolves them) and every asset ``file`` (a mesh, a texture ...), relative
     to the ``<compiler>``'s ``meshdir`` / ``texturedir`` (or ``assetdir``); those that are there."""
-    folder, seen, assets = path.parent, set(), set()
-    pending, elements = [path], []
-    while pending:
-        current = pending.pop().resolve()
-        if current in seen or not current.is_file():
-            continue
-        seen.add(current)
-        try:
-            root = ET.parse(current).getroot()
-        except ET.ParseError:
-            continue  # MuJoCo's own loader names what is wrong with it
-        elements += list(root.iter())
-        pending += [folder / e.attrib["file"] for e in root.iter("include") if "file" in e.attrib]
+    folder, seen, elements = path.parent, set[Path](), list[ET.Element]()
+    for element in _elements(path, seen):
+        elements.append(element)
     compiler = {k: v for e in elements if e.tag == "compiler" for k, v in e.attrib.items()}
+    assets = set()
     for element in elements:
         if element.tag in _ASSET_DIRS and "file" in element.attrib:
             base = compiler.get(_ASSET_DIRS[element.tag], compiler.get("assetdir", ""))
             assets.add((folder / base / element.attrib["file"]).resolve())
     return tuple(sorted(str(p) for p in seen | {a for a in assets if a.is_file()}))
+
+
+def _elements(path: Path, seen: set[Path], folder: Path | None = None) -> Iterator[ET.Element]:
+    """The elements of an MJCF file in the order MuJoCo reads them: each ``<include>``d file's
+    (relative to the first file's ``folder``) where the include stands, each file once (``seen``
+    collects them); a file that is not there or not XML yields nothing (MuJoCo's own loader names it)."""
+    folder = path.parent if folder is None else folder
+    current = path.resolve()
+    if current in seen or not current.is_file():
+        return
+    seen.add(current)
+    try:
+        root = ET.parse(current).getroot()
+    except ET.ParseError:
+        return
+    for element in root.iter():
+        yield element
+        if element.tag == "include" and "file" in element.attrib:
+            yield from _elements(folder / element.attrib["file"], seen, folder)
 
 
 def root_element(path: Path, key: str) -> str:
@@ -160,7 +172,7 @@ def angle_unit(path: Path, spec: mujoco.MjSpec, angle: str) -> str:
         raise ConfigError(f"task.object.angle must be one of {list(ANGLE_UNITS)}, got {angle!r}")
     if angle != "auto":
         return angle
-    stated = [c.attrib["angle"] for c in ET.parse(path).getroot().iter("compiler") if c.get("angle")]
+    stated = [c.attrib["angle"] for c in _elements(path, set()) if c.tag == "compiler" and c.get("angle")]
     if stated:
         return stated[-1]
     ranges = [np.asarray(j.range) for j in spec.joints if j.type == mujoco.mjtJoint.mjJNT_HINGE and np.any(j.range)]

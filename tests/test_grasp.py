@@ -18,7 +18,6 @@ from mpl.jobs.store import TRUSTED_PACKAGES, _TrustedUnpickler
 from mpl.method.interfaces import Observation, Path, PlanningError
 from plugins.cabinet import Handle
 from plugins.drawer import DrawerOpenTask
-from plugins.push.policy import _snapped
 
 SKILLS = ("drawer_open", "door_open_grasp")
 
@@ -90,6 +89,36 @@ def test_a_true_pose_grasp_holds_the_handle_and_opens_the_object(name, simulator
     assert sum(held) >= 10  # the fingers held the handle on the pull
 
 
+def test_a_level_bar_under_a_top_is_taken_from_the_side_and_held_on_the_pull():
+    """Meta-World's drawer (object=metaworld_drawer_open, planner.grasp.side): the hand points at
+    the front, its fingers close up and down on the bar, ``grasp.depth`` into them; in SAPIEN the
+    true-pose plan opens the drawer. Squeezed, the round bar slips deeper, past the fingertips,
+    which shut in front of it: caged between them and the palm, it is pulled all the same."""
+    components = build_components(compose_config("object=metaworld_drawer_open", "task.uncertainty=0"))
+    sim, planner, task = components.simulator, components.planner, components.task
+    sim.reset(0)
+    path = planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1))
+    grasp = int(np.flatnonzero(path.gripper < path.gripper[0])[0]) - 1  # the waypoint where the close begins
+    (d0, d1, h0, h1, out), upright = planner._bar(task.estimate)
+    assert not upright and planner.grasp.side and planner.grasp.depth == 0.015
+    assert planner._relief(task.estimate, None) == pytest.approx(out - (h1 - h0) / 2 - 0.015)
+    hand = planner._hand_target(task.estimate, 0.0, path.info["contact"], planner._relief(task.estimate, None))
+    assert abs(hand.rotation[2, 1]) == pytest.approx(1.0)  # the fingers close along the vertical
+    assert abs(hand.rotation[2, 2]) < 1e-9  # pointing level, at the front
+    assert np.allclose(path.ee_poses[grasp, :3], (hand * planner._hand_in_tcp.inverse()).translation, atol=2e-3)
+    policy = planner.make_policy(path)
+    obs = sim.observe()
+    policy.enter(obs)
+    held = 0
+    for _ in range(200):
+        sim.execute(policy.act(obs))
+        obs = sim.observe()
+        held += obs.grasp
+        if task.goal.reached(obs):
+            break
+    assert task.goal.reached(obs) and held >= 1  # the fingers closed on it first
+
+
 def test_without_a_handle_a_grasp_is_a_planning_error():
     components = build_components(compose_config("skill=drawer_open", "task.uncertainty=0", "task.geometry.handle=null"))
     sim, planner = components.simulator, components.planner
@@ -124,9 +153,34 @@ def test_a_path_holds_one_opening_per_waypoint():
         Path(joints, objects, poses, gripper=np.zeros(2))
 
 
-def test_a_splines_openings_are_snapped_to_the_ends_they_ring_about():
-    ringing = np.array([0.04, 0.0412, 0.039, 0.02, 0.003, -0.004, 0.002, 0.0])
-    assert np.array_equal(_snapped(ringing, 0.0, 0.04), [0.04, 0.04, 0.04, 0.02, 0.0, 0.0, 0.0, 0.0])
+def test_the_references_openings_follow_the_paths_waypoints(skill):
+    """Linear between the waypoints in the path's parameter: a cubic spline through them rang, the
+    hand closing part-way on the approach and opening again."""
+    _, components, path = skill
+    openings = components.planner.make_policy(path).reference[2][:, 0]
+    assert openings[0] == path.gripper[0] and openings[-1] == 0.0 and np.all(np.diff(openings) <= 0)
+    assert np.all((openings == path.gripper[0]) | (openings == 0.0) | (np.diff(openings, prepend=openings[0]) < 0))
+
+
+def test_the_pull_waits_until_the_hand_has_closed(skill):
+    _, components, path = skill
+    policy = components.planner.make_policy(path)
+    ref_q, ref_obj, openings = policy.reference
+    last, shut = len(ref_q) - 1, int(np.flatnonzero(openings[:, 0] == 0.0)[0])
+
+    def step(fingers: float, grasp: bool) -> None:  # a robot on the reference, its fingers as given
+        k = min(policy._k + 1, last)
+        policy.act(Observation(np.zeros(7), ref_q[k], ref_obj[k], np.full(2, fingers / 2), grasp))
+
+    policy.enter(Observation(np.zeros(7), ref_q[0], ref_obj[0], np.full(2, 0.02), False))
+    for _ in range(len(ref_q)):
+        step(0.02, False)  # still closing: neither holding nor shut
+    assert policy._k == shut
+    step(0.012, True)  # closed on the bar
+    assert policy._k > shut
+    policy.enter(Observation(np.zeros(7), ref_q[shut], ref_obj[shut], np.zeros(2), False))
+    step(0.0, False)  # shut on nothing: it goes on (and the episode counts a missed grasp)
+    assert policy._k > shut
 
 
 def _commands(policy, offset: float) -> list[float]:

@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from omegaconf import OmegaConf
 
 import mpl.gym
 from mpl.core.checks import ConfigError
@@ -15,10 +16,24 @@ from mpl.core.rng import environment_seed
 from mpl.gym.env import JointActions
 from mpl.jobs.schema import ActionMode
 from plugins.panda import PandaModel
-from tests.conftest import SIMULATORS
+from tests.conftest import SIMULATORS, compose_config
 from tests.test_sensors import EGL_ERROR
 
 SKILLS = mpl.gym.skills()
+
+
+def _distinct_environments(skills: list[str]) -> list[str]:
+    """The first of the skills whose environments are the same (the same task and gym settings:
+    a preset that differs only in its planner, as the contact-modes skills do)."""
+    seen: dict[str, str] = {}
+    for skill in skills:
+        cfg = compose_config(f"skill={skill}")
+        seen.setdefault(OmegaConf.to_yaml(cfg.task) + OmegaConf.to_yaml(cfg.gym), skill)
+    return list(seen.values())
+
+
+#: Each environment once: the env checker's runs are the suite's dearest.
+CHECKED = _distinct_environments(SKILLS)
 #: Gymnasium's checker warns about unbounded Box observations: the state's parts have no bounds every task shares.
 UNBOUNDED = ("minimum value is -infinity", "maximum value is infinity")
 SMALL_CAMERA = ["sensors=depth", "sensors.width=32", "sensors.height=24"]
@@ -40,13 +55,15 @@ def env():
 
 
 def test_every_skill_is_registered():
-    assert SKILLS == ["door_close", "door_open", "door_open_grasp", "drawer_close", "drawer_open", "slide_close"]
+    assert SKILLS == ["door_close", "door_open", "door_open_grasp", "door_open_modes", "drawer_close", "drawer_close_modes",
+                      "drawer_open", "slide_close"]
+    assert set(SKILLS) - set(CHECKED) == {"door_open_modes"}  # door_open_grasp's environment
     assert {mpl.gym.env_id(s) for s in SKILLS} <= set(gym.registry)
     assert mpl.gym.env_id("drawer_close") == "mpl/DrawerClose-v0"
 
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
-@pytest.mark.parametrize("skill", SKILLS)
+@pytest.mark.parametrize("skill", CHECKED)
 def test_check_env(skill, simulator):
     env = gym.make(mpl.gym.env_id(skill), overrides=[f"simulator={simulator}"])
     try:

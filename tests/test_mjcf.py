@@ -65,6 +65,18 @@ def test_angles_follow_the_files_compiler_else_the_documented_rule(tmp_path):
         mjcf.compile_mjcf(path, "grad")
 
 
+def test_a_compiler_angle_in_an_included_file_is_the_files_unit(tmp_path):
+    """Meta-World states ``<compiler angle="radian">`` in a piece its files include: a slide's
+    drawer has no hinge range to tell the unit by, and its handle's bar (euler 1.57 about y)
+    stood upright, read in degrees."""
+    (tmp_path / "unit.xml").write_text('<mujocoinclude><compiler angle="radian"/></mujocoinclude>')
+    wrapper = _write(tmp_path, '<mujoco model="drawer"><include file="unit.xml"/><worldbody><body name="drawer">'
+                               '<joint name="slide" type="slide" axis="0 1 0" range="-0.16 0"/>'
+                               '<geom type="capsule" size="0.009 0.05" euler="0 1.57 0"/></body></worldbody></mujoco>')
+    model = mjcf.compile_mjcf(wrapper)
+    assert np.allclose(model.geom_quat[0], [np.cos(0.785), 0.0, np.sin(0.785), 0.0], atol=1e-6)  # the bar lies level
+
+
 def _task(path: Path, joint: str) -> CabinetDoorTask:
     return CabinetDoorTask({}, (0.6, -0.4, 0.0), np.pi, 0.0, (0.02, 0.1), (0.2, 1.0), 0.05,
                            object={"file": str(path), "joint": joint})

@@ -11,3 +11,5 @@ grasp:
   span: [0.3, 0.7]               # where along the bar the fingers close (fractions of its length)
   clearance: 0.014               # each finger's stand-off from the bar on the approach (m): the hand opens to its thickness and twice this (at most 0.08)
   close_waypoints: 4             # waypoints over which the fingers close, the arm still
+  side: false                    # true: a level bar from the side too, pointing at the face, the fingers closing up and down (no room above it); false: from above
+  depth: 0.0                     # how far into the fingers a bar taken from the side sits (m): the fingertips' centre this far past its centre line

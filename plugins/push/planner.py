@@ -127,16 +127,25 @@ class Grasp:
     them and pulls. ``span``: where along the bar the fingers close (fractions of its length,
     clear of the posts at its ends); ``clearance``: how far each finger stands off the bar on the
     approach (m; the hand opens to the bar's thickness and twice this, at most its 0.08 m);
-    ``close_waypoints``: the waypoints over which the fingers close, the arm still."""
+    ``close_waypoints``: the waypoints over which the fingers close, the arm still; ``side``: a
+    level bar from the side too, pointing at the face, the fingers closing up and down (where
+    there is no room above it: a bar close under a cabinet's top); ``depth``: how far into the
+    fingers a bar taken from the side sits, the fingertips' centre this far past its centre line
+    (m; a pull along the fingers holds a bar at their tips by a sliver of pad)."""
 
     span: tuple[float, float] = (0.3, 0.7)
     clearance: float = 0.014
     close_waypoints: int = 4
+    side: bool = False
+    depth: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "span", _fraction("planner.grasp.span", self.span))
         number("planner.grasp.clearance", self.clearance, 0, ends="(]")
         integer("planner.grasp.close_waypoints", self.close_waypoints, 1)
+        if not isinstance(self.side, bool):
+            raise ConfigError(f"planner.grasp.side must be true or false, got {self.side!r}")
+        number("planner.grasp.depth", self.depth, 0)
 
     def opening(self, thickness: float) -> float:
         """The hand's opening on the approach to a bar ``thickness`` across."""
@@ -285,6 +294,10 @@ class PushPlanner:
                 self._bars[key] = bar, bool(bar[3] - bar[2] > bar[1] - bar[0])
         return self._bars[key]
 
+    def _from_side(self, bar: tuple[np.ndarray, bool]) -> bool:
+        """Whether a grasp takes ``bar`` (:meth:`_bar`'s) from the side: an upright one, or any with ``grasp.side``."""
+        return bar[1] or (self.grasp is not None and self.grasp.side)
+
     def _grasp_sample(self, cabinet: Cabinet, rng: np.random.Generator) -> Contact:
         """Where the fingers close: across the bar, within ``grasp.span`` along it (and, on an
         upright bar, the hand either way about its axis)."""
@@ -296,6 +309,8 @@ class PushPlanner:
         along = float(rng.uniform(*self.grasp.span))
         if upright:  # pointing at the face, the hand reaches either way round
             return Contact((d0 + d1) / 2, h0 + along * (h1 - h0), bool(rng.integers(2)))
+        if self.grasp.side:
+            return Contact(d0 + along * (d1 - d0), (h0 + h1) / 2, bool(rng.integers(2)))
         return Contact(d0 + along * (d1 - d0), (h0 + h1) / 2)
 
     def _sample(self, rng: np.random.Generator) -> Contact:
@@ -434,7 +449,7 @@ class PushPlanner:
         """The hand's straight lines before the push, the acted joint at ``angle``: the entry (if
         any) from the pre-entry pose, then the insert from the pre-contact pose onto the face."""
         found = self._bar(cabinet) if self.grasp is not None else None
-        if found is not None and not found[1]:  # down onto a level bar from approach_offset above it
+        if found is not None and not self._from_side(found):  # down onto a level bar from approach_offset above it
             grasp = self._hand_target(cabinet, angle, contact, relief)
             return [pin.SE3(grasp.rotation, grasp.translation + self.approach_offset * (1 - t) * _UP)
                     for t in np.linspace(0, 1, self.n_insert + 1)]
@@ -456,7 +471,10 @@ class PushPlanner:
         point, normal, along = self.collision.surface_point(cabinet, angle, contact.distance, contact.height, self.face)
         if self.grasp is not None:
             found = self._bar(cabinet)
-            z, y = (-normal, along) if found is not None and found[1] else (-_UP, normal)
+            if found is not None and self._from_side(found):
+                z, y = -normal, along if found[1] else _UP
+            else:
+                z, y = -_UP, normal
             y = -y if contact.turn else y
             return pin.SE3(np.column_stack([np.cross(y, z), y, z]), point + standoff * normal) * self._hand_in_tcp
         # y = -normal, z = -up, x = y cross z = normal cross up: the door normal is horizontal.
@@ -477,7 +495,7 @@ class PushPlanner:
             found = self._bar(cabinet)
             if found is None:
                 return None
-            return float(found[0][4] - _thickness(found[0]) / 2)
+            return float(found[0][4] - _thickness(found[0]) / 2 - (self.grasp.depth if self._from_side(found) else 0.0))
         reliefs = self.collision.model_of(cabinet).reliefs
         if self.face != 1 or not len(reliefs):
             return 0.0

@@ -21,6 +21,8 @@ logging.getLogger("toppra").setLevel(logging.ERROR)
 PANDA_ACCELERATION_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 #: How near (rad, every joint) the arm must be to the reference before the hand closes.
 ARRIVAL = 0.02
+#: The fingers' opening (m) at or under which the hand counts as closed on nothing.
+SHUT = 1e-3
 #: How fast the Panda Hand opens or closes (m/s of its opening: each finger at 0.05 m/s, Franka's datasheet).
 GRIPPER_SPEED = 0.1
 
@@ -49,16 +51,6 @@ def _clip(values: np.ndarray, low: np.ndarray | float, high: np.ndarray | float)
     """``np.clip``'s values (for finite bounds, low <= high), at a third of its cost on small arrays:
     the controller clips three times a timestep."""
     return np.minimum(np.maximum(values, low), high)
-
-
-def _snapped(openings: np.ndarray, closed: float, opened: float) -> np.ndarray:
-    """A spline's gripper openings within the path's range, and those within a tenth of it of
-    either end at that end: the spline rings where the opening stops (a close that ends at 0
-    would otherwise command a sliver of an opening, which the hand takes as a width to close to)."""
-    margin = (opened - closed) / 10
-    out = np.clip(openings, closed, opened)
-    out[out <= closed + margin], out[out >= opened - margin] = closed, opened
-    return out
 
 
 class TimeParameterisation:
@@ -105,12 +97,16 @@ class TimeParameterisation:
         if trajectory is None:
             raise PlanningError("toppra could not time-parameterise the path")
         duration = float(trajectory.duration)
-        samples = trajectory(np.append(np.arange(0.0, duration, self.dt), duration))
+        times = np.append(np.arange(0.0, duration, self.dt), duration)
+        samples = trajectory(times)
         # Arrays of their own, not views of one: a plan loaded from the cache pickles as it was saved.
         ends = np.cumsum([part.shape[1] for part in parts])
         out = [samples[:, end - part.shape[1] : end].copy() for part, end in zip(parts, ends)]
         if path.gripper is not None:
-            out[2] = _snapped(out[2], float(path.gripper.min()), float(path.gripper.max()))
+            # The openings linear between the path's waypoints, at each sample's path position s(t) (toppra's own
+            # _eval_params): the cubic spline through them rings (a side grasp's dipped by a third of the opening on the
+            # insert, long before the close, so that the hand closed, opened again, and met the bar half shut).
+            out[2] = np.interp(trajectory._eval_params(times)[0], ss, path.gripper)[:, None]
         return tuple(out)
 
 
@@ -129,8 +125,9 @@ class TrackingPolicy:
 
     Control. The reference index advances one sample per timestep but never more than ``lead``
     samples ahead of where the robot was located, so a blocked robot is not dragged along a
-    plan it cannot follow; nor past a sample where the hand closes until the arm is within
-    :data:`ARRIVAL` of the reference there (a hand closing short of the handle grasps nothing).
+    plan it cannot follow. A grasp's reference obeys the hand (:meth:`_held`): it does not close
+    until the arm is within :data:`ARRIVAL` of the reference (a hand closing short of the handle
+    grasps nothing), and does not pull before the hand has closed.
     The action (joint targets for the simulator's drives, which supply the stiffness and damping)
     is ``q_ref + kp * e + ki * integral(e)`` with ``e = q_ref - q``,
     the integral clamped to ``integral_limit``, and the step from ``q`` clamped to ``max_step``
@@ -196,9 +193,8 @@ class TrackingPolicy:
         lo, hi = max(0, self._k - 2), min(last, self._k + g.window)
         self._k_loc = lo + int(np.argmin(self._distance(obs, ref_q[lo : hi + 1], ref_obj[lo : hi + 1])))
         k = min(max(self._k + 1, self._k_loc), self._k_loc + g.lead, last)
-        if gripper and k > self._k and gripper[0][k, 0] < gripper[0][self._k, 0] and \
-                np.abs(ref_q[self._k] - obs.joints).max() > ARRIVAL:
-            k = self._k  # the hand closes where the plan closes it: it waits to arrive there
+        if gripper:
+            k = self._held(k, gripper[0][:, 0], ref_q, obs)
         self._k = k
         ref = ref_q[self._k]
         error = ref - obs.joints
@@ -208,6 +204,18 @@ class TrackingPolicy:
         if not gripper:
             return target
         return np.append(target, gripper[0][self._k, 0])  # within the path's openings (_snapped)
+
+    def _held(self, k: int, openings: np.ndarray, ref_q: np.ndarray, obs: Observation) -> int:
+        """The reference sample ``k`` the hand's rules let a grasp reach from the current one: it
+        does not close until the arm has arrived where it closes (within :data:`ARRIVAL`), nor move
+        on from a sample where it is shut until it has closed (holds the object, or its fingers have
+        met: :data:`SHUT`), so that the pull starts with the bar in its fingers."""
+        now = openings[self._k]
+        if openings[k] < now and np.abs(ref_q[self._k] - obs.joints).max() > ARRIVAL:
+            return self._k
+        if k > self._k and now == 0.0 and not (obs.grasp or float(obs.fingers.sum()) <= SHUT):
+            return self._k
+        return k
 
     @property
     def phase(self) -> float:
