@@ -3,6 +3,7 @@ as a feature of the learned ``best``, and ``+experiment=modes``."""
 
 from __future__ import annotations
 
+import csv
 import re
 
 import numpy as np
@@ -98,8 +99,14 @@ def test_the_modes_pipeline_tables_each_mix_with_random_and_learned_selection(tm
                         r"\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)
     assert [c[0] for c in claims] == ["RandProgress", "LearnedF2"]
     assert (folder / "modes.png").stat().st_size > 1000
+    assert re.search(r"^\| mix \| LearnedF2 \| [0-9]+ \([0-9]+\) \|$", report, re.M)  # episodes that changed mode
     steps = {f.name.rsplit("-", 1)[0]: f for f in folder.iterdir() if f.is_dir()}
     assert set(steps) == {f"{step}_{mix}" for step in ("random", "collect", "train", "learned") for mix in ("front", "mix")}
+    # each episode records the mode of every plan it chose
+    with next(steps["random_mix"].glob("*/episodes.csv")).open(newline="") as f:
+        for episode in csv.DictReader(f):
+            assert len(episode["modes"].split()) == int(episode["n_switches"]) + 1
+            assert set(episode["modes"].split()) <= {"front", "handle"}
     # the collection's contexts end with the plans' modes, which a dataset of one mode's layout is not
     data = steps["collect_mix"] / "dataset.npz"
     layout = build_task(compose_config("skill=drawer_close_modes")).observation_layout

@@ -25,7 +25,7 @@ from mpl.jobs.schema import Split
 from mpl.jobs.store import EpisodeStore, KeyConflict, episode_key
 from mpl.method.ensemble import create_ensemble, save_plans
 from mpl.method.execution import Episode, FailedEpisode, ending, run_episode
-from mpl.method.interfaces import PlanOutcomes, Task
+from mpl.method.interfaces import PlanOutcomes, PlanPolicy, Task
 from mpl.records.recording import EpisodeRecorder
 from mpl.records.summary import EpisodeRecord
 
@@ -95,9 +95,15 @@ def run_one(components: Components, cfg: DictConfig, index: int) -> tuple[Episod
         recording=recording,
         any_plan_succeeds=components.selector.any_plan_succeeds if isinstance(components.selector, PlanOutcomes) else None,
         ending=episode_ending(episode, components.task),
+        modes=" ".join(chosen_modes(episode, ensemble, components.planner.modes)),
     )
     episode.info["unreadable_plans"] = _unreadable_plans(components) - unreadable
     return record, episode
+
+
+def chosen_modes(episode: Episode, ensemble: Sequence[PlanPolicy], modes: tuple[str, ...]) -> list[str]:
+    """The contact mode of each plan ``episode`` chose (none for a planner of one mode)."""
+    return [modes[int(np.argmax(ensemble[c].path.mode))] for c in episode.choices] if modes else []
 
 
 def episode_ending(episode: Episode, task: Task) -> str:

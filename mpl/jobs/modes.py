@@ -13,6 +13,7 @@ single mode there (the one that succeeded most often on those environments), pai
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 from hydra.core.hydra_config import HydraConfig
@@ -105,6 +106,24 @@ def comparisons(rows: dict[tuple[str, str], list[dict]], names: list[str], selec
     return lines
 
 
+def mode_changes(rows: dict[tuple[str, str], list[dict]], names: list[str], selections: dict[str, Method],
+                 at: list[float], results: Results) -> list[str]:
+    """Per mix of several modes and selection: at each uncertainty, the episodes whose chosen plans
+    changed mode at least once (the ``modes`` of ``episodes.csv``), and how many of them succeeded."""
+    head = ["mix", "selection", *[results.axis.format(u) for u in at]]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for name in names:
+        for prefix, m in selections.items():
+            cells = []
+            for u in at:
+                row = find(rows[name, prefix], m.label, u)
+                with Path(row["episodes"]).open(newline="") as f:  # type: ignore[index]
+                    changed = [e for e in csv.DictReader(f) if len(set(e["modes"].split())) > 1]
+                cells.append(f"{len(changed)} ({sum(e['success'] == 'True' for e in changed)})")
+            lines.append(f"| {name} | {m.label} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def plot_modes(rows: dict[tuple[str, str], list[dict]], names: list[str], selections: dict[str, Method],
                results: Results) -> Path:
     """Success against the uncertainty: a line per mix, a panel per selection."""
@@ -147,7 +166,9 @@ def write_modes_report(results: Results) -> Path:
              f"{selections['learned'].label} by a model trained on {cfg.paper.collect_envs} training episodes of the same mix "
              f"(its features end with each plan's mode).", "",
              "Success rate (± its standard deviation over the environments):", "", *table, "", f"![modes]({FIGURE})", "", VERDICTS, "",
-             *comparisons(rows, names, selections, at, results), "", "## Steps", "", *steps_table(results), ""]
+             *comparisons(rows, names, selections, at, results), "",
+             "Episodes whose chosen plans changed contact mode (of those, how many succeeded):", "",
+             *mode_changes(rows, names, selections, at, results), "", "## Steps", "", *steps_table(results), ""]
     path = results.out / "modes_report.md"
     path.write_text("\n".join(lines))
     return path

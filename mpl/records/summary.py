@@ -36,6 +36,9 @@ class EpisodeRecord:
     any_plan_succeeds: bool | None = None
     #: How it ended: "success", one of :data:`mpl.method.execution.ENDINGS`, or "error" ("": not analysed).
     ending: str = ""
+    #: The contact mode of each chosen plan, in the order of ``choices`` (:attr:`Planner.modes`'s
+    #: names; "" for a planner of one mode).
+    modes: str = ""
 
 
 def summarize(records: Sequence[EpisodeRecord]) -> dict[str, float]:
