@@ -18,6 +18,7 @@ plan makes no progress, the switching rule hands control back, and a learned ``b
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
@@ -66,8 +67,12 @@ class ModalPlanner:
         start = None if start is None else number(f"planner.modes.{name}.start", start)
         try:
             planner = instantiate(spec["planner"], task=task, control_dt=control_dt, _convert_="all")
-        except ConfigError as err:
-            raise ConfigError(f"planner.modes.{name}.planner: {err}") from None
+        except Exception as err:  # hydra wraps what the planner raised
+            cause = _root_cause(err)
+            if not isinstance(cause, ConfigError):
+                raise
+            # the mode's planner names its keys planner.*: they are planner.modes.<name>.planner.* here
+            raise ConfigError(re.sub(r"(?<![\w.])planner\.", f"planner.modes.{name}.planner.", str(cause))) from None
         return Mode(name, planner, start)
 
     @property
@@ -109,6 +114,12 @@ class ModalPlanner:
         if np.shape(path.mode) != (len(self._modes),):
             raise ValueError(f"a path of this planner carries a one-hot of its {len(self._modes)} modes, got {path.mode}")
         return self._modes[int(np.argmax(path.mode))]
+
+
+def _root_cause(err: BaseException) -> BaseException:
+    while err.__cause__ is not None:
+        err = err.__cause__
+    return err
 
 
 def _plain(value: Any) -> Any:

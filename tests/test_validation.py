@@ -89,7 +89,9 @@ def _schema_fields(cls=schema.MplConfig, prefix=""):
     dataclasses themselves (``Optional[X]`` read as ``X``)."""
     hints = typing.get_type_hints(cls)
     for f in dataclasses.fields(cls):
-        hint = next((a for a in typing.get_args(hints[f.name]) if a is not type(None)), hints[f.name])
+        hint = hints[f.name]
+        if typing.get_origin(hint) is typing.Union:
+            hint = next(a for a in typing.get_args(hint) if a is not type(None))
         yield f"{prefix}{f.name}", f, hint
         if dataclasses.is_dataclass(hint):
             yield from _schema_fields(hint, f"{prefix}{f.name}.")
@@ -107,11 +109,24 @@ SECTION_EXPERIMENTS = {"rl": "+experiment=rl_baseline", "bc": "+experiment=bc_ba
 def _float_cases() -> list[tuple[str, str]]:
     """(option, key) for every float key of the schema and of every option of the plugin groups."""
     cases = {(SECTION_EXPERIMENTS.get(key.split(".")[0], ""), key) for key, _, hint in _schema_fields() if hint is float}
+    cases |= {(SECTION_EXPERIMENTS.get(key.split(".")[0], ""), f"{key}[0]") for key, _, hint in _schema_fields()
+              if hint == list[float]}  # a list of floats: its first element
     for option in PLUGIN_OPTIONS:
         group = option.split("=")[0]
         leaves = _float_leaves(OmegaConf.to_container(compose_config(option), resolve=True, throw_on_missing=False))
-        cases |= {(option, key) for key in leaves if key.startswith(f"{group}.")}
+        cases |= {(option, key) for key in _one_per_mode(leaves) if key.startswith(f"{group}.")}
     return sorted(cases)
+
+
+def _one_per_mode(keys):
+    """``keys`` with one of each contact mode's planner keys (``planner.modes.<name>.planner.*``):
+    those are a planner option's own, checked with it; one shows that the mode's error names its key."""
+    seen = set()
+    for key in keys:
+        mode = key.split(".planner.")[0] if key.startswith("planner.modes.") and ".planner." in key else None
+        if mode is None or mode not in seen:
+            seen.add(mode)
+            yield key
 
 
 FLOAT_CASES = _float_cases()
