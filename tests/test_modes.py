@@ -59,6 +59,17 @@ def test_a_mode_of_weight_zero_is_never_drawn_but_keeps_its_place_in_the_one_hot
     assert cfg.features.modes == 2 and compose_config().features.modes == 0  # ${mpl_modes:}: the planner's
 
 
+def test_an_episode_may_hand_control_from_a_plan_of_one_mode_to_one_of_another(tmp_path):
+    """A grasp's actions hold the hand's opening, a hook's do not: an episode that runs both
+    records them side by side (the shorter padded), where it raised before."""
+    proc, out, _ = run_py(tmp_path, "skill=door_open_modes", "eval.n_envs=2", "eval.workers=1", "tracking.enabled=false")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    with (out / "episodes.csv").open(newline="") as f:
+        episodes = list(csv.DictReader(f))
+    assert all(e["error"] == "" for e in episodes)
+    assert any({"grasp", "hook"} <= set(e["modes"].split()) for e in episodes)
+
+
 @pytest.mark.parametrize("weights,message", [
     ("~planner.weights.hook", "planner.weights must give a weight to each of planner.modes (grasp, hook), got {'grasp': 0.5}"),
     ("planner.weights={grasp: 0, hook: 0}", "planner.weights: at least one mode needs a weight above 0"),

@@ -66,7 +66,7 @@ class Segment:
 class Episode:
     """What happened in one episode; ``observations`` has one row per timestep (an observation
     vector each), ``actions`` one per step (the arm's joint targets executed after the observation
-    of the same row)."""
+    of the same row, and the hand's opening where a plan sets it: :func:`stacked`)."""
 
     success: bool
     steps: int
@@ -237,9 +237,20 @@ def run_episode(
         distance_to_goal=goal.distance(obs),
         segments=segments,
         observations=np.array(trace),
-        actions=np.array(actions),
+        actions=stacked(actions),
         grasps=np.array(grasps, dtype=bool),
     )
+
+
+def stacked(actions: Sequence[np.ndarray]) -> np.ndarray:
+    """The episode's actions as rows, one per timestep; where plans of several contact modes acted,
+    some with the hand's opening after the arm's targets and some without (the hand held as it
+    was), the shorter rows padded with NaN: no command."""
+    width = max((len(a) for a in actions), default=0)
+    out = np.full((len(actions), width), np.nan)
+    for row, action in zip(out, actions):
+        row[: len(action)] = action
+    return out
 
 
 #: How a failed episode ended (:func:`ending`); a run also records "success", and "error" for an
