@@ -59,6 +59,8 @@ nav:
       - Paper, opening a door: results/paper-door-open.md
       - Paper, opening a drawer by its handle: results/paper-drawer-open.md
       - Paper, opening a door by its handle: results/paper-door-open-grasp.md
+      - "Contact modes, opening a door": results/modes-door-open.md
+      - "Contact modes, closing a drawer": results/modes-drawer-close.md
       - The method on each object, in MuJoCo: results/objects-mujoco.md
       - Ablation in MuJoCo: results/ablation-mujoco.md
       - Ablation in PyBullet: results/ablation-pybullet.md

@@ -11,7 +11,7 @@ defaults:
   - task: cabinet_door
   - simulator: sapien
   - planner: door_push
-  - skill: null       # optional preset of task + planner: door_close | drawer_close (conf/skill/)
+  - skill: null       # optional preset of task + planner: door_close | drawer_close | ... (conf/skill/, docs/skills/)
   - object: null      # optional third-party object (conf/object/, docs/objects/zoo.md), e.g. object=robosuite_door: its skill preset and task.object
   - switching: progress
   - selector: random
