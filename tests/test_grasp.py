@@ -92,8 +92,8 @@ def test_a_true_pose_grasp_holds_the_handle_and_opens_the_object(name, simulator
 def test_a_level_bar_under_a_top_is_taken_from_the_side_and_held_on_the_pull():
     """Meta-World's drawer (object=metaworld_drawer_open, planner.grasp.side): the hand points at
     the front, its fingers close up and down on the bar, ``grasp.depth`` into them; in SAPIEN the
-    true-pose plan opens the drawer. Squeezed, the round bar slips deeper, past the fingertips,
-    which shut in front of it: caged between them and the palm, it is pulled all the same."""
+    true-pose plan opens the drawer, by the pull. The fingers may shut past the round bar (it
+    slips deeper as they squeeze): caged between them and the palm, it is pulled all the same."""
     components = build_components(compose_config("object=metaworld_drawer_open", "task.uncertainty=0"))
     sim, planner, task = components.simulator, components.planner, components.task
     sim.reset(0)
@@ -107,16 +107,18 @@ def test_a_level_bar_under_a_top_is_taken_from_the_side_and_held_on_the_pull():
     assert abs(hand.rotation[2, 2]) < 1e-9  # pointing level, at the front
     assert np.allclose(path.ee_poses[grasp, :3], (hand * planner._hand_in_tcp.inverse()).translation, atol=2e-3)
     policy = planner.make_policy(path)
+    shut = int(np.flatnonzero(policy.reference[2][:, 0] == 0.0)[0])
     obs = sim.observe()
     policy.enter(obs)
-    held = 0
+    before = []  # the drawer's opening while the hand has not yet shut
     for _ in range(200):
         sim.execute(policy.act(obs))
         obs = sim.observe()
-        held += obs.grasp
+        if policy._k < shut:
+            before.append(float(obs.object_joints[0]))
         if task.goal.reached(obs):
             break
-    assert task.goal.reached(obs) and held >= 1  # the fingers closed on it first
+    assert task.goal.reached(obs) and max(before) < 0.005  # the pull opened it, not the approach
 
 
 def test_without_a_handle_a_grasp_is_a_planning_error():

@@ -44,7 +44,8 @@ def test_help_lists_the_installed_packages_options(installed):
                           env=env_with(installed))
     assert proc.returncode == 0, proc.stderr
     assert "selector: first_plan, hindsight, mlp, oracle, random" in proc.stdout
-    assert "skill: door_close, door_open, door_open_grasp, drawer_close, drawer_open, short_drawer_close" in proc.stdout
+    assert ("skill: door_close, door_open, door_open_grasp, door_open_modes, drawer_close, drawer_close_modes, drawer_open, "
+            "short_drawer_close") in proc.stdout
     assert "short_drawer_push" in proc.stdout and "short_drawer" in proc.stdout.split("task:")[1]
 
 
