@@ -26,6 +26,8 @@ FINGER_LINKS = ("panda_leftfinger", "panda_rightfinger")
 FINGER_POSITION = 0.0
 #: How far each finger travels from closed (the URDF's finger joint limit): the hand opens 0.08 m.
 FINGER_TRAVEL = 0.04
+#: The fingers' opening (m, both together) at or under which they have met: closed on nothing.
+FINGERS_SHUT = 1e-3
 
 
 @functools.cache

@@ -57,8 +57,6 @@ from plugins.sensors import DepthCamera
 CONTROLS = ("drive", "substep")
 #: How fast each finger closes (m/s): the Panda Hand's speed (Franka's datasheet).
 FINGER_SPEED = 0.05
-#: The least opening (m) at which the fingers can hold anything between them.
-GRASP_OPENING = 1e-3
 #: How near (m) a finger's contact with the moving part counts as touching it.
 TOUCH_DISTANCE = 1e-3
 
@@ -228,7 +226,7 @@ class ArticulatedObjectWorld(ABC):
     def _grasp(self, fingers: np.ndarray) -> bool:
         """Whether the fingers at ``fingers`` hold the object's moving part: apart (closed
         fingers hold nothing between them, and cost no contact query) and both touching it."""
-        return float(fingers.sum()) > GRASP_OPENING and self._fingers_touch()
+        return float(fingers.sum()) > panda.FINGERS_SHUT and self._fingers_touch()
 
     # -- the hindsight ceiling's scratch copies (mpl.method.interfaces.Rewindable) -----------------
     def snapshot(self) -> WorldSnapshot:

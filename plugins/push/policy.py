@@ -14,6 +14,7 @@ import toppra.constraint
 
 from mpl.core.checks import integer, number
 from mpl.method.interfaces import Observation, Path, PlanningError, PlanPolicy
+from plugins.panda import FINGERS_SHUT
 
 logging.getLogger("toppra").setLevel(logging.ERROR)
 
@@ -21,8 +22,6 @@ logging.getLogger("toppra").setLevel(logging.ERROR)
 PANDA_ACCELERATION_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 #: How near (rad, every joint) the arm must be to the reference before the hand closes.
 ARRIVAL = 0.02
-#: The fingers' opening (m) at or under which the hand counts as closed on nothing.
-SHUT = 1e-3
 #: How fast the Panda Hand opens or closes (m/s of its opening: each finger at 0.05 m/s, Franka's datasheet).
 GRIPPER_SPEED = 0.1
 
@@ -203,17 +202,17 @@ class TrackingPolicy:
         target = _clip(obs.joints + _clip(target - obs.joints, -g.max_step, g.max_step), self._lower, self._upper)
         if not gripper:
             return target
-        return np.append(target, gripper[0][self._k, 0])  # within the path's openings (_snapped)
+        return np.append(target, gripper[0][self._k, 0])  # the path's openings, linear between its waypoints
 
     def _held(self, k: int, openings: np.ndarray, ref_q: np.ndarray, obs: Observation) -> int:
         """The reference sample ``k`` the hand's rules let a grasp reach from the current one: it
         does not close until the arm has arrived where it closes (within :data:`ARRIVAL`), nor move
         on from a sample where it is shut until it has closed (holds the object, or its fingers have
-        met: :data:`SHUT`), so that the pull starts with the bar in its fingers."""
+        met: :data:`plugins.panda.FINGERS_SHUT`), so that the pull starts with the bar in its fingers."""
         now = openings[self._k]
         if openings[k] < now and np.abs(ref_q[self._k] - obs.joints).max() > ARRIVAL:
             return self._k
-        if k > self._k and now == 0.0 and not (obs.grasp or float(obs.fingers.sum()) <= SHUT):
+        if k > self._k and now == 0.0 and not (obs.grasp or float(obs.fingers.sum()) <= FINGERS_SHUT):
             return self._k
         return k
 
