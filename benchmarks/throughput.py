@@ -140,7 +140,8 @@ def full_episodes(cfg, n: int, physics: Clock, planning: Clock, tmp: Path, label
     client.set_terminated(run.run_id, "FINISHED")
     wall = time.perf_counter() - start
     rest = wall - physics.seconds - planning.seconds
-    print(f"2. full episodes, {label}: {steps / wall:5.0f} timesteps/s = {physics.calls / wall:5.0f} physics steps/s; "
+    print(f"2. full episodes, {label}: {1e3 * wall / n:6.1f} ms an episode ({steps / n:.0f} timesteps), "
+          f"{steps / wall:5.0f} timesteps/s = {physics.calls / wall:5.0f} physics steps/s; "
           f"inside them the physics alone runs at {physics.calls / physics.seconds:5.0f} steps/s. Time: physics "
           f"{100 * physics.seconds / wall:3.0f}%, planning {100 * planning.seconds / wall:3.0f}%, the rest (control, "
           f"features, selection, logging) {100 * rest / wall:3.0f}%; physics share of what is not planning "

@@ -87,10 +87,13 @@ def test_each_zoo_file_converts_with_every_movable_joint_and_collision_shape(nam
 @pytest.mark.parametrize("name", NAMES)
 def test_each_option_puts_its_front_facing_the_robot_within_reach(name):
     """The front the task reads off the file (plugins.object_model) is the one measured here in
-    MuJoCo's model, turned towards the robot's base, within the arm's reach, above the floor
-    (whether the arm pushes it closed is the true-pose plans' measure: docs/objects/zoo.md)."""
+    MuJoCo's model, turned by the option's yaw (pi: facing -x, the robot's side), within the arm's
+    reach, above the floor (whether the arm pushes it closed is the true-pose plans' measure:
+    docs/objects/zoo.md)."""
     m = measure(OPTION[name])
-    assert m.world_front == pytest.approx([-1.0, 0.0, 0.0], abs=2e-3)
+    turn = float(option_config(OPTION[name])["task"].get("nominal_yaw", np.pi)) - np.pi
+    assert m.world_front == pytest.approx(rot_z(turn) @ [-1.0, 0.0, 0.0], abs=2e-3)
+    assert m.world_front[0] < -0.85  # within 30 degrees of facing -x
     assert 0.4 <= m.reach <= 0.8  # from the shoulder
     assert 0.3 <= m.world_centre[2] <= 0.6
     task = option_config(OPTION[name])["task"]

@@ -18,10 +18,12 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/hingecabinet.xml
     joint: right_hinge_cabinet
-  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
-  # centre stands at (0.59, 0.50, 0.55): the default cabinet's door mirrored, as this door is hinged
-  # on the other side (the arm does not reach a right-hinged door's outer face at y -0.40:
-  # docs/objects.md), and 10 cm further out than the mirror: nearer, the open door's handles
-  # stand where the arm's home pose is.
-  nominal_position: [0.625, 0.695, 0.35]
+  # The object frame placed at (0.60, 0.60, 0.35) and turned 0.5 rad (yaw pi - 0.5) so that the
+  # open door's outer face, where the push starts, faces the robot's base: the arm does not reach a
+  # right-hinged door's outer face at the default cabinet's place (docs/objects.md), and with the
+  # front facing -x the forearm meets the open door or the hand turns past the end of
+  # panda_joint7's range as the door closes (1 to 2 in 40 contact samples planned there; 40 in 40
+  # here, raw seeds 1000-1003, true pose and ±10 cm).
+  nominal_position: [0.60, 0.60, 0.35]
+  nominal_yaw: 2.641592653589793   # pi - 0.5
   initial_door_angle: 1.57     # rad: its range, wide open
