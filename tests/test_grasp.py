@@ -121,6 +121,27 @@ def test_a_level_bar_under_a_top_is_taken_from_the_side_and_held_on_the_pull():
     assert task.goal.reached(obs) and max(before) < 0.005  # the pull opened it, not the approach
 
 
+@pytest.mark.parametrize("simulator", ["sapien", "pybullet"])
+def test_the_microwave_opens_by_its_upright_handle_within_the_episode(simulator):
+    """Kitchen's microwave (object=kitchen_microwave_open): its 4 cm round bar, 0.475 m from the
+    hinge, is taken from the side, held on the long pull and the door opened to 1.3 rad with time
+    to spare (in MuJoCo the bar slips out of the fingers: docs/skills/grasping.md)."""
+    components = build_components(compose_config("object=kitchen_microwave_open", f"simulator={simulator}", "task.uncertainty=0"))
+    sim, planner, task = components.simulator, components.planner, components.task
+    sim.reset(0)
+    policy = planner.make_policy(planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1)))
+    obs = sim.observe()
+    policy.enter(obs)
+    held = []
+    for _ in range(180):
+        sim.execute(policy.act(obs))
+        obs = sim.observe()
+        held.append(obs.grasp)
+        if task.goal.reached(obs):
+            break
+    assert task.goal.reached(obs) and sum(held) >= 50
+
+
 def test_without_a_handle_a_grasp_is_a_planning_error():
     components = build_components(compose_config("skill=drawer_open", "task.uncertainty=0", "task.geometry.handle=null"))
     sim, planner = components.simulator, components.planner
