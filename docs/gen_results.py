@@ -60,9 +60,9 @@ def _bench(title: str, name: str, script: str, *args: str) -> Result:
     return Result(title, args, f"{OUT}/{name}.txt", "benchmark", script)
 
 
-#: The zoo's options but its sliding door, whose plans are the slowest to make (docs/objects/zoo.md).
-ZOO_HINGED_AND_DRAWERS = ("robosuite_door", "robosuite_door_lock", "metaworld_drawer", "kitchen_left_door", "kitchen_right_door",
-                          "kitchen_microwave", "libero_wooden_cabinet", "libero_short_cabinet")
+#: The zoo's options of the closing skills (the per-object table of docs/objects/zoo.md).
+ZOO_CLOSING = ("robosuite_door", "robosuite_door_lock", "metaworld_drawer", "kitchen_left_door", "kitchen_right_door",
+               "kitchen_microwave", "kitchen_slide_cabinet", "libero_wooden_cabinet", "libero_short_cabinet")
 
 RESULTS: dict[str, Result] = {
     "paper-door-close": Result("Paper, closing a door", ("+experiment=paper",), "outputs/paper/cabinet_door/report.md"),
@@ -96,9 +96,13 @@ RESULTS: dict[str, Result] = {
     "objects": Result("The method on each object", ("+experiment=objects", "tracking.enabled=false"),
                       "outputs/paper/cabinet_door/objects_report.md"),
     "objects-mujoco": Result("The method on each object, in MuJoCo",
-                             ("+experiment=objects", "paper.simulators=[mujoco]", f"paper.objects=[{','.join(ZOO_HINGED_AND_DRAWERS)}]",
+                             ("+experiment=objects", "paper.simulators=[mujoco]", f"paper.objects=[{','.join(ZOO_CLOSING)}]",
                               "tracking.enabled=false", "paper.root=outputs/paper/objects-mujoco"),
                              "outputs/paper/objects-mujoco/cabinet_door/objects_report.md"),
+    "objects-sapien-pybullet": Result("The method on each object, in SAPIEN and PyBullet",
+                                      ("+experiment=objects", "paper.simulators=[sapien,pybullet]", f"paper.objects=[{','.join(ZOO_CLOSING)}]",
+                                       "tracking.enabled=false", "paper.root=outputs/paper/objects-sapien-pybullet"),
+                                      "outputs/paper/objects-sapien-pybullet/cabinet_door/objects_report.md"),
     "ablation-mujoco": _sweep("Ablation in MuJoCo, closing a door", "ablation-mujoco", "+experiment=ablation", "simulator=mujoco"),
     "ablation-pybullet": _sweep("Ablation in PyBullet, closing a door", "ablation-pybullet", "+experiment=ablation",
                                 "simulator=pybullet"),

@@ -22,6 +22,8 @@ EE_FRAME = "panda_hand_tcp"
 HAND_FRAME = "panda_hand"
 #: The finger links, whose contacts make a grasp (each finger joint moves its own).
 FINGER_LINKS = ("panda_leftfinger", "panda_rightfinger")
+#: The arm's links before the hand: no plan puts them on the object (a touch is a collision).
+ARM_LINKS = tuple(f"panda_link{i}" for i in range(8))
 #: Closed fingers: where they start, and where the planner's model holds them.
 FINGER_POSITION = 0.0
 #: How far each finger travels from closed (the URDF's finger joint limit): the hand opens 0.08 m.

@@ -284,6 +284,11 @@ class ArticulatedObjectWorld(ABC):
         part (:func:`plugins.articulated.moved_links`) now."""
 
     @abstractmethod
+    def _arm_touches(self) -> bool:
+        """Whether a link of :data:`plugins.panda.ARM_LINKS` touches any part of the object now
+        (within :data:`TOUCH_DISTANCE`): ``Observation.struck``."""
+
+    @abstractmethod
     def _substep(self, targets: list[float]) -> None:
         """Control law ``substep``: set the arm's drive targets and advance the physics by one ``timestep``."""
 

@@ -76,6 +76,7 @@ class Episode:
     info: dict = field(default_factory=dict)
     actions: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     grasps: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # Observation.grasp, one per row
+    strikes: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))  # Observation.struck, one per row
 
     @property
     def choices(self) -> list[int]:
@@ -197,7 +198,7 @@ def run_episode(
     obs = sim.observe()
     if observer:
         observer(0, obs)
-    trace, actions, grasps = [obs.vector()], [], [obs.grasp]
+    trace, actions, grasps, strikes = [obs.vector()], [], [obs.grasp], [obs.struck]
     history: deque[Observation] = deque([obs], maxlen=max(1, selector.history))
     segments: list[Segment] = []
     policy: PlanPolicy | None = None
@@ -207,6 +208,7 @@ def run_episode(
     def seen(step: int, new: Observation, vector: np.ndarray, action: np.ndarray) -> None:
         actions.append(action)
         grasps.append(new.grasp)
+        strikes.append(new.struck)
         if observer:
             observer(step, new)
         trace.append(vector)
@@ -239,6 +241,7 @@ def run_episode(
         observations=np.array(trace),
         actions=stacked(actions),
         grasps=np.array(grasps, dtype=bool),
+        strikes=np.array(strikes, dtype=bool),
     )
 
 
@@ -255,7 +258,7 @@ def stacked(actions: Sequence[np.ndarray]) -> np.ndarray:
 
 #: How a failed episode ended (:func:`ending`); a run also records "success", and "error" for an
 #: episode that raised.
-ENDINGS = ("slip", "missed grasp", "away from the goal", "stalled", "timeout")
+ENDINGS = ("slip", "missed grasp", "collision", "away from the goal", "stalled", "timeout")
 #: The last stretch of an episode (timesteps) in which an object still moving counts as "timeout".
 LAST_STRETCH = 20
 
@@ -265,7 +268,8 @@ def ending(episode: Episode, distances: np.ndarray, arm: int) -> str:
     ``arm``: how many of an action's numbers are the arm's, the hand's opening after them):
     "success", or, for a failure, the first of :data:`ENDINGS` that holds: the hand held the
     object's moving part and let go of it (a slip); it closed but never held it (a missed
-    grasp); the object ended further from the goal than it started (knocked away); it stopped
+    grasp); the arm before the hand touched the object (a collision: ``Observation.struck``);
+    the object ended further from the goal than it started (knocked away); it stopped
     short, hardly moving over the last :data:`LAST_STRETCH` timesteps (stalled); or it was still
     moving towards the goal when the time ran out (timeout)."""
     if episode.success:
@@ -276,6 +280,8 @@ def ending(episode: Episode, distances: np.ndarray, arm: int) -> str:
     closed = actions.ndim == 2 and actions.shape[1] > arm and bool(np.any((actions[1:, -1] == 0) & (actions[:-1, -1] > 0)))
     if closed and not grasps.any():
         return "missed grasp"
+    if episode.strikes.any():
+        return "collision"
     if distances[-1] > distances[0]:
         return "away from the goal"
     moved = distances[max(0, len(distances) - 1 - LAST_STRETCH)] - distances[-1]

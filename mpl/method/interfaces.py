@@ -30,7 +30,9 @@ class Observation:
     ``joints`` the arm's joint positions, ``object_joints`` the articulated object's joint values.
     ``fingers`` are the gripper's finger positions (empty for a robot without one) and ``grasp``
     whether the gripper holds the object's moving part (both fingers touch it): what a grasping
-    task and its plan policy read, outside the :meth:`vector`.
+    task and its plan policy read, outside the :meth:`vector`. ``struck``: whether a part of the
+    robot that no plan puts on the object (its arm before the hand) touches it: a collision, which
+    an episode's ending reports.
     :attr:`depth` is a camera's depth image where a sensor is configured (``sensors=...``; None
     otherwise), rendered by ``render`` when first read: most observations are never looked at
     (``best`` reads one per selection), and rendering costs more than the physics of a timestep.
@@ -42,6 +44,7 @@ class Observation:
     object_joints: np.ndarray
     fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
     grasp: bool = False
+    struck: bool = False
     render: Callable[[], np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @cached_property

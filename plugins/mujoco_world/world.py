@@ -135,6 +135,10 @@ class MujocoWorld(ArticulatedObjectWorld):
         self._arm_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.ARM_JOINTS])
         self._finger_q = np.array([model.jnt_qposadr[model.joint(name).id] for name in panda.FINGER_JOINTS])
         self._finger_bodies = [model.body(name).id for name in panda.FINGER_LINKS]
+        # Per body of the model: 1 for an arm link, 2 for a part of the object (their bodies follow the robot's), else 0.
+        self._body_kind = np.zeros(model.nbody, dtype=np.int8)
+        self._body_kind[[model.body(name).id for name in panda.ARM_LINKS]] = 1
+        self._body_kind[self._robot_bodies:] = 2
         named = (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + link) for link in moved_links(env.object))
         self._moved = {body for body in named if body >= 0}
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
@@ -289,6 +293,7 @@ class MujocoWorld(ArticulatedObjectWorld):
             object_joints=self._opening(d.qpos[[self._acted_q]]),
             fingers=fingers,
             grasp=self._grasp(fingers),
+            struck=self._arm_touches(),
         )
 
     def _fingers_touch(self) -> bool:
@@ -297,6 +302,11 @@ class MujocoWorld(ArticulatedObjectWorld):
         touching = {a if a in self._finger_bodies else b for a, b in pairs
                     if (a in self._finger_bodies and b in self._moved) or (b in self._finger_bodies and a in self._moved)}
         return len(touching) == len(self._finger_bodies)
+
+    def _arm_touches(self) -> bool:
+        n, contact = self.data.ncon, self.data.contact
+        kinds = self._body_kind[self.model.geom_bodyid[contact.geom[:n][contact.dist[:n] <= TOUCH_DISTANCE]]]
+        return bool(np.any(kinds[:, 0] * kinds[:, 1] == 2))  # an arm link (1) and an object part (2)
 
     def _grip(self, finger: float) -> None:
         arm = len(self.home)

@@ -156,6 +156,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         self._drive_index = [joints[name] for name in names]
         self._fingers = [panda.FINGER_POSITION] * len(panda.FINGER_JOINTS)
         self._finger_links = [links[name] for name in panda.FINGER_LINKS]
+        self._arm_links = {links.get(name, -1) for name in panda.ARM_LINKS}  # the base link (panda_link0) is -1: no joint's child
         self._caps = [self.drive[2]] * len(panda.ARM_JOINTS) + [self.gripper_force] * len(panda.FINGER_JOINTS)
         for index, value in zip(self._drive_index, [*self.home, *self._fingers]):
             self._call(p.resetJointState, robot, index, value)
@@ -245,11 +246,16 @@ class PybulletWorld(ArticulatedObjectWorld):
             object_joints=self._opening(np.array([self._call(p.getJointState, self._object, self._acted)[0]])),
             fingers=fingers,
             grasp=self._grasp(fingers),
+            struck=self._arm_touches(),
         )
 
     def _fingers_touch(self) -> bool:
         return all(any(point[4] in self._moved and point[8] <= TOUCH_DISTANCE for point in self._call(
             p.getContactPoints, bodyA=self._robot, bodyB=self._object, linkIndexA=finger)) for finger in self._finger_links)
+
+    def _arm_touches(self) -> bool:
+        return any(point[3] in self._arm_links and point[8] <= TOUCH_DISTANCE
+                   for point in self._call(p.getContactPoints, bodyA=self._robot, bodyB=self._object))
 
     def _grip(self, finger: float) -> None:
         self._fingers = [finger] * len(panda.FINGER_JOINTS)

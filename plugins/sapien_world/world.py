@@ -104,6 +104,7 @@ class SapienWorld(ArticulatedObjectWorld):
         self._arm_index = np.array([robot.active_joints.index(j) for j in self._arm])
         self._finger_index = np.array([robot.active_joints.index(j) for j in self._fingers])
         self._finger_links = [robot.find_link_by_name(name).entity for name in panda.FINGER_LINKS]
+        self._arm_links = {robot.find_link_by_name(name).entity for name in panda.ARM_LINKS}
         self._drive_setters = [j.set_drive_target for j in self._arm]
         self._velocity_setters = [j.set_drive_velocity_target for j in self._arm]
         self._robot = robot
@@ -136,6 +137,7 @@ class SapienWorld(ArticulatedObjectWorld):
         self._object = articulated
         moved = moved_links(env.object)
         self._moved = [link.entity for link in articulated.links if link.name in moved]
+        self._object_links = {link.entity for link in articulated.links}
 
     def close(self) -> None:
         self._scene = None
@@ -186,6 +188,7 @@ class SapienWorld(ArticulatedObjectWorld):
             object_joints=self._opening(np.asarray(self._object.qpos, dtype=float)[[self._acted]]),
             fingers=fingers,
             grasp=self._grasp(fingers),
+            struck=self._arm_touches(),
         )
 
     def _fingers_touch(self) -> bool:
@@ -197,6 +200,14 @@ class SapienWorld(ArticulatedObjectWorld):
                         min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
                     touching.add(finger.name)
         return len(touching) == len(self._finger_links)
+
+    def _arm_touches(self) -> bool:
+        for contact in self.scene.get_contacts():
+            a, b = (body.entity for body in contact.bodies)
+            if ((a in self._arm_links and b in self._object_links) or (b in self._arm_links and a in self._object_links)) \
+                    and min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
+                return True
+        return False
 
     def _grip(self, finger: float) -> None:
         for joint in self._fingers:
