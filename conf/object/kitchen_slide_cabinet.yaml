@@ -21,6 +21,8 @@ task:
     joint: slide_cabinet
     closed: lower              # at 0 it covers the open half, at 0.44 m the closed one: the bounding boxes cannot tell
   # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
-  # edge runs in front of the robot: from y 0.23 (closed) to -0.07 (open 0.3 m).
-  nominal_position: [0.65, 0.0, 0.35]
+  # edge runs in front of the robot, from y 0.28 (closed) to -0.02 (open 0.3 m): 10 cm nearer and
+  # lower than at (0.65, 0, 0.35), where 1 of 40 contact samples planned (their pre-contact poses
+  # out of the IK's reach); 40 of 40 here (raw seeds 1000-1003, true pose and ±5 cm).
+  nominal_position: [0.55, 0.05, 0.25]
   initial_opening: 0.3         # m, of its 0.44
