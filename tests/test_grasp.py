@@ -67,25 +67,33 @@ def test_grasp_orientations_stay_in_the_reference_hemisphere(skill):
     assert np.all(path.ee_poses[:, 3:] @ components.task.reference_orientation > 0.2)
 
 
-@pytest.mark.parametrize("simulator", SIMULATORS)
-@pytest.mark.parametrize("name", SKILLS)
-def test_a_true_pose_grasp_holds_the_handle_and_opens_the_object(name, simulator):
-    components = build_components(compose_config(f"skill={name}", f"simulator={simulator}", "task.uncertainty=0"))
+def _true_pose_grasp(steps: int, *overrides: str) -> tuple[bool, list[bool], set[tuple[int, ...]]]:
+    """Environment 0's true-pose plan under ``overrides``, run for at most ``steps`` timesteps:
+    whether it reached the goal, whether the fingers held the handle at each timestep, and the
+    shapes of its actions."""
+    components = build_components(compose_config(*overrides, "task.uncertainty=0"))
     sim, planner, task = components.simulator, components.planner, components.task
     sim.reset(0)
     policy = planner.make_policy(planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1)))
     obs = sim.observe()
     policy.enter(obs)
-    held = []
-    for _ in range(150):
+    held, shapes = [], set()
+    for _ in range(steps):
         action = policy.act(obs)
-        assert action.shape == (8,)
+        shapes.add(action.shape)
         sim.execute(action)
         obs = sim.observe()
         held.append(obs.grasp)
         if task.goal.reached(obs):
             break
-    assert task.goal.reached(obs)
+    return task.goal.reached(obs), held, shapes
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+@pytest.mark.parametrize("name", SKILLS)
+def test_a_true_pose_grasp_holds_the_handle_and_opens_the_object(name, simulator):
+    reached, held, shapes = _true_pose_grasp(150, f"skill={name}", f"simulator={simulator}")
+    assert reached and shapes == {(8,)}
     assert sum(held) >= 10  # the fingers held the handle on the pull
 
 
@@ -126,20 +134,8 @@ def test_the_microwave_opens_by_its_upright_handle_within_the_episode(simulator)
     """Kitchen's microwave (object=kitchen_microwave_open): its 4 cm round bar, 0.475 m from the
     hinge, is taken from the side, held on the long pull and the door opened to 1.3 rad with time
     to spare (in MuJoCo the bar slips out of the fingers: docs/skills/grasping.md)."""
-    components = build_components(compose_config("object=kitchen_microwave_open", f"simulator={simulator}", "task.uncertainty=0"))
-    sim, planner, task = components.simulator, components.planner, components.task
-    sim.reset(0)
-    policy = planner.make_policy(planner.plan(planner.sample_world(sim.estimate(), stream(0)), task.goal, stream(1)))
-    obs = sim.observe()
-    policy.enter(obs)
-    held = []
-    for _ in range(180):
-        sim.execute(policy.act(obs))
-        obs = sim.observe()
-        held.append(obs.grasp)
-        if task.goal.reached(obs):
-            break
-    assert task.goal.reached(obs) and sum(held) >= 50
+    reached, held, _ = _true_pose_grasp(180, "object=kitchen_microwave_open", f"simulator={simulator}")
+    assert reached and sum(held) >= 50
 
 
 def test_without_a_handle_a_grasp_is_a_planning_error():
