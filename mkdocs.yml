@@ -61,7 +61,7 @@ nav:
       - Paper, opening a door by its handle: results/paper-door-open-grasp.md
       - "Contact modes, opening a door": results/modes-door-open.md
       - "Contact modes, closing a drawer": results/modes-drawer-close.md
-      - The method on each object, in MuJoCo: results/objects-mujoco.md
+      - The method on each zoo object, in every simulator: results/objects-zoo.md
       - Ablation in MuJoCo: results/ablation-mujoco.md
       - Ablation in PyBullet: results/ablation-pybullet.md
   - API reference:
