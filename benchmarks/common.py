@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
@@ -22,7 +23,13 @@ def config(*overrides: str) -> DictConfig:
         return compose("config", overrides=[*BENCHMARK_OVERRIDES, *overrides])
 
 
-def untrained_f2(folder: Path) -> Path:
-    """An untrained LearnedF2 model saved in ``folder``: the trained one's architecture, so it costs the same."""
+def untrained_f2(folder: Path, seed: int = 0) -> Path:
+    """An untrained LearnedF2 model saved in ``folder``: the trained one's architecture, so it
+    costs the same. Its weights are drawn from ``seed``: its choices decide how long episodes run,
+    and unseeded they changed the mean episode length of one benchmark between runs (28 to 71
+    timesteps)."""
     f2 = F2()
-    return ProgressRegressor(f2.dim, feature_set="F2", history=f2.history).save(folder / "f2.pt")
+    with torch.random.fork_rng():
+        torch.manual_seed(seed)
+        model = ProgressRegressor(f2.dim, feature_set="F2", history=f2.history)
+    return model.save(folder / "f2.pt")

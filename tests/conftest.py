@@ -1,4 +1,6 @@
+import atexit
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -21,6 +23,7 @@ warnings.filterwarnings("ignore", message=".*libvulkan.*")
 
 #: Caches of in-process runs (compose_config) go here, never into the project's outputs/.
 TEST_CACHE = tempfile.mkdtemp(prefix="mpl-test-cache-")
+atexit.register(shutil.rmtree, TEST_CACHE, ignore_errors=True)  # one per test process: left, they filled the disk
 
 
 #: Most pytest workers ``-n auto`` starts: a worker's test may run ``run.py`` with workers of its own

@@ -194,3 +194,35 @@ def test_each_zoo_object_resets_and_steps_in_every_simulator(simulator, tasks):
         assert all(np.isfinite(p).all() for p in after.values()), (simulator, name)
         still = [b for b in before if b in static]
         assert still and all(np.allclose(after[b], before[b], atol=1e-6) for b in still), (simulator, name)
+
+
+#: The options that push their object closed (the per-object table's: docs/objects/zoo.md).
+PUSHED = [n for n in NAMES if option_config(OPTION[n])["defaults"][0]["override /skill"].endswith("_close")]
+
+
+@pytest.mark.parametrize("name", PUSHED)
+def test_each_pushed_option_plans_its_contact_samples_at_true_pose(name):
+    """Where an option stands, the contact samples plan at the true pose: of 40 single-sample
+    plans (``planner.max_attempts=1``) on validation environments, at least a quarter succeed.
+    A plan draws samples until one plans: where few did (Kitchen's doors facing -x, its slide
+    cabinet 10 cm further: 0 to 15%), a plan took many times the generated object's."""
+    from hydra.utils import instantiate
+
+    from mpl.core.rng import environment_seed, stream
+    from mpl.jobs.components import build_simulator, build_task
+    from mpl.method.interfaces import PlanningError
+
+    cfg = compose_config(f"object={name}", "simulator=mujoco", "task.uncertainty=0", "planner.max_attempts=1")
+    task = build_task(cfg)
+    world = build_simulator(cfg, task)
+    planner = instantiate(cfg.planner, task=task, control_dt=world.control_dt, _convert_="all")
+    planned = 0
+    for i in range(40):
+        world.reset(environment_seed(cfg.seeds.val, i))
+        rng = stream(cfg.seed, "zoo-test", i)
+        try:
+            planner.plan(planner.sample_world(world.estimate(), rng), task.goal, rng)
+            planned += 1
+        except PlanningError:
+            pass
+    assert planned >= 10, (name, planned)

@@ -18,7 +18,10 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/hingecabinet.xml
     joint: left_hinge_cabinet
-  # The object frame (its front, read off the file, facing the robot at the default yaw pi) placed so
-  # that the door's centre stands where the default cabinet's door's does: (0.59, -0.40, 0.55).
-  nominal_position: [0.625, -0.596, 0.35]
+  # The object frame placed at (0.60, -0.60, 0.35) and turned 0.5 rad (yaw pi + 0.5), the mirror
+  # of the right door's placement, so that the open door's outer face faces the robot's base. Facing
+  # -x with the door's centre where the default cabinet's is, the plans that failed made an episode
+  # re-plan: it took 6 to 12 times the generated door's time (benchmarks/throughput.py).
+  nominal_position: [0.60, -0.60, 0.35]
+  nominal_yaw: 3.641592653589793   # pi + 0.5
   initial_door_angle: 1.57     # rad: its range, wide open

@@ -18,6 +18,9 @@ task:
   object:
     file: ${mpl_root:}/plugins/zoo/gymnasium_robotics/wrappers/microwave.xml
     joint: microwave
-  # The object frame (its front facing the robot at the default yaw pi) placed so that the door's
-  # centre stands where the default cabinet's door's does: (0.59, -0.40, 0.55).
+  # The object frame (its front read off the file) placed so that the door's centre stands near the
+  # default cabinet's door's, (0.59, -0.40, 0.55), and turned 0.5 rad (yaw pi + 0.5) so that the
+  # open door's outer face faces the robot's base, as the Kitchen doors are: facing -x, the plans
+  # that failed made an episode re-plan (6 to 19 times the generated door's time, benchmarks/throughput.py).
   nominal_position: [0.571, -0.486, 0.358]
+  nominal_yaw: 3.641592653589793   # pi + 0.5
