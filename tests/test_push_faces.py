@@ -26,10 +26,13 @@ def test_skill_slide_close_pushes_the_generated_sliding_door_shut_on_its_edge(si
 
 
 def test_the_contact_ranges_widen_where_none_of_their_samples_plans_the_estimate():
-    """Franka Kitchen's left door: low on its face the forearm strikes the door's tall handle, and
-    no sample of door_push's ranges plans; the first plan widens them to planner.widen of the face.
-    The default cabinet's stay as they are."""
-    kitchen, default = _built("object=kitchen_left_door", "simulator=pybullet"), _built("simulator=pybullet")
+    """Franka Kitchen's left door facing -x, its centre where the default cabinet's door's is: low
+    on its face the forearm strikes the door's tall handle, and no sample of door_push's ranges
+    plans; the first plan widens them to planner.widen of the face. The default cabinet's stay as
+    they are."""
+    kitchen = _built("object=kitchen_left_door", "simulator=pybullet", "task.nominal_position=[0.625,-0.596,0.35]",
+                     f"task.nominal_yaw={np.pi}")
+    default = _built("simulator=pybullet")
     for c in (kitchen, default):
         c.simulator.reset(0)
         before = (c.planner.contact_distance, c.planner.contact_height)
