@@ -71,6 +71,18 @@ class ObjectModel:
         data, gdata = self._data
         pin.forwardKinematics(self.model, data, self._configuration(joint_value))
         pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
+        placements = list(self._static_placements)
+        for i in self.moving:
+            placements[i] = gdata.oMg[i].copy()
+        return placements
+
+    @functools.cached_property
+    def _static_placements(self) -> list[pin.SE3]:
+        """Every collision object's placement at rest: those the acted joint does not move stand
+        there at any value (copied once; of a cabinet's 36 shapes, 4 to 10 move)."""
+        data, gdata = self.model.createData(), self.geom.createData()
+        pin.forwardKinematics(self.model, data, np.array(self.rest))
+        pin.updateGeometryPlacements(self.model, data, self.geom, gdata)
         return [gdata.oMg[i].copy() for i in range(self.geom.ngeoms)]
 
     @functools.cached_property

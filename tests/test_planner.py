@@ -337,6 +337,36 @@ def test_joint_placements_are_pinocchios_forward_kinematics(components):
         assert np.allclose([m.homogeneous for m in robot.data.oMi], batch, atol=1e-12)
 
 
+def test_the_sweeps_bounds_leave_out_only_pairs_the_configurations_would(monkeypatch):
+    """LIBERO's wooden cabinet (27 static boxes): the pairs left out of a path's checks are the
+    same with the bounds of the robot's sweep tried first as with every pair tried at every
+    configuration, and the bounds alone leave most of the robot's pairs with static boxes out."""
+    c = build_components(compose_config("object=libero_wooden_cabinet", "simulator=mujoco", "task.uncertainty=0"))
+    c.simulator.reset(0)
+    rng = stream(0, "sweep-bounds")
+    hypothesis = c.planner.sample_world(c.simulator.estimate(), rng)
+    path = c.planner.plan(hypothesis, c.task.goal, rng)
+    collision = c.planner.collision
+    collision.set_cabinet(hypothesis.objects)
+    angle = float(path.object_joints[0, 0])
+    _, placements = collision._pieces(path.joints, c.planner.collision_resolution)
+    bounds = CabinetCollisionModel._near_the_sweep
+    kept: list[tuple[int, int]] = []
+
+    def counted(self, centers, first, second, static):
+        tried = bounds(self, centers, first, second, static)
+        kept.append((len(tried), int(np.sum(second >= len(self._shapes[0])))))
+        return tried
+
+    monkeypatch.setattr(CabinetCollisionModel, "_near_the_sweep", counted)
+    bounded = collision._pairs_apart(placements, angle)
+    monkeypatch.setattr(CabinetCollisionModel, "_near_the_sweep", lambda self, centers, first, *_: np.arange(len(first)))
+    assert collision._pairs_apart(placements, angle) == bounded
+    (tried, with_static), = kept
+    total = len(collision._candidates(angle)[0])
+    assert with_static > 300 and total - tried > with_static / 2, (total, tried, with_static)
+
+
 def test_a_configurations_placements_and_corners_do_not_depend_on_its_batch(components):
     """Each row's joint placements and link corners are bitwise the same computed alone or among
     others: a motion's pieces (and so the configurations checked) do not depend on the path around it."""

@@ -105,12 +105,14 @@ class CabinetCollisionModel:
         self._robot_ids = robot_ids
         self._shape_joints = np.array([geom.geometryObjects[i].parentJoint for i in robot_ids])
         self._shapes = _shape_boxes(geom, robot_ids)
+        self._radii = np.sqrt(np.sum(self._shapes[2] ** 2, axis=1)) + _GAP  # the balls around the robot's boxes, and the gap
         # Per moving joint, its shapes and their boxes' centres in its frame (homogeneous, (4, shapes)).
         self._centers = [(joint, shapes, np.vstack([self._shapes[1][shapes].T, np.ones((1, len(shapes)))]))
                          for joint in np.unique(self._shape_joints) for shapes in [np.flatnonzero(self._shape_joints == joint)]]
         self._cabinet: Cabinet | None = None
         self._root: pin.SE3 | None = None  # the placed cabinet's (_root)
         self._placed: dict[float, list[pin.SE3]] = {}
+        self._static_world: list[pin.SE3] | None = None  # the placed cabinet's shapes in the world, as first placed
         self._angle: float | None = None  # the acted joint's value that the shapes stand at (_place)
         self._candidate_boxes: tuple | None = None  # _candidates'
 
@@ -124,6 +126,7 @@ class CabinetCollisionModel:
             self.data = self.geom.createData()  # collision objects are made from the geometries
         self._cabinet, self._root = cabinet, _root(cabinet, obj.layout)
         self._placed = {}
+        self._static_world = None
         self._angle = None
         self._candidate_boxes = None
 
@@ -149,8 +152,16 @@ class CabinetCollisionModel:
 
     def _world_placements(self, cabinet: Cabinet, angle: float) -> list[pin.SE3]:
         model = self.model_of(cabinet)
-        root = self._root if cabinet is self._cabinet else _root(cabinet, model.layout)
-        return [root * m for m in model.placements(angle)]
+        local = model.placements(angle)
+        if cabinet is not self._cabinet:
+            root = _root(cabinet, model.layout)
+            return [root * m for m in local]
+        if self._static_world is None:  # the placed cabinet's static shapes: placed once
+            self._static_world = [self._root * m for m in local]
+        placed = list(self._static_world)
+        for k in model.moving:
+            placed[k] = self._root * local[k]
+        return placed
 
     def surface_point(self, cabinet: Cabinet, angle: float, distance: float, height: float,
                       face: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -223,9 +234,11 @@ class CabinetCollisionModel:
         centers[:, len(self._shapes[0]):] = static[1]
         for joint, shapes, points in self._centers:  # per joint one (configurations x 3, 4) @ (4, shapes) product
             centers[:, shapes] = np.dot(by_joint[joint, :, :3].reshape(3 * n, 4), points).reshape(n, 3, -1).transpose(0, 2, 1)
+        tried = self._near_the_sweep(centers, first, second, static)
+        first, second = first[tried], second[tried]
         # The balls around the boxes first: most pairs stand far apart; the boxes' faces where they do not.
         offsets = centers[:, second] - centers[:, first]
-        near = np.einsum("npi,npi->np", offsets, offsets) <= reach
+        near = np.einsum("npi,npi->np", offsets, offsets) <= reach[tried]
         # Against a static box (a cabinet's body: a ball around it is far too big), the robot shape's ball and the box itself.
         robot = len(self._shapes[0])
         fixed = np.flatnonzero(second >= robot)
@@ -240,7 +253,27 @@ class CabinetCollisionModel:
             a, b = first[columns], second[columns]
             near[rows, columns] = ~_apart((self._rotations(placements, static[0], rows, a), halves[a]),
                                           (self._rotations(placements, static[0], rows, b), halves[b]), offsets[rows, columns], _GAP)
-        return [int(k) for k in index[~near.any(axis=0)]]
+        apart = np.ones(len(index), dtype=bool)
+        apart[tried] = ~near.any(axis=0)
+        return [int(k) for k in index[apart]]
+
+    def _near_the_sweep(self, centers: np.ndarray, first: np.ndarray, second: np.ndarray,
+                        static: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
+        """The pairs (indices into ``first``, ``second``) worth trying at every configuration: all
+        but those of a robot shape and a static box that the ball around the shape clears wherever
+        its centre goes (``centers``: configurations, boxes, 3), the box's world-aligned bounds
+        apart from those of the centre's sweep. The test at each configuration would part them too:
+        this leaves it the pairs that come near (of a cabinet's many boxes, few)."""
+        robot = len(self._shapes[0])
+        fixed = np.flatnonzero(second >= robot)
+        shape, box = first[fixed], second[fixed] - robot
+        low, high = centers[:, :robot].min(axis=0)[shape], centers[:, :robot].max(axis=0)[shape]
+        centre, extent = static[1][box], static[2][box]
+        gap = np.maximum(np.maximum(low - (centre + extent), (centre - extent) - high), 0.0)
+        clear = np.sum(gap * gap, axis=1) > self._radii[shape] ** 2
+        keep = np.ones(len(first), dtype=bool)
+        keep[fixed[clear]] = False
+        return np.flatnonzero(keep)
 
     def _rotations(self, placements: np.ndarray, static: np.ndarray, rows: np.ndarray, boxes: np.ndarray) -> np.ndarray:
         """The rotations in the world of ``boxes`` (robot shapes, then static ones) at
@@ -253,12 +286,12 @@ class CabinetCollisionModel:
         return out
 
     def _candidates(self, angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                                 tuple[np.ndarray, np.ndarray], np.ndarray]:
+                                                 tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
         """What :meth:`_pairs_apart` tries, made once per placed cabinet: the pairs (their indices,
         and their two boxes' in the list of the robot's shapes then the object's static ones), the
         square of the distance of their boxes' centres beyond which the balls around them stand
-        :data:`_GAP` apart, the static boxes' rotations and centres in the world, and every box's
-        half-sizes."""
+        :data:`_GAP` apart, the static boxes' rotations, centres and world-aligned half-extents in
+        the world, and every box's half-sizes."""
         assert self._cabinet is not None, "set_cabinet() first"
         if self._candidate_boxes is None:
             static = [k for k in range(len(self._ids)) if k not in self.object.moving]
@@ -269,8 +302,9 @@ class CabinetCollisionModel:
                      **{self._ids[k]: len(self._robot_ids) + i for i, k in enumerate(static)}}
             pairs = np.array([(n, boxes[p.first], boxes[p.second]) for n, p in enumerate(self.geom.collisionPairs)
                               if p.first in boxes and p.second in boxes], dtype=int).reshape(-1, 3)
-            placed = (np.array([m.rotation for m in world]).reshape(-1, 3, 3),
-                      np.array([m.act(c) for m, c in zip(world, center)]).reshape(-1, 3))
+            rotations = np.array([m.rotation for m in world]).reshape(-1, 3, 3)
+            placed = (rotations, np.array([m.act(c) for m, c in zip(world, center)]).reshape(-1, 3),
+                      np.einsum("sij,sj->si", np.abs(rotations), half.reshape(-1, 3)))
             halves = np.concatenate([self._shapes[2], half.reshape(-1, 3)])
             radii = np.sqrt(np.sum(halves * halves, axis=1))
             reach = (radii[pairs[:, 1]] + radii[pairs[:, 2]] + _GAP) ** 2  # squared: the balls' centres further apart part them
