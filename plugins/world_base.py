@@ -42,7 +42,7 @@ import dataclasses
 import functools
 import re
 from abc import ABC, abstractmethod
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -57,8 +57,16 @@ from plugins.sensors import DepthCamera
 CONTROLS = ("drive", "substep")
 #: How fast each finger closes (m/s): the Panda Hand's speed (Franka's datasheet).
 FINGER_SPEED = 0.05
-#: How near (m) a finger's contact with the moving part counts as touching it.
+#: How near (m) a robot link's contact with the object counts as touching it.
 TOUCH_DISTANCE = 1e-3
+
+
+class Touch(NamedTuple):
+    """What of the robot touches the object now (within :data:`TOUCH_DISTANCE`), read off one
+    query of the engine's contacts."""
+
+    fingers: bool  # both finger links (plugins.panda.FINGER_LINKS) on the part the acted joint moves
+    arm: bool  # a link of plugins.panda.ARM_LINKS on any part of the object: Observation.struck
 
 
 def without_visuals(text: str) -> str:
@@ -223,10 +231,13 @@ class ArticulatedObjectWorld(ABC):
         opening = float(action[arm]) if len(action) > arm else self._hand.opening
         return self._hand.commanded(opening, self.control_dt, -self.gripper_force / self.drive[0])
 
-    def _grasp(self, fingers: np.ndarray) -> bool:
-        """Whether the fingers at ``fingers`` hold the object's moving part: apart (closed
-        fingers hold nothing between them, and cost no contact query) and both touching it."""
-        return float(fingers.sum()) > panda.FINGERS_SHUT and self._fingers_touch()
+    def _contact(self, fingers: np.ndarray) -> tuple[bool, bool]:
+        """An observation's ``grasp`` and ``struck`` with the fingers at ``fingers``: they hold the
+        object's moving part where both touch it apart (closed fingers hold nothing between
+        them), and an arm link touching the object strikes it (:meth:`_touch`)."""
+        apart = float(fingers.sum()) > panda.FINGERS_SHUT
+        touch = self._touch(apart)
+        return apart and touch.fingers, touch.arm
 
     # -- the hindsight ceiling's scratch copies (mpl.method.interfaces.Rewindable) -----------------
     def snapshot(self) -> WorldSnapshot:
@@ -279,14 +290,10 @@ class ArticulatedObjectWorld(ABC):
         """Set each finger drive's target to ``finger`` (m from closed)."""
 
     @abstractmethod
-    def _fingers_touch(self) -> bool:
-        """Whether both finger links (:data:`plugins.panda.FINGER_LINKS`) touch the object's moving
-        part (:func:`plugins.articulated.moved_links`) now."""
-
-    @abstractmethod
-    def _arm_touches(self) -> bool:
-        """Whether a link of :data:`plugins.panda.ARM_LINKS` touches any part of the object now
-        (within :data:`TOUCH_DISTANCE`): ``Observation.struck``."""
+    def _touch(self, fingers: bool) -> Touch:
+        """What of the robot touches the object now, from one query of the engine's contacts: the
+        finger links on the parts the acted joint moves (:func:`plugins.articulated.moved_links`;
+        where ``fingers``, else False unasked: shut fingers hold nothing), the arm links on any."""
 
     @abstractmethod
     def _substep(self, targets: list[float]) -> None:

@@ -44,7 +44,7 @@ from plugins.held_joints import rest_positions
 from plugins.mjcf import MjcfFile
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
-from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, panda_urdf_text, without_visuals
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, Touch, panda_urdf_text, without_visuals
 
 #: contype/conaffinity bits: robot geoms touch the object's geoms, and the object's touch each
 #: other (a link and its parent excluded: :meth:`MujocoWorld._exclude_parents`); robot geoms do not.
@@ -287,26 +287,26 @@ class MujocoWorld(ArticulatedObjectWorld):
     def _observe(self) -> Observation:
         d = self.data
         fingers = d.qpos[self._finger_q]
+        grasp, struck = self._contact(fingers)
         return Observation(
             ee_pose=self._ee_pose(d.xpos[self._tcp], d.xquat[self._tcp]),
             joints=d.qpos[self._arm_q],
             object_joints=self._opening(d.qpos[[self._acted_q]]),
             fingers=fingers,
-            grasp=self._grasp(fingers),
-            struck=self._arm_touches(),
+            grasp=grasp,
+            struck=struck,
         )
 
-    def _fingers_touch(self) -> bool:
+    def _touch(self, fingers: bool) -> Touch:
         n, contact = self.data.ncon, self.data.contact
-        pairs = self.model.geom_bodyid[contact.geom[:n][contact.dist[:n] <= TOUCH_DISTANCE]].tolist()
-        touching = {a if a in self._finger_bodies else b for a, b in pairs
+        bodies = self.model.geom_bodyid[contact.geom[:n][contact.dist[:n] <= TOUCH_DISTANCE]]
+        kinds = self._body_kind[bodies]
+        struck = bool(np.any(kinds[:, 0] * kinds[:, 1] == 2))  # an arm link (1) and an object part (2)
+        if not fingers:
+            return Touch(False, struck)
+        touching = {a if a in self._finger_bodies else b for a, b in bodies.tolist()
                     if (a in self._finger_bodies and b in self._moved) or (b in self._finger_bodies and a in self._moved)}
-        return len(touching) == len(self._finger_bodies)
-
-    def _arm_touches(self) -> bool:
-        n, contact = self.data.ncon, self.data.contact
-        kinds = self._body_kind[self.model.geom_bodyid[contact.geom[:n][contact.dist[:n] <= TOUCH_DISTANCE]]]
-        return bool(np.any(kinds[:, 0] * kinds[:, 1] == 2))  # an arm link (1) and an object part (2)
+        return Touch(len(touching) == len(self._finger_bodies), struck)
 
     def _grip(self, finger: float) -> None:
         arm = len(self.home)

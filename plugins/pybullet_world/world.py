@@ -50,7 +50,7 @@ from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links,
 from plugins.held_joints import rest_positions
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
-from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, panda_urdf_text
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, Touch, panda_urdf_text
 
 _LIBC = ctypes.CDLL(None)
 
@@ -240,22 +240,21 @@ class PybulletWorld(ArticulatedObjectWorld):
         drives = np.array([s[0] for s in self._call(p.getJointStates, self._robot, self._drive_index)])
         position, quat = self._link_pose(self._robot, self._tcp)
         fingers = drives[len(self.home):]
+        grasp, struck = self._contact(fingers)
         return Observation(
             ee_pose=self._ee_pose(position, _wxyz(quat)),
             joints=drives[: len(self.home)],
             object_joints=self._opening(np.array([self._call(p.getJointState, self._object, self._acted)[0]])),
             fingers=fingers,
-            grasp=self._grasp(fingers),
-            struck=self._arm_touches(),
+            grasp=grasp,
+            struck=struck,
         )
 
-    def _fingers_touch(self) -> bool:
-        return all(any(point[4] in self._moved and point[8] <= TOUCH_DISTANCE for point in self._call(
-            p.getContactPoints, bodyA=self._robot, bodyB=self._object, linkIndexA=finger)) for finger in self._finger_links)
-
-    def _arm_touches(self) -> bool:
-        return any(point[3] in self._arm_links and point[8] <= TOUCH_DISTANCE
-                   for point in self._call(p.getContactPoints, bodyA=self._robot, bodyB=self._object))
+    def _touch(self, fingers: bool) -> Touch:
+        touching = [(point[3], point[4]) for point in self._call(p.getContactPoints, bodyA=self._robot, bodyB=self._object)
+                    if point[8] <= TOUCH_DISTANCE]
+        held = {link for link, part in touching if link in self._finger_links and part in self._moved} if fingers else set()
+        return Touch(len(held) == len(self._finger_links), any(link in self._arm_links for link, _ in touching))
 
     def _grip(self, finger: float) -> None:
         self._fingers = [finger] * len(panda.FINGER_JOINTS)

@@ -30,7 +30,7 @@ from plugins import panda
 from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rot_z
 from plugins.held_joints import rest_positions
 from plugins.shapes import tessellate
-from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld
+from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, Touch
 
 sapien.set_log_level("off")
 
@@ -182,32 +182,28 @@ class SapienWorld(ArticulatedObjectWorld):
         pose = self._ee.entity_pose
         qpos = np.asarray(self._robot.qpos, dtype=float)
         fingers = qpos[self._finger_index]
+        grasp, struck = self._contact(fingers)
         return Observation(
             ee_pose=self._ee_pose(pose.p, pose.q),
             joints=qpos[self._arm_index],
             object_joints=self._opening(np.asarray(self._object.qpos, dtype=float)[[self._acted]]),
             fingers=fingers,
-            grasp=self._grasp(fingers),
-            struck=self._arm_touches(),
+            grasp=grasp,
+            struck=struck,
         )
 
-    def _fingers_touch(self) -> bool:
-        touching = set()
-        for contact in self.scene.get_contacts():
-            entities = [body.entity for body in contact.bodies]
-            for finger in self._finger_links:
-                if finger in entities and any(e in self._moved for e in entities) and \
-                        min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
-                    touching.add(finger.name)
-        return len(touching) == len(self._finger_links)
-
-    def _arm_touches(self) -> bool:
+    def _touch(self, fingers: bool) -> Touch:
+        held: set[str] = set()
+        struck = False
         for contact in self.scene.get_contacts():
             a, b = (body.entity for body in contact.bodies)
-            if ((a in self._arm_links and b in self._object_links) or (b in self._arm_links and a in self._object_links)) \
-                    and min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
-                return True
-        return False
+            strikes = (a in self._arm_links and b in self._object_links) or (b in self._arm_links and a in self._object_links)
+            finger = next((link for link, part in ((a, b), (b, a)) if link in self._finger_links and part in self._moved),
+                          None) if fingers else None
+            if (strikes or finger is not None) and min(point.separation for point in contact.points) <= TOUCH_DISTANCE:
+                struck = struck or strikes
+                held.update([finger.name] if finger is not None else [])
+        return Touch(len(held) == len(self._finger_links), struck)
 
     def _grip(self, finger: float) -> None:
         for joint in self._fingers:
