@@ -50,6 +50,9 @@ def _closing(n: int, at: int) -> np.ndarray:
     (lambda: _episode(np.linspace(1, 0.5, STEPS), grasps=np.arange(STEPS) < 30, openings=_closing(STEPS, 10),
                       strikes=np.arange(STEPS) > 30), "slip"),
     (lambda: _episode(np.linspace(1, 0, STEPS), success=True, strikes=np.ones(STEPS)), "success"),
+    # a push (no hand in the actions) whose fingers touched the face apart for a while: no slip
+    (lambda: _episode(np.r_[np.linspace(1, 0.4, 30), np.full(STEPS - 30, 0.4)], grasps=(np.arange(STEPS) > 5)
+                      & (np.arange(STEPS) < 12)), "stalled"),
 ])
 def test_each_ending_is_told_apart(case, expected):
     episode, distances = case()

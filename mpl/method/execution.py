@@ -266,18 +266,20 @@ LAST_STRETCH = 20
 def ending(episode: Episode, distances: np.ndarray, arm: int) -> str:
     """How ``episode`` ended (``distances``: the distance to goal at each of its observations;
     ``arm``: how many of an action's numbers are the arm's, the hand's opening after them):
-    "success", or, for a failure, the first of :data:`ENDINGS` that holds: the hand held the
-    object's moving part and let go of it (a slip); it closed but never held it (a missed
-    grasp); the arm before the hand touched the object (a collision: ``Observation.struck``);
-    the object ended further from the goal than it started (knocked away); it stopped
+    "success", or, for a failure, the first of :data:`ENDINGS` that holds: the hand, commanded
+    by the actions, held the object's moving part and let go of it (a slip; a push's fingers,
+    never commanded, hold nothing); it closed but never held it (a missed grasp); the arm before
+    the hand touched the object (a collision: ``Observation.struck``); the object ended further
+    from the goal than it started (knocked away); it stopped
     short, hardly moving over the last :data:`LAST_STRETCH` timesteps (stalled); or it was still
     moving towards the goal when the time ran out (timeout)."""
     if episode.success:
         return "success"
     grasps, actions = episode.grasps, episode.actions
-    if grasps.any() and not grasps[-1]:
+    hand = actions.ndim == 2 and actions.shape[1] > arm  # the actions command the hand: a plan that grasps
+    if hand and grasps.any() and not grasps[-1]:
         return "slip"
-    closed = actions.ndim == 2 and actions.shape[1] > arm and bool(np.any((actions[1:, -1] == 0) & (actions[:-1, -1] > 0)))
+    closed = hand and bool(np.any((actions[1:, -1] == 0) & (actions[:-1, -1] > 0)))
     if closed and not grasps.any():
         return "missed grasp"
     if episode.strikes.any():
