@@ -270,9 +270,9 @@ def ending(episode: Episode, distances: np.ndarray, arm: int) -> str:
     by the actions, held the object's moving part and let go of it (a slip; a push's fingers,
     never commanded, hold nothing); it closed but never held it (a missed grasp); the arm before
     the hand touched the object (a collision: ``Observation.struck``); the object ended further
-    from the goal than it started (knocked away); it stopped
-    short, hardly moving over the last :data:`LAST_STRETCH` timesteps (stalled); or it was still
-    moving towards the goal when the time ran out (timeout)."""
+    from the goal than it started (knocked away); it stopped short, hardly moving over the last
+    :data:`LAST_STRETCH` timesteps (stalled); or it was still moving towards the goal when the
+    time ran out (timeout)."""
     if episode.success:
         return "success"
     grasps, actions = episode.grasps, episode.actions
