@@ -226,3 +226,18 @@ def test_each_pushed_option_plans_its_contact_samples_at_true_pose(name):
         except PlanningError:
             pass
     assert planned >= 10, (name, planned)
+
+
+def test_a_file_with_its_own_sizes_builds_in_mujoco_without_a_warning(capfd, recwarn):
+    """LIBERO's cabinets set ``<size njmax nconmax>``: attached to the world they take the world's
+    sizes, and no build warns of the conflict (it did at every reset, twice)."""
+    from mpl.jobs.components import build_simulator, build_task
+
+    cfg = compose_config("object=libero_short_cabinet", "simulator=mujoco")
+    world = build_simulator(cfg, build_task(cfg))
+    capfd.readouterr()
+    world.reset(0)
+    world.reset(1)
+    out, err = capfd.readouterr()
+    assert "conflict" not in (out + err).lower() and not [w for w in recwarn if "conflict" in str(w.message).lower()]
+    assert world.model.nbody > 10

@@ -206,6 +206,8 @@ class MujocoWorld(ArticulatedObjectWorld):
         prefix = f"{env.object.name}/"
         if isinstance(env.object.native, MjcfFile):
             child = env.object.native.spec(env.object.joint, *acted_dynamics(env.object))
+            # The world's sizes win: an attach keeps the parent's anyway, but warns at every build of a file that sets its own.
+            child.njmax, child.nconmax = spec.njmax, spec.nconmax
             for geom in child.geoms:  # visual-only geoms (both 0) stay out of contact
                 if geom.contype or geom.conaffinity:
                     geom.contype, geom.conaffinity = _OBJECT_BITS
