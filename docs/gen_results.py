@@ -85,6 +85,13 @@ RESULTS: dict[str, Result] = {
                                  ("+experiment=modes", "skill=drawer_close_modes", "paper.collect_envs=300",
                                   "tracking.enabled=false"),
                                  "outputs/paper/drawer_close_handle/modes_report.md"),
+    **{f"baselines-{skill.replace('_', '-')}": Result(
+        f"Baselines, opening a {what} by its handle (300 training episodes, PPO, BC)",
+        ("+experiment=baselines", f"skill={skill}", "paper.collect_envs=300", "paper.episodes=[300]",
+         "paper.members=[1]", "paper.probes=[false]", '+paper.step_overrides.rl=["rl.algorithm=ppo"]',
+         '+paper.step_overrides.bc=["bc.episodes=300"]',
+         '+paper.step_overrides.methods=["method=oracle,learned_f2,learned_f1,rand_progress"]', "tracking.enabled=false"),
+        f"outputs/paper/{skill}/baselines_report.md") for skill, what in (("drawer_open", "drawer"), ("door_open_grasp", "door"))},
     "data-efficiency": Result("Data efficiency, closing a door", ("+experiment=data_efficiency",),
                               "outputs/paper/cabinet_door/data_efficiency_report.md"),
     "baselines": Result("Baselines, closing a door", ("+experiment=baselines",),
