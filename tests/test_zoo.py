@@ -206,16 +206,13 @@ def test_each_pushed_option_plans_its_contact_samples_at_true_pose(name):
     plans (``planner.max_attempts=1``) on validation environments, at least a quarter succeed.
     A plan draws samples until one plans: where few did (Kitchen's doors facing -x, its slide
     cabinet 10 cm further: 0 to 15%), a plan took many times the generated object's."""
-    from hydra.utils import instantiate
-
     from mpl.core.rng import environment_seed, stream
-    from mpl.jobs.components import build_simulator, build_task
+    from mpl.jobs.components import build_components
     from mpl.method.interfaces import PlanningError
 
     cfg = compose_config(f"object={name}", "simulator=mujoco", "task.uncertainty=0", "planner.max_attempts=1")
-    task = build_task(cfg)
-    world = build_simulator(cfg, task)
-    planner = instantiate(cfg.planner, task=task, control_dt=world.control_dt, _convert_="all")
+    c = build_components(cfg)
+    world, planner, task = c.simulator, c.planner, c.task
     planned = 0
     for i in range(40):
         world.reset(environment_seed(cfg.seeds.val, i))

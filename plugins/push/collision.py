@@ -246,8 +246,7 @@ class CabinetCollisionModel:
             box = second[fixed] - robot
             local = np.einsum("npi,pij->npj", offsets[:, fixed], static[0][box])  # the ball's centre in the box's frame
             outside = np.maximum(np.abs(local) - halves[second[fixed]], 0.0)
-            radius = np.sqrt(np.sum(halves[first[fixed]] ** 2, axis=1)) + _GAP
-            near[:, fixed] = np.einsum("npi,npi->np", outside, outside) <= radius ** 2
+            near[:, fixed] = np.einsum("npi,npi->np", outside, outside) <= self._radii[first[fixed]] ** 2
         rows, columns = np.nonzero(near)
         if len(rows):
             a, b = first[columns], second[columns]
