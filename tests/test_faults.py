@@ -2,14 +2,18 @@
 
 import csv
 import json
+import os
 import signal
 import subprocess
 import time
+from concurrent.futures import wait
 
 import numpy as np
 import pytest
 from mlflow import MlflowClient
+from omegaconf import OmegaConf
 
+from mpl.jobs import executors
 from mpl.method.dataset import Dataset
 from tests.conftest import run_command, run_py, stored_episodes
 
@@ -39,6 +43,29 @@ def test_episode_failures_are_recorded_and_a_dead_worker_is_replaced(tmp_path):
         assert {k: v for k, v in table[index].items() if k not in ("planning_time", "wall_time", "recording")} == \
                {k: v for k, v in rows(clean_out)[index].items() if k not in ("planning_time", "wall_time", "recording")}
     assert json.loads((out / "summary.json").read_text())["n_errors"] == 3
+
+
+def _index_and_attempt(components, cfg, index, attempt, in_worker):
+    return index, attempt
+
+
+def _no_plugins(cfg):
+    return None
+
+
+def test_a_worker_that_dies_between_waits_loses_the_tasks_handed_out_after_it(monkeypatch):
+    """A worker can die after one wait returned and before the next tasks are handed out: they
+    are lost with the pool's others and run again, not an error that ends the job."""
+    monkeypatch.setattr(executors, "_POOL", None)
+    job = executors.Job(OmegaConf.create({}), None, 1, _index_and_attempt, _no_plugins, on_death=lambda i: None,
+                        inline=False)
+    backend = executors._PoolBackend(job)
+    try:
+        wait([backend.pool.submit(os._exit, 3)])  # the pool is broken now
+        results = dict(executors._with_restarts(backend, [0, 1], 2, job.on_death))
+        assert results == {0: (0, 1), 1: (1, 1)}
+    finally:
+        executors._POOL[1].shutdown(wait=True)
 
 
 def collect_args(n=10):

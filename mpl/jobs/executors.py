@@ -184,7 +184,15 @@ class _PoolBackend:
         self.pool = _pool(job.workers)
 
     def submit(self, index: int, attempt: int) -> Future:
-        return self.pool.submit(_run_in_worker, self.key, self.cfg_dict, self.job.build, self.job.work, index, attempt)
+        """The task's future; where a worker died since the last :meth:`wait`, one that already failed
+        as the pool's others will, so that :meth:`wait` reports it lost with them."""
+        try:
+            return self.pool.submit(_run_in_worker, self.key, self.cfg_dict, self.job.build, self.job.work,
+                                    index, attempt)
+        except BrokenProcessPool as broken:
+            future: Future = Future()
+            future.set_exception(broken)
+            return future
 
     def wait(self, running: list[Future]) -> tuple[dict[Future, Result], list[Future]]:
         done, _ = wait(running, return_when=FIRST_COMPLETED)
