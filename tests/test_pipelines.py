@@ -107,12 +107,16 @@ def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
     collection with the camera, F1, F2 and F3 trained on it, and LearnedF3 beside the others."""
     root = tmp_path / "paper"
     tiny = ["paper.collect_envs=6", 'paper.overrides=["eval.n_envs=2","train.epochs=3","task.uncertainty=0.1"]']
-    proc, _, _ = run_py(tmp_path, "+experiment=images", f"paper.root={root}", *tiny)
+    camera = ["sensors.position=[0.3,0.7,1.6]", "sensors.look_at=[0.5,-0.3,0.4]"]
+    framing = "paper.camera=[" + ",".join(f'"{c}"' for c in camera) + "]"
+    proc, _, _ = run_py(tmp_path, "+experiment=images", f"paper.root={root}", framing, *tiny)
     assert proc.returncode == 0, proc.stderr[-3000:]
     commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}
     assert sorted(commands) == sorted([f"{step}_{sim}" for sim in ("mujoco", "pybullet") for step in
                                        ("collect", "train_f1", "train_f2", "train_f3", "meta_policy")])
     assert all("sensors=depth" in commands[f"collect_{sim}"] for sim in ("mujoco", "pybullet"))
+    # The camera's own overrides reach the steps with a camera and no other (a training has none to set).
+    assert all((set(camera) <= set(cmd)) == step.startswith(("collect", "meta_policy")) for step, cmd in commands.items())
     report = (root / "cabinet_door" / "images_report.md").read_text()
     assert "## mujoco" in report and "## pybullet" in report and report.count("| F3 | 175 + image |") == 2
     assert len(re.findall(r"^\| LearnedF3 \| [0-9.]+ ± [0-9.]+ \|$", report, re.M)) == 2

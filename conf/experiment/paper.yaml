@@ -30,6 +30,8 @@ paper:
   baseline: rand_progress   # their reference without learning
   image_method: learned_f3  # the image pipeline's method (features f3), set against paper.method
   image_goals: [[0.10, 0.99], [0.15, 0.95]]   # its goals: [uncertainty, success] pairs
+  camera: []                # overrides of its camera (sensors.*) for its collections and sweeps, e.g. to frame another
+                            # skill's object: '["sensors.position=[0.3,0.75,1.2]","sensors.look_at=[0.55,0.0,0.35]"]'
   compare_at: 0.10          # the task.uncertainty where the reports make their single comparisons (the paper's +-10 cm)
   # The per-object pipeline's (+experiment=objects):
   objects: null             # object= options (conf/object/, or an outside package's) to run; null: every one

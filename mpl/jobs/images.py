@@ -1,6 +1,7 @@
 """``+experiment=images``: the learned ``best`` on the depth image (F3) beside F1 and F2.
 
-Steps, in each simulator that renders: a collection with the depth camera, F1, F2 and F3
+Steps, in each simulator that renders: a collection with the depth camera (``sensors=depth`` and
+``paper.camera``, which only its collections and sweeps get: the trainings have no camera), F1, F2 and F3
 trained on it, and the meta-policy sweep of ``paper.against``, ``paper.methods`` and
 ``paper.image_method`` (LearnedF3), which the report sets against ``paper.method`` (LearnedF2)
 at each uncertainty and against the goals ``paper.image_goals``.
@@ -48,14 +49,15 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     pipeline = []
     for sim in SIMULATORS:
         # no probes: F3 would need an image at each, rendered and stored (25 kB at 128 x 96 float16)
-        pipeline.append(collect_step(f"collect_{sim}", cfg, sim, ("sensors=depth", "collect.probe_every=0")))
+        pipeline.append(collect_step(f"collect_{sim}", cfg, sim, ("sensors=depth", *cfg.paper.camera, "collect.probe_every=0")))
         if f"collect_{sim}" in folders:
             data = folders[f"collect_{sim}"] / "dataset.npz"
             pipeline += [train_step(f"train_{f}_{sim}", cfg, f, data) for f in FEATURES]
         if all(f"train_{f}_{sim}" in folders for f in FEATURES):
             models = [f"models.{f}={folders[f'train_{f}_{sim}'] / 'model.pt'}" for f in FEATURES]
             pipeline.append(Step(f"meta_policy_{sim}", ["+experiment=meta_policy_images", f"method={','.join(options)}",
-                                                        *skill_args(sim), *models, *common_args(cfg)], multirun=True))
+                                                        *skill_args(sim), *cfg.paper.camera, *models, *common_args(cfg)],
+                                 multirun=True))
     return pipeline
 
 

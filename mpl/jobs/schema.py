@@ -187,6 +187,7 @@ class Paper:
     baseline: str = MISSING
     image_method: str = MISSING
     image_goals: list[list[float]] = MISSING
+    camera: list[str] = MISSING
     compare_at: float = MISSING
     objects: Optional[list[str]] = MISSING
     simulators: list[str] = MISSING
