@@ -63,6 +63,13 @@ def test_paper_pipeline_writes_its_report_and_reuses_finished_steps(shared):
     again, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER)
     assert again.returncode == 0, again.stderr[-3000:]
     assert again.stdout.count("reusing") == 5
+    # Comparing where the sweep ran nothing is one error, and the report stays as it was.
+    written = (shared / "paper" / "cabinet_door" / "report.md").stat().st_mtime_ns
+    elsewhere, _, _ = run_py(shared, "+experiment=paper", f"paper.root={shared / 'paper'}", *PAPER, "paper.compare_at=0.02")
+    assert elsewhere.returncode == 2 and "Traceback" not in elsewhere.stderr
+    assert "mpl: bad configuration: paper.compare_at=0.02 is no task.uncertainty the sweep it compares ran: 0.05, 0.1" \
+        in elsewhere.stderr
+    assert (shared / "paper" / "cabinet_door" / "report.md").stat().st_mtime_ns == written
 
 
 def test_a_step_that_fails_beside_another_raises_once_the_other_has_finished(tmp_path):
@@ -176,18 +183,19 @@ def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_succ
 def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     """``+experiment=baselines`` at a tiny size: the paper's collection and trainings, the ensemble
     methods (the hindsight ceiling and the nearest hypothesis with them), SAC, PPO and BC on the same test environments
-    at ±0 and ±10 cm."""
+    at ±0 and at ``paper.compare_at`` (±5 cm here)."""
     root = tmp_path / "paper"
     rl = '+paper.step_overrides.rl=["rl.timesteps=128","+rl.hyperparameters.ppo.n_steps=64","+rl.hyperparameters.ppo.batch_size=32"]'
     bc = '+paper.step_overrides.bc=["bc.episodes=6","bc.epochs=3"]'
     sizes = ["paper.collect_envs=4", "paper.episodes=[3,4]", "paper.members=[1]", "paper.probes=[false]",
              'paper.overrides=["eval.n_envs=4","train.epochs=3"]']
-    proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", *sizes, rl, bc)
+    proc, _, _ = run_py(tmp_path, "+experiment=baselines", f"paper.root={root}", "paper.compare_at=0.05", *sizes, rl, bc)
     assert proc.returncode == 0, proc.stderr[-3000:]
     commands = {done.parent.name.rsplit("-", 1)[0]: json.loads(done.read_text())["cmd"] for done in root.glob("*/*/DONE")}
     assert sorted(commands) == ["bc", "collect", "eval_f2_3ep", "eval_f2_4ep", "eval_rand_progress", "methods", "rl",
                                 "train_f1", "train_f2", "train_f2_3ep", "train_f2_4ep"]
     assert "rl.timesteps=128" in commands["rl"] and "rl.timesteps=128" not in commands["bc"]
+    assert all("task.uncertainty=0.0,0.05" in commands[sweep] for sweep in ("methods", "rl", "bc"))
     (collection,) = (root / "cabinet_door").glob("collect-*")
     with (collection / "episodes.csv").open() as f:
         budget = sum(int(row["steps"]) for row in csv.DictReader(f))  # the skill's own experience
@@ -195,7 +203,7 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     report = (root / "cabinet_door" / "baselines_report.md").read_text()
     for method in ("Hindsight \\(ceiling\\)", "Nearest hypothesis", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
         assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method
-    assert len(re.findall(r"^- LearnedF2 beats .* at ±10 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 7
+    assert len(re.findall(r"^- LearnedF2 beats .* at ±5 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 7
     assert "## Data efficiency" in report and re.search(r"^\| LearnedF2 \| 3 \| \d+ \(\d+ / \d+\) \|", report, re.M)
     assert (root / "cabinet_door" / "data_efficiency.png").stat().st_size > 1000
 

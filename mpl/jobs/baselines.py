@@ -32,7 +32,7 @@ FEATURES = ("f1", "f2")
 
 def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """Collect and train as the paper does, then the three sweeps."""
-    shared = [*skill_args(), *common_args(cfg)]
+    shared = [*skill_args(), *evaluated_at(cfg), *common_args(cfg)]
     pipeline = [collect_step("collect", cfg), Step("bc", ["+experiment=bc_baseline", *shared], multirun=True)]
     if "collect" in folders:
         pipeline += [train_step(f"train_{f}", cfg, f, folders["collect"] / "dataset.npz") for f in FEATURES]
@@ -42,6 +42,12 @@ def baseline_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
         models = [f"models.{f}={folders[f'train_{f}'] / 'model.pt'}" for f in FEATURES]
         pipeline.append(Step("methods", ["+experiment=baselines_eval", *models, *shared], multirun=True))
     return pipeline
+
+
+def evaluated_at(cfg: DictConfig) -> list[str]:
+    """The sweeps' uncertainties: the true pose, and ``paper.compare_at``, where the report compares."""
+    at = float(cfg.paper.compare_at)
+    return [f"task.uncertainty={'0.0' if at == 0 else f'0.0,{at:g}'}"]
 
 
 def experience(collection: Path) -> int:
@@ -72,7 +78,7 @@ def write_baseline_report(results: Results, appendix: Callable[[Results], list[s
     """``out/baselines_report.md``: the table, the comparisons, the end-to-end policies' training,
     then ``appendix``'s lines."""
     rows = [r for step in SWEEPS for r in sweep_rows(results.folders[step])]
-    learned, at, axis = method(results.cfg, "method").label, results.compare_at, results.axis
+    learned, at, axis = method(results.cfg, "method").label, results.compare_at(rows), results.axis
     trained = {r["method"]: r for r in rows if "train_wall_time" in r and abs(r["uncertainty"] - at) < 1e-9}
     lines = [
         "# What one would use instead: the oracle, and policies learnt end to end",

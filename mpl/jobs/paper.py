@@ -183,9 +183,9 @@ def write_report(results: Results) -> Path:
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f", axis),
         "", f"Distance to goal ({task.progress.unit}):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f", axis),
         "", *ceiling_lines(meta, ceilings, axis),
-        *endings_table(meta, results.compare_at, axis),
+        *endings_table(meta, results.compare_at(meta), axis),
         "Against the paper (decided as in section 1):", "",
-        *meta_claims(meta, learned, against, results.compare_at, axis, ceilings),
+        *meta_claims(meta, learned, against, results.compare_at(meta), axis, ceilings),
         "",
     ]
     path = results.out / "report.md"

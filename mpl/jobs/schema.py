@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import sys
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Optional, TypeVar
 
 from hydra.core.config_store import ConfigStore
 from hydra.experimental.callback import Callback
@@ -30,6 +31,8 @@ from mpl.method.dataset import Dataset
 from mpl.method.ensemble import check_planning
 from mpl.method.interfaces import Task
 from mpl.records.tracking import sqlite_path
+
+T = TypeVar("T")
 
 
 class Split(StrEnum):
@@ -419,13 +422,13 @@ def check_everything(cfg: DictConfig) -> None:
         get_method(cfg.job.check)(cfg)
 
 
-def report_bad_input(check, config: DictConfig) -> None:
-    """Run ``check(config)``; on bad input print one line and exit 2 (before anything is written,
+def report_bad_input(check: Callable[[DictConfig], T], config: DictConfig) -> T:
+    """``check(config)``; on bad input print one line and exit 2 (before anything is written,
     where the check can be made then)."""
     from hydra.errors import InstantiationException
 
     try:
-        check(config)
+        return check(config)
     except (ValueError, InstantiationException) as err:  # ConfigError, DatasetError, ModelError, plugin errors
         if isinstance(err, InstantiationException) and isinstance(err.__cause__, ValueError):
             err = err.__cause__  # a plugin's own message, which names its key

@@ -75,10 +75,14 @@ class Results:
         """The task's main uncertainty axis (the sweeps' ``task.uncertainty``), which the reports print values of."""
         return self.task.uncertainty_axes["uncertainty"]
 
-    @property
-    def compare_at(self) -> float:
-        """``paper.compare_at``: the uncertainty where single comparisons are made."""
-        return float(self.cfg.paper.compare_at)
+    def compare_at(self, rows: list[dict]) -> float:
+        """``paper.compare_at``: the uncertainty where single comparisons are made, one that the
+        sweep of ``rows`` ran (a report with no comparison in it is an error, not a report)."""
+        at, ran = float(self.cfg.paper.compare_at), sorted({float(r["uncertainty"]) for r in rows})
+        if not any(abs(u - at) < 1e-9 for u in ran):
+            raise ConfigError(f"paper.compare_at={at:g} is no task.uncertainty the sweep it compares ran: "
+                              f"{', '.join(f'{u:g}' for u in ran)}")
+        return at
 
 
 @dataclass(frozen=True)
@@ -290,7 +294,8 @@ def run_pipeline(pipeline: Pipeline, cfg: DictConfig, out: Path) -> dict:
     wall = time.perf_counter() - start
     for sweep, name in pipeline.figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[sweep] / name, out / f"{sweep}.png")
-    report = pipeline.write(Results(folders, reused, wall, out, build_task(cfg), cfg))
+    results = Results(folders, reused, wall, out, build_task(cfg), cfg)
+    report = report_bad_input(lambda _: pipeline.write(results), cfg)  # one that compares where no sweep ran
     for path in (report, *out.glob("*.png")):  # the sweeps' figures and any the report drew
         shutil.copy(path, root / path.name)
     print(f"\n[{cfg.job.name}] {len(folders)} steps in {wall:.0f} s; report: {report} (and {root / report.name})")
