@@ -129,12 +129,14 @@ def test_a_level_bar_under_a_top_is_taken_from_the_side_and_held_on_the_pull():
     assert task.goal.reached(obs) and max(before) < 0.005  # the pull opened it, not the approach
 
 
-@pytest.mark.parametrize("simulator", ["sapien", "pybullet"])
+@pytest.mark.parametrize("simulator", SIMULATORS)
 def test_the_microwave_opens_by_its_upright_handle_within_the_episode(simulator):
     """Kitchen's microwave (object=kitchen_microwave_open): its 4 cm round bar, 0.475 m from the
     hinge, is taken from the side, held on the long pull and the door opened to 1.3 rad with time
-    to spare (in MuJoCo the bar slips out of the fingers: docs/skills/grasping.md)."""
-    reached, held, _ = _true_pose_grasp(180, "object=kitchen_microwave_open", f"simulator={simulator}")
+    to spare. In MuJoCo it is held with an elliptic friction cone and the noslip solver: with its
+    defaults the bar creeps out of the fingers (every episode's ending)."""
+    grip = ["simulator.cone=elliptic", "simulator.noslip_iterations=10"] if simulator == "mujoco" else []
+    reached, held, _ = _true_pose_grasp(180, "object=kitchen_microwave_open", f"simulator={simulator}", *grip)
     assert reached and sum(held) >= 50
 
 

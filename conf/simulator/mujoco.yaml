@@ -9,3 +9,8 @@ force_limit: 100.0               # joint drive force limit (N m; the fingers: gr
 gripper_force: 70.0          # the fingers' drive force limit (N): the Panda Hand's continuous grasping force
 control: drive                   # drive: the arm's targets set once a timestep (as the velocity MuJoCo's integrated-velocity actuators move them at), its 12 physics steps in one mj_step call | substep: the targets interpolated and set at every physics step (the law before drive; plugins/world_base.py)
 integrator: implicitfast         # euler | implicit | implicitfast
+# Friction (MuJoCo's own options): its soft friction lets a round handle held by friction alone creep out of
+# the fingers (Kitchen's door and microwave, Meta-World's drawer: docs/skills/grasping.md); an elliptic cone and
+# the noslip solver, run after the main one, hold it. Not the default: they change the other skills' numbers.
+cone: pyramidal                  # pyramidal | elliptic: the friction cone
+noslip_iterations: 0             # iterations of the noslip solver after each step's (0: none)

@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from mpl.core.checks import ConfigError
+from mpl.core.checks import ConfigError, integer
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
@@ -90,7 +90,8 @@ class MujocoWorld(ArticulatedObjectWorld):
     renders = True
 
     def __init__(self, task: ArticulatedTask, home: list[float], integrator: str = "implicitfast",
-                 camera: DepthCamera | None = None, **settings: Any) -> None:
+                 cone: str = "pyramidal", noslip_iterations: int = 0, camera: DepthCamera | None = None,
+                 **settings: Any) -> None:
         if camera is not None and (error := rendering_error()):
             raise ConfigError(f"sensors: simulator=mujoco cannot render here: {error}")
         super().__init__(task, home, camera=camera, **settings)
@@ -101,6 +102,11 @@ class MujocoWorld(ArticulatedObjectWorld):
         if integrator not in integrators:
             raise ValueError(f"simulator.integrator must be one of {sorted(integrators)}, got {integrator!r}")
         self.integrator = integrators[integrator]
+        cones = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
+        if cone not in cones:
+            raise ValueError(f"simulator.cone must be one of {sorted(cones)}, got {cone!r}")
+        self.cone = cones[cone]
+        self.noslip_iterations = integer("simulator.noslip_iterations", noslip_iterations, 0)
         self.model: mujoco.MjModel = None
         self.data: mujoco.MjData = None
         self._panda: mujoco.MjSpec | None = None
@@ -113,6 +119,7 @@ class MujocoWorld(ArticulatedObjectWorld):
             spec = mujoco.MjSpec.from_string(mujoco_panda_urdf())
             spec.option.timestep = self.timestep
             spec.option.integrator = self.integrator
+            spec.option.cone, spec.option.noslip_iterations = self.cone, self.noslip_iterations
             for body in spec.bodies[1:]:
                 body.gravcomp = 1.0
             for geom in spec.geoms:
