@@ -33,7 +33,9 @@ geoms of other types (plane, ellipsoid, height field, SDF).
 
 from __future__ import annotations
 
+import functools
 import hashlib
+import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -75,17 +77,28 @@ class MjcfFile:
     def spec(self, joint: str, friction: float, damping: float) -> mujoco.MjSpec:
         """The file as MuJoCo reads it, ``joint`` with the environment's ``friction`` (as friction
         loss) and ``damping``, the held joints rigid (:func:`hold_spec`); its keyframes and
-        actuators dropped (they would number the robot's; the object is moved by contact only)."""
-        spec = mujoco.MjSpec.from_file(str(self.path))
-        spec.compiler.degree = self.degree
-        name_unnamed(spec)
-        for element in (*spec.keys, *spec.actuators):
-            spec.delete(element)
+        actuators dropped (they would number the robot's; the object is moved by contact only).
+        A copy of the spec read and prepared once for the files as they are (:func:`_prepared`):
+        a world reads it at every reset, and reading and holding took a third of a reset."""
+        stamp = tuple((name, (st := os.stat(name)).st_mtime_ns, st.st_size) for name in mjcf_assets(self.path))
+        spec = _prepared(self.path, self.degree, self.held, stamp).copy()
         acted = spec.joint(joint)
         acted.damping[0] = damping
         acted.frictionloss = friction
-        hold_spec(spec, dict(self.held))
         return spec
+
+
+@functools.lru_cache(maxsize=8)
+def _prepared(path: Path, degree: bool, held: tuple[tuple[str, float], ...], stamp: tuple) -> mujoco.MjSpec:
+    """The file read, its bodies named, keyframes and actuators dropped, the held joints rigid;
+    kept by the files' paths, times and sizes (``stamp``: an edited file is read again)."""
+    spec = mujoco.MjSpec.from_file(str(path))
+    spec.compiler.degree = degree
+    name_unnamed(spec)
+    for element in (*spec.keys, *spec.actuators):
+        spec.delete(element)
+    hold_spec(spec, dict(held))
+    return spec
 
 
 def hold_spec(spec: mujoco.MjSpec, held: dict[str, float]) -> None:

@@ -2,6 +2,7 @@
 model puts its bodies; loaded by `task.object.file` in every simulator, a true-pose plan closes
 the door; bad files get one clear error naming the file and the element."""
 
+import os
 from pathlib import Path
 
 import mujoco
@@ -230,3 +231,20 @@ def test_mujoco_reading_the_file_and_sapien_reading_its_urdf_put_the_bodies_alik
         other = poses["sapien"][name]
         assert np.abs(pose[:3] - other[:3]).max() < 1e-5, name
         assert min(np.abs(pose[3:] - other[3:]).max(), np.abs(pose[3:] + other[3:]).max()) < 1e-6, name
+
+
+def test_mujoco_reads_a_file_once_and_again_when_it_is_edited(tmp_path):
+    """A world takes the file's spec at every reset: read and prepared once (a copy each time,
+    the same compiled model), read again once the file is edited."""
+    path = tmp_path / "two_doors.xml"
+    path.write_text((FIXTURES / "cabinet_two_doors.xml").read_text())
+    native = mjcf.MjcfFile(path, True, (("right_hinge", 0.5),))
+    mjcf._prepared.cache_clear()
+    first, second = (native.spec("left_hinge", 0.1, 0.2).compile() for _ in range(2))
+    assert mjcf._prepared.cache_info().hits == 1 and first is not second
+    assert np.array_equal(first.body_pos, second.body_pos) and np.array_equal(first.geom_size, second.geom_size)
+    assert first.joint("left_hinge").frictionloss[0] == 0.1 and first.njnt == 1  # the held hinge is fixed
+    path.write_text(path.read_text().replace('size="0.015"', 'size="0.02"'))
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 1_000_000))
+    edited = native.spec("left_hinge", 0.1, 0.2).compile()
+    assert mjcf._prepared.cache_info().misses == 2 and 0.02 in edited.geom_size[:, 0]
