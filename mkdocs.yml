@@ -61,6 +61,7 @@ nav:
       - Paper, opening a door by its handle: results/paper-door-open-grasp.md
       - Baselines, opening a drawer by its handle: results/baselines-drawer-open.md
       - Baselines, opening a door by its handle: results/baselines-door-open-grasp.md
+      - "Depth images (F3), opening a drawer by its handle": results/images-drawer-open.md
       - "Contact modes, opening a door": results/modes-door-open.md
       - "Contact modes, closing a drawer": results/modes-drawer-close.md
       - The method on each zoo object, in every simulator: results/objects-zoo.md

@@ -52,6 +52,10 @@ class Result:
         return shlex.join([".venv/bin/python", self.script, *self.args])
 
 
+#: The depth camera framing the drawer-opening cabinet (the default frames the cabinet door).
+DRAWER_CAMERA = '["sensors.position=[0.3,0.75,1.2]","sensors.look_at=[0.55,0.0,0.35]"]'
+
+
 def _sweep(title: str, name: str, *args: str) -> Result:
     return Result(title, ("-m", *args, f"hydra.sweep.dir={OUT}/{name}"), f"{OUT}/{name}/sweep_table.txt", "table")
 
@@ -100,6 +104,13 @@ RESULTS: dict[str, Result] = {
                        "outputs/paper/cabinet_door/transfer_report.md"),
     "images": Result("Depth images (F3), closing a door", ("+experiment=images",),
                      "outputs/paper/cabinet_door/images_report.md"),
+    "images-drawer-open": Result("Depth images (F3), opening a drawer by its handle",
+                                 ("+experiment=images", "skill=drawer_open", f"paper.camera={DRAWER_CAMERA}",
+                                  "tracking.enabled=false"),
+                                 "outputs/paper/drawer_open/images_report.md"),
+    "images-door-open-grasp": Result("Depth images (F3), opening a door by its handle",
+                                     ("+experiment=images", "skill=door_open_grasp", "tracking.enabled=false"),
+                                     "outputs/paper/door_open_grasp/images_report.md"),
     "objects": Result("The method on each object", ("+experiment=objects", "tracking.enabled=false"),
                       "outputs/paper/cabinet_door/objects_report.md"),
     "objects-zoo": Result("The method on each zoo object, in every simulator",
