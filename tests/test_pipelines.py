@@ -130,6 +130,7 @@ def test_the_image_pipeline_trains_f3_and_sweeps_it_in_each_renderer(tmp_path):
     verdict = r"\*\*(holds|does not hold|a tie)\*\*\.$"
     assert len(re.findall(r"^- LearnedF3 beats LearnedF2 at ±10 cm: [0-9.]+ -> [0-9.]+, .*: " + verdict, report, re.M)) == 2
     assert len(re.findall(r"^- LearnedF3 reaches the goal 0.99 at ±10 cm: .*: " + verdict, report, re.M)) == 2
+    assert report.count("How the failed episodes ended at ±10 cm (of each method's 2):") == 2  # per simulator
 
 
 def test_the_data_efficiency_pipeline_trains_on_each_size_and_tabulates_its_success(tmp_path):
@@ -204,6 +205,9 @@ def test_the_baselines_pipeline_puts_every_method_in_one_table(tmp_path):
     for method in ("Hindsight \\(ceiling\\)", "Nearest hypothesis", "LearnedF2", "LearnedF1", "RandProgress", "rl/sac", "rl/ppo", "BC"):
         assert re.search(rf"^\| {method} \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \| [0-9.]+ ± [0-9.]+ / [0-9.]+ \|$", report, re.M), method
     assert len(re.findall(r"^- LearnedF2 beats .* at ±5 cm: .*\*\*(holds|does not hold|a tie)\*\*\.$", report, re.M)) == 7
+    assert "How the failed episodes ended at ±5 cm (of each method's 4):" in report
+    endings = report.split("How the failed episodes ended")[1].split("\n\n")[1]
+    assert "| LearnedF2 | " in endings and "| rl/ppo |" not in endings  # the plans' episodes: RL's have no ending
     assert "## Data efficiency" in report and re.search(r"^\| LearnedF2 \| 3 \| \d+ \(\d+ / \d+\) \|", report, re.M)
     assert (root / "cabinet_door" / "data_efficiency.png").stat().st_size > 1000
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from mpl.jobs.claims import claim, compare, find, labels, sweep_rows, uncertainties
+from mpl.jobs.claims import claim, compare, endings_table, find, labels, sweep_rows, uncertainties
 from mpl.jobs.steps import Results, Step, collect_step, common_args, method, skill_args, skill_line, steps_table, train_step
 from mpl.method.interfaces import UncertaintyAxis
 from mpl.records.stats import read_sample
@@ -90,6 +90,7 @@ def write_baseline_report(results: Results, appendix: Callable[[Results], list[s
         "", *steps_table(results), "", *baseline_table(rows, axis), "",
         f"{learned} against each (success at {axis.format(at)}; verdicts from the paired bootstrap interval, see the README):", "",
         *baseline_claims(rows, learned, at, axis), "",
+        *endings_table(rows, at, axis),
         "| policy learnt end to end | training timesteps | training episodes | training wall time (s) |",
         "| --- | --- | --- | --- |",
         *[f"| {m} | {r['train_timesteps']} | {r['train_episodes']} | {r['train_wall_time']:.0f} |" for m, r in trained.items()],

@@ -74,13 +74,16 @@ class Part:
 
 def endings_table(rows: list[dict], at: float, axis: UncertaintyAxis) -> list[str]:
     """How each method's failed episodes at ``at`` ended (:func:`mpl.method.execution.ending`,
-    the ``ending`` of its ``episodes.csv``), counted; nothing where no row's episodes were analysed."""
+    the ``ending`` of its ``episodes.csv``), counted; only the methods whose episodes were analysed
+    (a policy learnt end to end runs no plan: its episodes have no ending), nothing if none was."""
     counts = {}
     for row in (r for r in rows if abs(r["uncertainty"] - at) < 1e-9):
         with Path(row["episodes"]).open(newline="") as f:
-            counts[row["method"]] = Counter(r.get("ending", "") for r in csv.DictReader(f))
+            ended = Counter(r.get("ending", "") for r in csv.DictReader(f))
+        if set(ended) - {""}:
+            counts[row["method"]] = ended
     columns = [*ENDINGS, "error"]
-    if not any(set(c) - {""} for c in counts.values()):
+    if not counts:
         return []
     episodes = sum(next(iter(counts.values())).values())
     lines = [f"How the failed episodes ended at {axis.format(at)} (of each method's {episodes}):", "",

@@ -13,7 +13,19 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from mpl.jobs.claims import VERDICTS, claim, compare, find, part, pivot, sample, sweep_rows, training_table, uncertainties
+from mpl.jobs.claims import (
+    VERDICTS,
+    claim,
+    compare,
+    endings_table,
+    find,
+    part,
+    pivot,
+    sample,
+    sweep_rows,
+    training_table,
+    uncertainties,
+)
 from mpl.jobs.steps import (
     Pipeline,
     Results,
@@ -104,6 +116,7 @@ def write_image_report(results: Results) -> Path:
             "Success rate:", "", pivot(rows, "success_rate", "success_std", ".2f", results.axis), "",
             f"{image.features.upper()} against {other.features.upper()}:", "",
             *image_claims(rows, image.label, other.label, goals, results.axis), "",
+            *endings_table(rows, results.compare_at(rows), results.axis),
         ]
     path = results.out / "images_report.md"
     path.write_text("\n".join(lines))
