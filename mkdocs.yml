@@ -62,6 +62,7 @@ nav:
       - Baselines, opening a drawer by its handle: results/baselines-drawer-open.md
       - Baselines, opening a door by its handle: results/baselines-door-open-grasp.md
       - "Depth images (F3), opening a drawer by its handle": results/images-drawer-open.md
+      - "Depth images (F3), opening a door by its handle": results/images-door-open-grasp.md
       - "Contact modes, opening a door": results/modes-door-open.md
       - "Contact modes, closing a drawer": results/modes-drawer-close.md
       - The method on each zoo object, in every simulator: results/objects-zoo.md
