@@ -13,19 +13,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from mpl.jobs.claims import (
-    VERDICTS,
-    claim,
-    compare,
-    endings_table,
-    find,
-    part,
-    pivot,
-    sample,
-    sweep_rows,
-    training_table,
-    uncertainties,
-)
+from mpl.jobs.claims import VERDICTS, claim, compare, endings_table, find, part, pivot, sample, sweep_rows, training_table, uncertainties
 from mpl.jobs.steps import (
     Pipeline,
     Results,
