@@ -8,8 +8,10 @@ be finite: NaN and infinity are refused everywhere.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from typing import Any, Literal, overload
+from collections.abc import Iterable, Mapping
+from typing import Any, Literal, TypeVar, overload
+
+T = TypeVar("T")
 
 
 class ConfigError(ValueError):
@@ -66,6 +68,13 @@ def interval(key: str, bounds: Any, low: float = 0.0) -> tuple[float, float]:
     if len(pair) != 2 or not all(_is_number(b) for b in pair) or not low <= pair[0] <= pair[1]:
         raise ConfigError(f"{key} must be [low, high] of finite numbers with {low} <= low <= high, got {bounds!r}")
     return float(pair[0]), float(pair[1])
+
+
+def choice(key: str, value: Any, options: Mapping[str, T]) -> T:
+    """What ``options`` holds for ``value``, one of its names."""
+    if value not in options:
+        raise ConfigError(f"{key} must be one of {sorted(options)}, got {value!r}")
+    return options[value]
 
 
 def vector(key: str, values: Any, length: int) -> list[float]:

@@ -147,6 +147,7 @@ def write_report(results: Results) -> Path:
     names the table's rows and units)."""
     folders, task, axis = results.folders, results.task, results.axis
     ablation, meta = sweep_rows(folders["ablation"]), sweep_rows(folders["meta_policy"])
+    at = results.compare_at(meta)
     collect = summary(folders["collect"])
     trains = [summary(folders[f"train_{f}"]) for f in FEATURES]
     learned, against, ceilings = ([m.label for m in methods(results.cfg, key)] for key in ("methods", "against", "ceilings"))
@@ -183,9 +184,9 @@ def write_report(results: Results) -> Path:
         "", "Number of steps:", "", pivot(meta, "mean_steps", "std_steps", ".1f", axis),
         "", f"Distance to goal ({task.progress.unit}):", "", pivot(meta, "mean_distance_to_goal", "std_distance_to_goal", ".3f", axis),
         "", *ceiling_lines(meta, ceilings, axis),
-        *endings_table(meta, results.compare_at(meta), axis),
+        *endings_table(meta, at, axis),
         "Against the paper (decided as in section 1):", "",
-        *meta_claims(meta, learned, against, results.compare_at(meta), axis, ceilings),
+        *meta_claims(meta, learned, against, at, axis, ceilings),
         "",
     ]
     path = results.out / "report.md"

@@ -34,6 +34,7 @@ from mpl import PROJECT_ROOT
 from mpl.core.checks import ConfigError
 from mpl.core.options import group_options
 from mpl.jobs import keys
+from mpl.jobs.claims import uncertainties
 from mpl.jobs.components import build_task
 from mpl.jobs.evaluation import resolve_workers
 from mpl.jobs.schema import report_bad_input
@@ -78,7 +79,7 @@ class Results:
     def compare_at(self, rows: list[dict]) -> float:
         """``paper.compare_at``: the uncertainty where single comparisons are made, one that the
         sweep of ``rows`` ran (a report with no comparison in it is an error, not a report)."""
-        at, ran = float(self.cfg.paper.compare_at), sorted({float(r["uncertainty"]) for r in rows})
+        at, ran = float(self.cfg.paper.compare_at), uncertainties(rows)
         if not any(abs(u - at) < 1e-9 for u in ran):
             raise ConfigError(f"paper.compare_at={at:g} is no task.uncertainty the sweep it compares ran: "
                               f"{', '.join(f'{u:g}' for u in ran)}")

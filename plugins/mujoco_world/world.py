@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from mpl.core.checks import ConfigError, integer
+from mpl.core.checks import ConfigError, choice, integer
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
@@ -99,13 +99,9 @@ class MujocoWorld(ArticulatedObjectWorld):
         self._renderer: mujoco.Renderer = None
         integrators = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                        "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
-        if integrator not in integrators:
-            raise ValueError(f"simulator.integrator must be one of {sorted(integrators)}, got {integrator!r}")
-        self.integrator = integrators[integrator]
+        self.integrator = choice("simulator.integrator", integrator, integrators)
         cones = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
-        if cone not in cones:
-            raise ValueError(f"simulator.cone must be one of {sorted(cones)}, got {cone!r}")
-        self.cone = cones[cone]
+        self.cone = choice("simulator.cone", cone, cones)
         self.noslip_iterations = integer("simulator.noslip_iterations", noslip_iterations, 0)
         self.model: mujoco.MjModel = None
         self.data: mujoco.MjData = None
