@@ -217,6 +217,25 @@ def moved_links(obj: ArticulatedObject) -> frozenset[str]:
     return frozenset(out)
 
 
+def rigid_groups(obj: ArticulatedObject) -> list[frozenset[str]]:
+    """The object's links in groups that its fixed joints join rigidly, those of two links or more.
+
+    Links of one group cannot move against each other: their contacts would only cost the
+    solver. MuJoCo welds such bodies into one and never collides them; the other simulators are
+    told to do the same (a drawer held shut beside its neighbour touched it at every step)."""
+    group: dict[str, set[str]] = {}  # each link's group, one set shared by its members
+    for joint in ET.fromstring(obj.text()).findall("joint"):
+        parent, child = joint.find("parent"), joint.find("child")
+        if joint.get("type") == "fixed" and parent is not None and child is not None:
+            a, b = (group.setdefault(link.get("link", ""), {link.get("link", "")}) for link in (parent, child))
+            if a is not b:
+                a |= b
+                for link in b:
+                    group[link] = a
+    unique = {id(g): g for g in group.values()}
+    return [frozenset(g) for g in unique.values() if len(g) > 1]
+
+
 def acted_type(obj: ArticulatedObject) -> str:
     """The acted joint's URDF type (one of :data:`ACTED_TYPES`)."""
     return _acted_joint(obj).get("type", "")

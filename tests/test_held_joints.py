@@ -181,3 +181,44 @@ def test_mujocos_native_hold_and_the_urdfs_fixed_joint_put_the_held_door_alike()
         assert np.abs(poses[simulator][:3] - poses["mujoco"][:3]).max() < 1e-5, simulator
         other = Rotation.from_quat(poses[simulator][3:], scalar_first=True)
         assert (other.inv() * door).magnitude() < 1e-6, simulator
+
+
+def _object_contacts(world, simulator: str) -> set[frozenset[str]]:
+    """The pairs of the object's links (by name) that touch in ``world`` now, read from its engine."""
+    if simulator == "sapien":
+        links = {link.entity: link.name for link in world._object.links}
+        return {frozenset(links[b.entity] for b in c.bodies) for c in world.scene.get_contacts()
+                if all(b.entity in links for b in c.bodies) and c.points}
+    if simulator == "pybullet":
+        import pybullet as p
+
+        def name(link: int) -> str:
+            info = p.getBodyInfo(world._object, physicsClientId=world._client) if link < 0 else (
+                p.getJointInfo(world._object, link, physicsClientId=world._client)[12],)
+            return info[0].decode()
+        points = p.getContactPoints(bodyA=world._object, bodyB=world._object, physicsClientId=world._client)
+        return {frozenset((name(c[3]), name(c[4]))) for c in points}
+    import mujoco
+
+    def body(geom: int) -> str:
+        return mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_BODY, world.model.geom_bodyid[geom])
+    return {frozenset(body(g) for g in (c.geom1, c.geom2)) for c in world.data.contact[: world.data.ncon]}
+
+
+@pytest.mark.parametrize("simulator", SIMULATORS)
+def test_links_that_fixed_joints_join_never_touch(simulator):
+    """Two shelves fixed to the carcass, their boxes overlapping by 0.1 m: no contact between
+    them in any simulator (MuJoCo's rule for welded bodies; without the filters SAPIEN and
+    PyBullet made four contact points a step), while the leaf and the shelves stay apart."""
+    from mpl.jobs.components import build_simulator
+
+    cfg = compose_config(f"simulator={simulator}", f"task.object.file={FIXTURES / 'shelved_cabinet.urdf'}",
+                         "task.object.joint=hinge", "task.uncertainty=0", "task.nominal_position=[1.0,-0.4,0.0]")
+    world = build_simulator(cfg, instantiate(cfg.task, _convert_="all"))
+    world.reset(4)
+    home = world.observe().joints
+    touching = set()
+    for _ in range(3):
+        world.execute(home)
+        touching |= {pair for pair in _object_contacts(world, simulator) if any("shelf" in name for name in pair)}
+    assert not touching

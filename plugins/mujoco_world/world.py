@@ -8,7 +8,8 @@ importer (collision meshes, which MuJoCo collides as convex hulls, as SAPIEN doe
 joint-position actuators with the same stiffness, damping and force limit; gravity compensated
 on the robot's bodies (``gravcomp``); the robot's links collide with the object but not with
 each other, as in SAPIEN; the object's links collide with each other but for a link and its
-parent (SAPIEN's and PyBullet's rule). The articulated object is the environment's URDF
+parent (SAPIEN's and PyBullet's rule) and bodies welded together (MuJoCo's own rule, which
+SAPIEN and PyBullet are given). The articulated object is the environment's URDF
 (:mod:`plugins.articulated`) read by the same importer and attached at its pose; its joints
 keep the URDF's damping and friction (as friction loss), and its passive joints start at their
 rest values (:mod:`plugins.held_joints`; held joints are fixed in it). An object given as an MJCF file is

@@ -25,7 +25,7 @@ convex hulls; no self-collision, PyBullet's default). Its drives, by control law
 The articulated object is the environment's URDF (:mod:`plugins.articulated`), fixed at its pose;
 PyBullet keeps its joint limits and damping, and each joint's URDF friction becomes a velocity
 motor with target 0 whose force is capped at that friction (Coulomb friction, as MuJoCo's
-friction loss); its links collide with each other but for a link and its parent, as in SAPIEN.
+friction loss); its links collide with each other but for a link and its parent and links joined rigidly, as in SAPIEN.
 Links keep no velocity damping of PyBullet's own and touch with SAPIEN's contact friction
 (:data:`CONTACT_FRICTION`).
 """
@@ -35,6 +35,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import functools
+import itertools
 import os
 import sys
 import weakref
@@ -46,7 +47,7 @@ from scipy.spatial import ConvexHull
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rot_z, write_urdf
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rigid_groups, rot_z, write_urdf
 from plugins.held_joints import rest_positions
 from plugins.sensors import DepthCamera
 from plugins.shapes import tessellate
@@ -171,7 +172,8 @@ class PybulletWorld(ArticulatedObjectWorld):
         """The articulated object from its URDF, root fixed at the environment's pose, the acted
         joint at the task's initial position, every other (passive) joint at its rest value
         (:func:`plugins.held_joints.rest_positions`). Its links collide with each other but for a
-        link and its parent, as in SAPIEN (PyBullet's self-collision, parents excluded)."""
+        link and its parent (PyBullet's self-collision, parents excluded) and links joined
+        rigidly (:meth:`_unpair_rigid`), as in SAPIEN."""
         pose = env.object_pose
         w, x, y, z = quat_from_matrix(rot_z(pose.yaw))
         body = self._load(str(env.object.urdf), p.URDF_USE_SELF_COLLISION, basePosition=list(pose.position),
@@ -186,8 +188,17 @@ class PybulletWorld(ArticulatedObjectWorld):
             else:
                 self._call(p.resetJointState, body, index, rest[name])
         self._object, self._object_name = body, env.object.name
+        self._unpair_rigid(body, rigid_groups(env.object))
         moved = moved_links(env.object)
         self._moved = {j for j in range(self._call(p.getNumJoints, body)) if self._call(p.getJointInfo, body, j)[12].decode() in moved}
+
+    def _unpair_rigid(self, body: int, groups: list[frozenset[str]]) -> None:
+        """No contacts between links of ``body`` that one of ``groups`` joins rigidly (:func:`rigid_groups`)."""
+        index = {self._call(p.getBodyInfo, body)[0].decode(): -1}
+        index |= {self._call(p.getJointInfo, body, j)[12].decode(): j for j in range(self._call(p.getNumJoints, body))}
+        for group in groups:
+            for a, b in itertools.combinations(sorted(index[link] for link in group if link in index), 2):
+                self._call(p.setCollisionFilterPair, body, body, a, b, 0)
 
     def close(self) -> None:
         if p.isConnected(self._client):

@@ -7,7 +7,8 @@ fresh build is), the Panda from example-robot-data's URDF with joint-position dr
 links exempt from gravity (ideal gravity compensation, which a per-step passive-force call
 would only approximate at a cost), and the articulated object from the environment's URDF
 (:mod:`plugins.articulated`) as a fixed-base articulation, its joints with the URDF's damping
-and friction, its links colliding with each other but for a link and its parent.
+and friction, its links colliding with each other but for a link and its parent and for links
+that fixed joints join rigidly (:func:`plugins.articulated.rigid_groups`).
 
 Control: see :mod:`plugins.world_base`; under either law the drives are PhysX's own
 joint-position drives, gravity-free links their ideal gravity compensation.
@@ -27,7 +28,7 @@ with warnings.catch_warnings():
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
-from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rot_z
+from plugins.articulated import ArticulatedTask, ObjectEnvironment, moved_links, rigid_groups, rot_z
 from plugins.held_joints import rest_positions
 from plugins.shapes import tessellate
 from plugins.world_base import TOUCH_DISTANCE, ArticulatedObjectWorld, Touch
@@ -45,6 +46,8 @@ _ROUND = {sapien.physx.PhysxCollisionShapeCylinder: "cylinder", sapien.physx.Phy
 
 #: Collision-group bit shared by all robot links (shapes sharing a bit in group 2 never collide).
 _ROBOT_GROUP = 1 << 30
+#: How many of an object's rigid groups get a bit of their own in group 2 (the bits below the robot's).
+_OBJECT_GROUPS = 30
 
 
 class SapienWorld(ArticulatedObjectWorld):
@@ -114,13 +117,18 @@ class SapienWorld(ArticulatedObjectWorld):
         """The articulated object from its URDF, root fixed at the environment's pose, the acted
         joint at the task's initial position, every other (passive) joint at its rest value
         (:func:`plugins.held_joints.rest_positions`). Its links collide with each other but for
-        a link and its parent (PhysX's rule for articulations)."""
+        a link and its parent (PhysX's rule for articulations) and for those of a rigid group (a
+        bit of collision group 2 each)."""
         loader = scene.create_urdf_loader()
         builder = loader.load_file_as_articulation_builder(str(env.object.urdf))
         friction = {}
         for link in builder.link_builders:
             link.visual_records = []
             friction[link.joint_record.name] = link.joint_record.friction
+        for bit, group in enumerate(rigid_groups(env.object)[:_OBJECT_GROUPS]):
+            for link in builder.link_builders:
+                if link.name in group:
+                    link.collision_groups[2] |= 1 << bit
         articulated = builder.build(fix_root_link=True)
         articulated.set_name(env.object.name)
         pose = env.object_pose
