@@ -299,6 +299,28 @@ def test_a_collision_between_waypoints_rejects_the_contact(components, planned, 
     assert planner._plan_contact(hypothesis, components.task.goal, path.info["contact"]) == Failure("a collision", "on the approach")
 
 
+def test_a_path_cut_before_a_colliding_waypoint_keeps_its_checked_prefix(components, planned):
+    """A 5 mm cube at the fingertips of the last waypoint: uncut, the path collides at the first
+    waypoint that meets it; cut there (a push that may stop before it), it keeps the waypoints
+    before it and is clear; cut
+    at a waypoint with the cube where a motion passes, that motion's collision still counts."""
+    planner = components.planner
+    hypothesis, path = planned
+    n, k = len(path), planner.n_approach
+    angles = path.object_joints[:, 0]
+    resolution = planner.collision_resolution
+    last = _with_cube(components, hypothesis.objects, planner.robot.frame_pose(path.joints[-1]).translation, 0.005)
+    j = next(i for i, (q, a) in enumerate(zip(path.joints, angles)) if last.colliding_pairs(q, a))
+    assert j > k
+    assert last.first_collision(path.joints, angles, resolution) == (n, j)
+    assert last.first_collision(path.joints, angles, resolution, cut=lambda i: i == j) == (j, None)
+    assert last.first_collision(path.joints, angles, resolution, cut=lambda i: i != j) == (n, j)
+    halfway = (path.joints[k - 1] + path.joints[k]) / 2
+    between = _with_cube(components, hypothesis.objects, planner.robot.frame_pose(halfway).translation, 0.005)
+    assert between.first_collision(path.joints, angles, resolution, cut=lambda i: i == k) == (k, None)
+    assert between.first_collision(path.joints, angles, resolution, cut=lambda i: i == n - 1) == (n, k)
+
+
 def _shape_corners(robot, q):
     """The corners of every robot collision shape's box in the world at ``q``, from Pinocchio's own placements."""
     data = robot.geom.createData()
@@ -401,7 +423,7 @@ def test_pairs_left_out_of_a_paths_checks_never_collide(components, planned):
     assert seen > 50  # the test met collisions of the pairs it could have left out
     _, placements = collision._pieces(path.joints, planner.collision_resolution)
     assert len(collision._pairs_apart(placements, float(angles[0]))) > len(index) / 2
-    assert collision.first_collision(path.joints, angles, planner.collision_resolution) is None
+    assert collision.first_collision(path.joints, angles, planner.collision_resolution) == (len(path), None)
     assert all(collision.data.activeCollisionPairs)  # every pair is checked again after the path
 
 

@@ -9,7 +9,7 @@ waypoints too, at configurations no further apart than a resolution in metres.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -201,8 +201,15 @@ class CabinetCollisionModel:
             if res.isCollision()
         ]
 
-    def first_collision(self, joints: Sequence[np.ndarray], angles: Sequence[float], resolution: float) -> int | None:
-        """The first waypoint that :meth:`collides`, else :meth:`first_colliding_motion`'s answer.
+    def first_collision(self, joints: Sequence[np.ndarray], angles: Sequence[float], resolution: float,
+                        cut: Callable[[int], bool] | None = None) -> tuple[int, int | None]:
+        """How many of the path's waypoints it keeps, and the first of those that :meth:`collides`,
+        else :meth:`first_colliding_motion`'s answer for them (None: none collides).
+
+        The path keeps them all, unless the first collision (in that order) is at a waypoint ``i``
+        where ``cut(i)`` holds (where the path may end instead): then its first ``i``, and so the
+        motions between them, those waypoints being clear, are what is checked. The pieces and the
+        pairs left out are those of the whole path: a prefix's are a part of them.
 
         The pairs that cannot collide at any configuration these checks visit are left out of
         them (the verdicts stay the same; coal's work shrinks to the pairs that come near): a
@@ -215,8 +222,15 @@ class CabinetCollisionModel:
         for k in apart:
             self.data.deactivateCollisionPair(k)
         try:
-            hit = next((i for i, (qi, ai) in enumerate(zip(joints, angles)) if self.collides(qi, ai)), None)
-            return hit if hit is not None else self._first_colliding_motion(q, a, pieces)
+            end = len(q)
+            hit = next((i for i in range(end) if self.collides(q[i], float(a[i]))), None)
+            if hit is not None and cut is not None and cut(hit):
+                end, hit = hit, None
+            if hit is None:
+                hit = self._first_colliding_motion(q[:end], a[:end], pieces[: end - 1])
+                if hit is not None and end == len(q) and cut is not None and cut(hit):
+                    end, hit = hit, None  # every waypoint and every motion before it clear
+            return end, hit
         finally:
             for k in apart:
                 self.data.activateCollisionPair(k)

@@ -365,10 +365,11 @@ class PushPlanner:
             if np.max(np.abs(solved.q - joints[-1])) > self.max_joint_jump:
                 return Failure("a joint jump over planner.max_joint_jump", segments[len(joints)])
             joints.append(solved.q)
-        hit = self._first_collision(joints, angles)
-        if hit is not None and segments[hit] == "on the push" and abs(angles[hit - 1] - goal_angle) <= goal.tolerance:
-            joints, angles = joints[:hit], angles[:hit]  # a front flush with its neighbours: the push stops at the goal
-            hit = self._first_collision(joints, angles)
+        # A front flush with its neighbours: the push stops at the goal, before the waypoint that meets them.
+        end, hit = self.collision.first_collision(
+            joints, angles, self.collision_resolution,
+            cut=lambda i: segments[i] == "on the push" and abs(angles[i - 1] - goal_angle) <= goal.tolerance)
+        joints, angles = joints[:end], angles[:end]
         if hit is not None:
             return Failure("a collision", segments[hit])
         joints_arr = np.array(joints)
@@ -399,11 +400,6 @@ class PushPlanner:
             return []
         turn = float(np.arctan2(target.translation[1], target.translation[0]))
         return [np.array([turn, *posture]) for posture in GRASP_POSTURES]
-
-    def _first_collision(self, joints: list[np.ndarray], angles: list[float]) -> int | None:
-        """The first waypoint in collision, else the first whose motion from the one before
-        collides, or None. The waypoints go first: they are fewer, and most collisions show there."""
-        return self.collision.first_collision(joints, angles, self.collision_resolution)
 
     def _ik_failure(self, q: np.ndarray, segment: str) -> Failure:
         """Why the IK found no solution: a joint it left at the end of its range, if any."""
