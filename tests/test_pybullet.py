@@ -57,3 +57,14 @@ def test_every_link_has_the_contact_friction():
     for body in (sim._robot, sim._object):
         for link in range(-1, p.getNumJoints(body, physicsClientId=sim._client)):
             assert p.getDynamicsInfo(body, link, physicsClientId=sim._client)[1] == pytest.approx(CONTACT_FRICTION)
+
+
+def test_the_solver_iterations_hold_in_every_world_built():
+    """``simulator.solver_iterations`` is PyBullet's own solver setting in each world that a reset
+    builds (clearing the simulation puts PyBullet's default, 50, back)."""
+    import pybullet as p
+
+    sim = build_components(compose_config("simulator=pybullet", "simulator.solver_iterations=7")).simulator
+    for seed in (3, 4):
+        sim.reset(seed)
+        assert p.getPhysicsEngineParameters(physicsClientId=sim._client)["numSolverIterations"] == 7

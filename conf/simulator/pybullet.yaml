@@ -8,3 +8,4 @@ damping: 100.0                   # joint drive damping
 force_limit: 100.0               # joint drive force limit (N m; the fingers: gripper_force)
 gripper_force: 70.0          # the fingers' drive force limit (N): the Panda Hand's continuous grasping force
 control: drive                   # drive: PyBullet's position motors (a target and a target velocity, gains from stiffness/damping) set once a timestep | substep: a Python implicit PD law with gravity torques at every physics step (the law before drive; plugins/pybullet_world/world.py)
+solver_iterations: 50            # the constraint solver's iterations a physics step (PyBullet's default): fewer make a step cheaper, its contacts and motors less exact

@@ -44,6 +44,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.spatial import ConvexHull
 
+from mpl.core.checks import integer
 from mpl.core.geometry import quat_from_matrix
 from mpl.method.interfaces import Observation, Shape, Simulator
 from plugins import panda
@@ -106,8 +107,10 @@ class PybulletWorld(ArticulatedObjectWorld):
 
     renders = True  # TinyRenderer, on the CPU
 
-    def __init__(self, task: ArticulatedTask, home: list[float], camera: DepthCamera | None = None, **settings: Any) -> None:
+    def __init__(self, task: ArticulatedTask, home: list[float], solver_iterations: int = 50,
+                 camera: DepthCamera | None = None, **settings: Any) -> None:
         super().__init__(task, home, camera=camera, **settings)
+        self.solver_iterations = integer("simulator.solver_iterations", solver_iterations, 1)
         # The camera is fixed: its view and projection matrices are made once, not per frame.
         self._camera_matrices = None if camera is None else (
             p.computeViewMatrix(list(camera.position), list(camera.look_at), list(camera.up)),
@@ -130,6 +133,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         """Into the simulation :meth:`close` has just emptied (``reset`` closes before it builds)."""
         self._call(p.setGravity, 0.0, 0.0, -9.81)
         self._call(p.setTimeStep, self.timestep)
+        self._call(p.setPhysicsEngineParameter, numSolverIterations=self.solver_iterations)
         self._build_robot()
         self._build_object(env)
 
