@@ -45,7 +45,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from mpl.core.atomic import atomic_path
-from mpl.core.checks import ConfigError
+from mpl.core.checks import ConfigError, choice
 from plugins.held_joints import joint_motion
 from plugins.held_joints import urdf_origin as _origin
 from plugins.mujoco_gl import mujoco  # its OpenGL backend chosen first
@@ -181,9 +181,7 @@ def root_element(path: Path, key: str) -> str:
 
 def angle_unit(path: Path, spec: mujoco.MjSpec, angle: str) -> str:
     """``radian`` or ``degree``, as ``angle`` says (see the module docstring for ``auto``)."""
-    if angle not in ANGLE_UNITS:
-        raise ConfigError(f"task.object.angle must be one of {list(ANGLE_UNITS)}, got {angle!r}")
-    if angle != "auto":
+    if choice("task.object.angle", angle, ANGLE_UNITS) != "auto":
         return angle
     stated = [c.attrib["angle"] for c in _elements(path, set()) if c.tag == "compiler" and c.get("angle")]
     if stated:

@@ -31,7 +31,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from mpl.core.checks import ConfigError
+from mpl.core.checks import ConfigError, choice
 from plugins.articulated import ArticulatedObject, Layout, acted_limits, acted_type, rot_z
 from plugins.held_joints import rest_positions
 from plugins.panda import use_convex_hulls
@@ -339,10 +339,8 @@ def _origin(obj: ObjectModel, yaw: float) -> tuple[float, float, float]:
 def layout(obj: ArticulatedObject, link: str | None, closed: str, front: str, source: str) -> Layout:
     """The :class:`~plugins.articulated.Layout` of ``obj`` read from its geometry (see the
     module docstring); ``link``, ``closed`` and ``front`` are ``task.object``'s keys."""
-    if closed not in CLOSED:
-        raise ConfigError(f"task.object.closed must be one of {list(CLOSED)}, got {closed!r}")
-    if front not in FRONTS:
-        raise ConfigError(f"task.object.front must be one of {list(FRONTS)}, got {front!r}")
+    choice("task.object.closed", closed, CLOSED)
+    choice("task.object.front", front, FRONTS)
     if link is not None and not isinstance(link, str):
         raise ConfigError(f"task.object.link must name a link of the object or be null, got {link!r}")
     model = load_object(obj)

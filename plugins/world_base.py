@@ -46,7 +46,7 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from mpl.core.checks import ConfigError, number, vector
+from mpl.core.checks import ConfigError, choice, number, vector
 from mpl.core.geometry import hemisphere
 from mpl.method.interfaces import Observation, Shape, WorldSnapshot, WorldState
 from plugins import panda
@@ -134,9 +134,7 @@ class ArticulatedObjectWorld(ABC):
         self.substeps = max(1, round(number("simulator.control_dt", control_dt, self.timestep) / self.timestep))
         self.control_dt = self.substeps * self.timestep
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
-        if control not in CONTROLS:
-            raise ConfigError(f"simulator.control must be one of {list(CONTROLS)}, got {control!r}")
-        self.control = control
+        self.control = choice("simulator.control", control, CONTROLS)
         self.drive = tuple(number(f"simulator.{name}", value, 0, ends="(]") for name, value in
                            (("stiffness", stiffness), ("damping", damping), ("force_limit", force_limit)))
         self.gripper_force = number("simulator.gripper_force", gripper_force, 0, ends="(]")

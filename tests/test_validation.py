@@ -49,7 +49,7 @@ BAD_INPUTS = [
     (["executor=ray", "executor.num_cpus=-1"], "executor.num_cpus must be a finite number >= 0"),
     (["executor.max_restarts=-1"], "executor.max_restarts must be an integer >= 0"),
     (["simulator=mujoco", "simulator.noslip_iterations=-1"], "simulator.noslip_iterations must be an integer >= 0, got -1"),
-    (["simulator=mujoco", "simulator.cone=round"], "simulator.cone must be one of ['elliptic', 'pyramidal'], got 'round'"),
+    (["simulator=mujoco", "simulator.cone=round"], "simulator.cone must be one of ['pyramidal', 'elliptic'], got 'round'"),
     (["simulator=pybullet", "simulator.solver_iterations=0"], "simulator.solver_iterations must be an integer >= 1, got 0"),
     (["task.object.urdf=/no/such.urdf"], "task.object.urdf: no such file '/no/such.urdf'"),
     (["skill=drawer_open", "task.geometry.handle.standout=0.01"],

@@ -8,7 +8,7 @@ be finite: NaN and infinity are refused everywhere.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, Literal, TypeVar, overload
 
 T = TypeVar("T")
@@ -70,11 +70,16 @@ def interval(key: str, bounds: Any, low: float = 0.0) -> tuple[float, float]:
     return float(pair[0]), float(pair[1])
 
 
-def choice(key: str, value: Any, options: Mapping[str, T]) -> T:
-    """What ``options`` holds for ``value``, one of its names."""
-    if value not in options:
-        raise ConfigError(f"{key} must be one of {sorted(options)}, got {value!r}")
-    return options[value]
+@overload
+def choice(key: str, value: Any, options: Mapping[str, T]) -> T: ...
+@overload
+def choice(key: str, value: Any, options: Sequence[str]) -> str: ...
+def choice(key: str, value: Any, options: Mapping[str, T] | Sequence[str]) -> T | str:
+    """``value``, one of the names ``options`` lists (in the error, in their order): what a
+    mapping holds for it, else the name itself."""
+    if not isinstance(value, str) or value not in options:
+        raise ConfigError(f"{key} must be one of {list(options)}, got {value!r}")
+    return options[value] if isinstance(options, Mapping) else value
 
 
 def vector(key: str, values: Any, length: int) -> list[float]:

@@ -34,7 +34,7 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig
 
 from mpl import PROJECT_ROOT
-from mpl.core.checks import ConfigError, number
+from mpl.core.checks import choice, number
 from mpl.core.options import group_options
 from mpl.core.rng import environment_seed
 from mpl.jobs.components import build_simulator, build_task
@@ -211,8 +211,7 @@ def env_id(skill: str) -> str:
 
 def make_env(skill: str, overrides: Sequence[str] = ()) -> MplEnv:
     """The environment of ``skill`` (``conf/skill/``) with Hydra ``overrides`` (e.g. ``["simulator=mujoco"]``)."""
-    if skill not in skills():
-        raise ConfigError(f"skill must be one of {skills()}, got {skill!r}")
+    choice("skill", skill, skills())
     if isinstance(overrides, str):
         raise ValueError(f"overrides is a list of Hydra overrides, e.g. [{overrides!r}], not a string")
     return MplEnv(compose_config([f"skill={skill}", *overrides]))

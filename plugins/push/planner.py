@@ -52,7 +52,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from mpl.core.checks import ConfigError, integer, interval, number, vector
+from mpl.core.checks import ConfigError, choice, integer, interval, number, vector
 from mpl.core.geometry import hemisphere, quat_from_matrix
 from mpl.method.interfaces import Goal, Path, Planner, PlanningError, WorldState
 from plugins.cabinet import Cabinet, CabinetTask
@@ -197,9 +197,7 @@ class PushPlanner:
     ) -> None:
         self.task = task
         self.grasp = None if grasp is None else Grasp(**grasp)
-        if face not in FACES:
-            raise ConfigError(f"planner.face must be one of {list(FACES)}, got {face!r}")
-        self.face = FACES[face]
+        self.face = choice("planner.face", face, FACES)
         self.entry_offset = None if entry_offset is None else np.array(vector("planner.entry_offset", entry_offset, 3))
         self.n_entry = integer("planner.entry_waypoints", entry_waypoints, 1)
         self.contact_fractions = (_fraction("planner.contact_distance", contact_distance),
