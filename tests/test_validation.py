@@ -51,6 +51,7 @@ BAD_INPUTS = [
     (["simulator=mujoco", "simulator.noslip_iterations=-1"], "simulator.noslip_iterations must be an integer >= 0, got -1"),
     (["simulator=mujoco", "simulator.cone=round"], "simulator.cone must be one of ['pyramidal', 'elliptic'], got 'round'"),
     (["simulator=pybullet", "simulator.solver_iterations=0"], "simulator.solver_iterations must be an integer >= 1, got 0"),
+    (["skill=door_open", "planner.face=[outer]"], "planner.face must be one of ['outer', 'inner'], got ['outer']"),
     (["task.object.urdf=/no/such.urdf"], "task.object.urdf: no such file '/no/such.urdf'"),
     (["skill=drawer_open", "task.geometry.handle.standout=0.01"],
      "task.geometry.handle.standout (0.01) must exceed its thickness (0.012): the posts stand the bar off the face"),
