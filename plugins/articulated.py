@@ -15,6 +15,7 @@ joint that is revolute or prismatic; :func:`check_urdf` raises one
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import re
 import tempfile
@@ -293,12 +294,18 @@ def urdf_assets(path: Path, root: ET.Element) -> tuple[str, ...]:
     return tuple(sorted({str(path.resolve()), *meshes}))
 
 
-def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:
-    """The URDF text with ``joint``'s ``<dynamics>`` set to ``friction`` and ``damping`` (visuals dropped)."""
-    root = ET.fromstring(ET.tostring(root))
+def without_visual_elements(root: ET.Element) -> ET.Element:
+    """A copy of the URDF ``root`` without its links' ``<visual>`` elements."""
+    root = copy.deepcopy(root)
     for link in root.findall("link"):
         for visual in link.findall("visual"):
             link.remove(visual)
+    return root
+
+
+def with_dynamics(root: ET.Element, joint: str, friction: float, damping: float) -> str:
+    """The URDF text with ``joint``'s ``<dynamics>`` set to ``friction`` and ``damping`` (visuals dropped)."""
+    root = without_visual_elements(root)
     element = next(j for j in root.findall("joint") if j.get("name") == joint)
     dynamics = element.find("dynamics")
     if dynamics is None:

@@ -12,12 +12,22 @@ override what it reads).
 
 from __future__ import annotations
 
+import functools
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from mpl.core.checks import ConfigError
-from plugins.articulated import ArticulatedObject, Layout, check_urdf, robot_name, urdf_assets, with_dynamics, write_urdf
+from plugins.articulated import (
+    ArticulatedObject,
+    Layout,
+    check_urdf,
+    robot_name,
+    urdf_assets,
+    with_dynamics,
+    without_visual_elements,
+    write_urdf,
+)
 from plugins.held_joints import held_values, hold_urdf
 from plugins.mjcf import MjcfFile, mjcf_assets, mjcf_to_urdf, root_element
 from plugins.object_model import layout
@@ -36,9 +46,15 @@ class UserObject:
     native: MjcfFile | None
     layout: Layout
 
+    @functools.cached_property
+    def _bare(self) -> ET.Element:
+        """The URDF without its visuals, which no consumer of the environments' files reads: made
+        once, where every environment drawn would copy them and drop them again."""
+        return without_visual_elements(self.root)
+
     def articulated(self, friction: float, damping: float) -> ArticulatedObject:
         """The object with ``friction`` and ``damping`` on its acted joint."""
-        text = with_dynamics(self.root, self.joint, friction, damping)
+        text = with_dynamics(self._bare, self.joint, friction, damping)
         return ArticulatedObject(write_urdf(text), self.joint, robot_name(text), self.native, self.layout)
 
 
