@@ -16,6 +16,7 @@ joint that is revolute or prismatic; :func:`check_urdf` raises one
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import re
 import tempfile
@@ -82,7 +83,17 @@ class ArticulatedObject:
     layout: Layout = Layout()
 
     def text(self) -> str:
+        """The URDF's text, read once (the files are written once, named by their content)."""
+        return self._text
+
+    @functools.cached_property
+    def _text(self) -> str:
         return self.urdf.read_text()
+
+    @functools.cached_property
+    def tree(self) -> ET.Element:
+        """The URDF parsed, once: for reading only (every reader of the object shares it)."""
+        return ET.fromstring(self.text())
 
 
 class ObjectPose(Protocol):
@@ -199,13 +210,13 @@ def slide_urdf(geometry, door_mass: float, friction: float, damping: float, join
 
 
 def _acted_joint(obj: ArticulatedObject) -> ET.Element:
-    return next(j for j in ET.fromstring(obj.text()).findall("joint") if j.get("name") == obj.joint)
+    return next(j for j in obj.tree.findall("joint") if j.get("name") == obj.joint)
 
 
 def moved_links(obj: ArticulatedObject) -> frozenset[str]:
     """The links the acted joint moves: its child and every link below it (a handle, a knob)."""
     children: dict[str, list[str]] = {}
-    for joint in ET.fromstring(obj.text()).findall("joint"):
+    for joint in obj.tree.findall("joint"):
         parent, child = joint.find("parent"), joint.find("child")
         if parent is not None and child is not None:
             children.setdefault(parent.get("link", ""), []).append(child.get("link", ""))
@@ -225,7 +236,7 @@ def rigid_groups(obj: ArticulatedObject) -> list[frozenset[str]]:
     solver. MuJoCo welds such bodies into one and never collides them; the other simulators are
     told to do the same (a drawer held shut beside its neighbour touched it at every step)."""
     group: dict[str, set[str]] = {}  # each link's group, one set shared by its members
-    for joint in ET.fromstring(obj.text()).findall("joint"):
+    for joint in obj.tree.findall("joint"):
         parent, child = joint.find("parent"), joint.find("child")
         if joint.get("type") == "fixed" and parent is not None and child is not None:
             a, b = (group.setdefault(link.get("link", ""), {link.get("link", "")}) for link in (parent, child))

@@ -137,8 +137,8 @@ def _vec(values) -> str:
     return " ".join(repr(float(v)) for v in values)
 
 
-def rest_positions(text: str, acted: str) -> dict[str, float]:
-    """Where the URDF ``text``'s movable joints but ``acted`` (its passive ones, the held ones being
+def rest_positions(root: ET.Element, acted: str) -> dict[str, float]:
+    """Where the URDF ``root``'s movable joints but ``acted`` (its passive ones, the held ones being
     fixed) start: their rest values."""
-    return {name: rest_value(*joint_limits(joint)) for name, joint in movable_joints(ET.fromstring(text)).items()
+    return {name: rest_value(*joint_limits(joint)) for name, joint in movable_joints(root).items()
             if name != acted}

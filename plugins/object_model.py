@@ -380,7 +380,7 @@ def load_object(obj: ArticulatedObject) -> ObjectModel:
     subtree = set(model.subtrees[joint])
     moving = frozenset(i for i, g in enumerate(geom.geometryObjects) if g.parentJoint in subtree)
     rest = pin.neutral(model)
-    for name, value in rest_positions(obj.text(), obj.joint).items():
+    for name, value in rest_positions(obj.tree, obj.joint).items():
         other = model.joints[model.getJointId(name)]
         if other.nq == 1:  # a continuous joint's rest (0) is its neutral (cos, sin) already
             rest[other.idx_q] = value

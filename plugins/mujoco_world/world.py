@@ -146,7 +146,7 @@ class MujocoWorld(ArticulatedObjectWorld):
         named = (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + link) for link in moved_links(env.object))
         self._moved = {body for body in named if body >= 0}
         self._acted_q = model.jnt_qposadr[model.joint(prefix + env.object.joint).id]
-        for name, value in rest_positions(env.object.text(), env.object.joint).items():  # not an MJCF joint's ref
+        for name, value in rest_positions(env.object.tree, env.object.joint).items():  # not an MJCF joint's ref
             data.qpos[model.jnt_qposadr[model.joint(prefix + name).id]] = value
         data.qpos[self._arm_q] = self.home
         data.qpos[self._acted_q] = self.initial_joint

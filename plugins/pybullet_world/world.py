@@ -182,7 +182,7 @@ class PybulletWorld(ArticulatedObjectWorld):
         w, x, y, z = quat_from_matrix(rot_z(pose.yaw))
         body = self._load(str(env.object.urdf), p.URDF_USE_SELF_COLLISION, basePosition=list(pose.position),
                           baseOrientation=[x, y, z, w])
-        rest = rest_positions(env.object.text(), env.object.joint)
+        rest = rest_positions(env.object.tree, env.object.joint)
         for info in self._movable(body):
             index, friction, name = info[0], info[7], info[1].decode()
             self._call(p.setJointMotorControl2, body, index, p.VELOCITY_CONTROL, targetVelocity=0.0, force=friction)

@@ -133,7 +133,7 @@ class SapienWorld(ArticulatedObjectWorld):
         articulated.set_name(env.object.name)
         pose = env.object_pose
         articulated.set_root_pose(_pose(pose.position, rot_z(pose.yaw)))
-        rest = rest_positions(env.object.text(), env.object.joint)
+        rest = rest_positions(env.object.tree, env.object.joint)
         qpos = np.zeros(articulated.dof)
         for i, joint in enumerate(articulated.active_joints):
             joint.set_friction(friction[joint.name])  # the loader's friction is not applied (SAPIEN 3.0.3)
