@@ -139,28 +139,54 @@ _ASSET_DIRS = {"mesh": "meshdir", "skin": "meshdir", "hfield": "meshdir", "textu
 def mjcf_assets(path: Path) -> tuple[str, ...]:
     """The files an MJCF file makes MuJoCo read: itself, the files it ``<include>``s (relative to
     its folder, as MuJoCo resolves them) and every asset ``file`` (a mesh, a texture ...), relative
-    to the ``<compiler>``'s ``meshdir`` / ``texturedir`` (or ``assetdir``); those that are there."""
-    folder, seen, elements = path.parent, set[Path](), list[ET.Element]()
-    for element in _elements(path, seen):
+    to the ``<compiler>``'s ``meshdir`` / ``texturedir`` (or ``assetdir``); those that are there.
+    The answer is kept while every path it read or looked for is as it was (there or not, its time
+    and size): a world asks at every reset, and reading the files again took most of a millisecond."""
+    key = path.absolute()
+    scan = _SCANS.get(key)
+    if scan is None or any(_state(name) != state for name, state in scan[0]):
+        scan = _SCANS[key] = _scan_assets(path)
+    return scan[1]
+
+
+#: :func:`mjcf_assets`' answers by file: the state of every path it looked at, and the files.
+_SCANS: dict[Path, tuple[tuple[tuple[str, tuple[int, int] | None], ...], tuple[str, ...]]] = {}
+
+
+def _state(name: str) -> tuple[int, int] | None:
+    """A path's modification time and size, None where there is no file."""
+    try:
+        st = os.stat(name)
+    except OSError:
+        return None
+    return st.st_mtime_ns, st.st_size
+
+
+def _scan_assets(path: Path) -> tuple[tuple[tuple[str, tuple[int, int] | None], ...], tuple[str, ...]]:
+    folder, looked, elements = path.parent, set[Path](), list[ET.Element]()
+    for element in _elements(path, looked):
         elements.append(element)
     compiler = {k: v for e in elements if e.tag == "compiler" for k, v in e.attrib.items()}
-    assets = set()
     for element in elements:
         if element.tag in _ASSET_DIRS and "file" in element.attrib:
             base = compiler.get(_ASSET_DIRS[element.tag], compiler.get("assetdir", ""))
-            assets.add((folder / base / element.attrib["file"]).resolve())
-    return tuple(sorted(str(p) for p in seen | {a for a in assets if a.is_file()}))
+            looked.add((folder / base / element.attrib["file"]).resolve())
+    states = tuple((name, _state(name)) for name in sorted(str(p) for p in looked))
+    return states, tuple(name for name, state in states if state is not None)
 
 
-def _elements(path: Path, seen: set[Path], folder: Path | None = None) -> Iterator[ET.Element]:
+def _elements(path: Path, looked: set[Path], folder: Path | None = None) -> Iterator[ET.Element]:
     """The elements of an MJCF file in the order MuJoCo reads them: each ``<include>``d file's
-    (relative to the first file's ``folder``) where the include stands, each file once (``seen``
-    collects them); a file that is not there or not XML yields nothing (MuJoCo's own loader names it)."""
+    (relative to the first file's ``folder``) where the include stands, each file once (``looked``
+    collects the paths tried, there or not); a file that is not there or not XML yields nothing
+    (MuJoCo's own loader names it)."""
     folder = path.parent if folder is None else folder
     current = path.resolve()
-    if current in seen or not current.is_file():
+    if current in looked:
         return
-    seen.add(current)
+    looked.add(current)
+    if not current.is_file():
+        return
     try:
         root = ET.parse(current).getroot()
     except ET.ParseError:
@@ -168,7 +194,7 @@ def _elements(path: Path, seen: set[Path], folder: Path | None = None) -> Iterat
     for element in root.iter():
         yield element
         if element.tag == "include" and "file" in element.attrib:
-            yield from _elements(folder / element.attrib["file"], seen, folder)
+            yield from _elements(folder / element.attrib["file"], looked, folder)
 
 
 def root_element(path: Path, key: str) -> str:

@@ -148,6 +148,13 @@ def test_an_mjcf_objects_assets_are_the_file_its_includes_and_their_meshes(tmp_p
                                '<worldbody><include file="piece.xml"/></worldbody></mujoco>')
     assert set(mjcf.mjcf_assets(wrapper)) == {str(p.resolve()) for p in (wrapper, tmp_path / "piece.xml",
                                                                    tmp_path / "parts" / "handle.stl")}
+    # Kept between calls, and found again when what it looked at changes: a mesh that was not
+    # there appears, an included file is edited to include another that was not there.
+    (tmp_path / "parts" / "gone.stl").write_bytes((tmp_path / "parts" / "handle.stl").read_bytes())
+    assert str((tmp_path / "parts" / "gone.stl").resolve()) in mjcf.mjcf_assets(wrapper)
+    (tmp_path / "piece.xml").write_text(f'<mujocoinclude>{body}<include file="more.xml"/></mujocoinclude>')
+    (tmp_path / "more.xml").write_text("<mujocoinclude/>")
+    assert str((tmp_path / "more.xml").resolve()) in mjcf.mjcf_assets(wrapper)
 
 
 def test_urdf_is_still_read_under_its_old_key_and_two_different_files_are_refused():
