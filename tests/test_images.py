@@ -183,3 +183,15 @@ def test_a_model_file_from_before_the_image_branch_still_reads(tmp_path):
     torch.save({"spec": {**spec, "format": 99}, "state_dict": model.state_dict()}, tmp_path / "new.pt")
     with pytest.raises(ModelError, match="has model format 99, this code reads 1 or 2"):
         read_regressor(tmp_path / "new.pt", "new.pt")
+
+
+def test_the_image_experiment_runs_in_the_renderers_of_paper_simulators():
+    """Its simulators (each one's steps and figure) are those of ``paper.simulators`` that render
+    (read off the worlds' classes, not named by the pipeline); none is one error naming the key."""
+    from mpl.jobs.images import figures, simulators
+
+    assert simulators(compose_config("+experiment=images")) == ["mujoco", "pybullet"]
+    one = compose_config("+experiment=images", "paper.simulators=[sapien,pybullet]")
+    assert simulators(one) == ["pybullet"] and list(figures(one)) == ["meta_policy_pybullet"]
+    with pytest.raises(ConfigError, match=r"paper.simulators: none of \['sapien'\] renders a depth camera.*'mujoco'"):
+        simulators(compose_config("+experiment=images", "paper.simulators=[sapien]"))

@@ -73,7 +73,7 @@ def _renders(target: str) -> bool:
         return False
 
 
-def _renderers() -> list[str]:
+def renderers() -> list[str]:
     """The ``simulator`` options whose world renders sensors."""
     return [name for name, t in _options("simulator").items() if _renders(t)]
 
@@ -87,7 +87,7 @@ def build_simulator(cfg: DictConfig, task: Task) -> Simulator:
     target = str(cfg.simulator._target_)
     if not _declared("simulator", target, "renders"):
         reason = _declared("simulator", target, "no_render_reason")
-        can = _renderers()
+        can = renderers()
         raise ConfigError(f"simulator={_option('simulator', target)} cannot render{f' ({reason})' if reason else ''}: "
                           f"sensors={_option('sensors', str(cfg.sensors._target_))} needs simulator={' or '.join(can)}")
     return instantiate(cfg.simulator, task=task, camera=instantiate(cfg.sensors, _convert_="all"), _convert_="all")
@@ -100,7 +100,7 @@ def check_images(selector: Selector, simulator: Simulator) -> None:
     if shape is None or (camera is not None and (camera.height, camera.width) == tuple(shape)):
         return
     if camera is None:
-        can = _renderers()
+        can = renderers()
         raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images and no camera is configured: "
                           f"add sensors=depth (simulator={' or '.join(can)})")
     raise ConfigError(f"the selector's model reads {shape[0]} x {shape[1]} depth images, the camera gives "

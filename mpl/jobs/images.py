@@ -1,6 +1,6 @@
 """``+experiment=images``: the learned ``best`` on the depth image (F3) beside F1 and F2.
 
-Steps, in each simulator that renders: a collection with the depth camera (``sensors=depth`` and
+Steps, in each simulator of ``paper.simulators`` that renders (:func:`simulators`): a collection with the depth camera (``sensors=depth`` and
 ``paper.camera``, which only its collections and sweeps get: the trainings have no camera), F1, F2 and F3
 trained on it, and the meta-policy sweep of ``paper.against``, ``paper.methods`` and
 ``paper.image_method`` (LearnedF3), which the report sets against ``paper.method`` (LearnedF2)
@@ -13,7 +13,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from mpl.core.checks import ConfigError
 from mpl.jobs.claims import VERDICTS, claim, compare, endings_table, find, part, pivot, sample, sweep_rows, training_table, uncertainties
+from mpl.jobs.components import renderers
 from mpl.jobs.steps import (
     Pipeline,
     Results,
@@ -32,8 +34,6 @@ from mpl.jobs.steps import (
 from mpl.method.interfaces import UncertaintyAxis
 from mpl.records.stats import bootstrap_mean
 
-#: The simulators of the image experiment: those that render a depth camera.
-SIMULATORS = ("mujoco", "pybullet")
 FEATURES = ("f1", "f2", "f3")
 
 
@@ -42,12 +42,23 @@ def swept(cfg: DictConfig) -> list[str]:
     return [m.option for key in ("against", "methods", "image_method") for m in methods(cfg, key)]
 
 
+def simulators(cfg: DictConfig) -> list[str]:
+    """The image experiment's simulators: those of ``paper.simulators`` whose world renders a depth
+    camera (its class's ``renders``); one ConfigError where none does."""
+    can = renderers()
+    sims = [sim for sim in cfg.paper.simulators if sim in can]
+    if not sims:
+        raise ConfigError(f"paper.simulators: none of {list(cfg.paper.simulators)} renders a depth camera, which the image "
+                          f"experiment needs; those that do: {can}")
+    return sims
+
+
 def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     """In each simulator that renders: collect with the camera, train F1, F2 and F3 on that
     data, then the meta-policy sweep with the image method."""
-    options = swept(cfg)  # checked before any step runs
+    options, sims = swept(cfg), simulators(cfg)  # checked before any step runs
     pipeline = []
-    for sim in SIMULATORS:
+    for sim in sims:
         # no probes: F3 would need an image at each, rendered and stored (25 kB at 128 x 96 float16)
         pipeline.append(collect_step(f"collect_{sim}", cfg, sim, ("sensors=depth", *cfg.paper.camera, "collect.probe_every=0")))
         if f"collect_{sim}" in folders:
@@ -61,7 +72,9 @@ def image_steps(cfg: DictConfig, folders: dict[str, Path]) -> list[Step]:
     return pipeline
 
 
-FIGURES = {f"meta_policy_{sim}": "meta_policy_images.png" for sim in SIMULATORS}
+def figures(cfg: DictConfig) -> dict[str, str]:
+    """Each simulator's sweep figure."""
+    return {f"meta_policy_{sim}": "meta_policy_images.png" for sim in simulators(cfg)}
 
 
 def image_claims(rows: list[dict], image: str, other: str, goals: dict[float, float], axis: UncertaintyAxis) -> list[str]:
@@ -83,7 +96,8 @@ def write_image_report(results: Results) -> Path:
     folders, paper = results.folders, results.cfg.paper
     image, other = method(results.cfg, "image_method"), method(results.cfg, "method")
     goals = {float(at): float(goal) for at, goal in paper.image_goals}
-    collected_at = results.axis.format(uncertainty_of(folders[f"collect_{SIMULATORS[0]}"]))
+    sims = simulators(results.cfg)
+    collected_at = results.axis.format(uncertainty_of(folders[f"collect_{sims[0]}"]))
     lines = [
         "# The learned best on depth images (F3) beside F1 and F2",
         "", skill_line(results.task, simulator=""),
@@ -93,7 +107,7 @@ def write_image_report(results: Results) -> Path:
         "trained on the same samples; every method then runs on the same 100 test environments per point.",
         "", *steps_table(results), "", VERDICTS, "",
     ]
-    for sim in SIMULATORS:
+    for sim in sims:
         rows = sweep_rows(folders[f"meta_policy_{sim}"])
         collect = summary(folders[f"collect_{sim}"])
         lines += [
@@ -111,4 +125,4 @@ def write_image_report(results: Results) -> Path:
     return path
 
 
-IMAGES = Pipeline(image_steps, write_image_report, FIGURES)
+IMAGES = Pipeline(image_steps, write_image_report, figures)

@@ -89,11 +89,11 @@ class Results:
 @dataclass(frozen=True)
 class Pipeline:
     """``steps``, then ``write`` (the report's path); ``figures``: step -> the sweep figure in its
-    folder, copied beside the report as ``<step>.png``."""
+    folder, copied beside the report as ``<step>.png`` (or a function of the config that says it)."""
 
     steps: Steps
     write: Callable[[Results], Path]
-    figures: Mapping[str, str] = field(default_factory=dict)
+    figures: Mapping[str, str] | Callable[[DictConfig], Mapping[str, str]] = field(default_factory=dict)
 
 
 def chain(*parts: Steps) -> Steps:
@@ -293,7 +293,8 @@ def run_pipeline(pipeline: Pipeline, cfg: DictConfig, out: Path) -> dict:
             folders[step.name], reused[step.name] = folder, was_reused
     report_bad_input(lambda _: check_step_names(own, folders), cfg)  # its steps are known once it has run them all
     wall = time.perf_counter() - start
-    for sweep, name in pipeline.figures.items():  # each sweep's figure, beside the report as <step>.png
+    figures = pipeline.figures(cfg) if callable(pipeline.figures) else pipeline.figures
+    for sweep, name in figures.items():  # each sweep's figure, beside the report as <step>.png
         shutil.copy(folders[sweep] / name, out / f"{sweep}.png")
     results = Results(folders, reused, wall, out, build_task(cfg), cfg)
     report = report_bad_input(lambda _: pipeline.write(results), cfg)  # one that compares where no sweep ran
