@@ -1,10 +1,11 @@
 """``+experiment=images``: the learned ``best`` on the depth image (F3) beside F1 and F2.
 
-Steps, in each simulator of ``paper.simulators`` that renders (:func:`simulators`): a collection with the depth camera (``sensors=depth`` and
-``paper.camera``, which only its collections and sweeps get: the trainings have no camera), F1, F2 and F3
-trained on it, and the meta-policy sweep of ``paper.against``, ``paper.methods`` and
-``paper.image_method`` (LearnedF3), which the report sets against ``paper.method`` (LearnedF2)
-at each uncertainty and against the goals ``paper.image_goals``.
+Steps, in each simulator of ``paper.simulators`` that renders (:func:`simulators`): a collection
+with the depth camera (``sensors=depth`` and ``paper.camera``, which only its collections and
+sweeps get: the trainings have no camera), F1, F2 and F3 trained on it, and the meta-policy sweep
+of ``paper.against``, ``paper.methods`` and ``paper.image_method`` (LearnedF3), which the report
+sets against ``paper.method`` (LearnedF2) at each uncertainty and against the goals
+``paper.image_goals``.
 """
 
 from __future__ import annotations
