@@ -56,10 +56,17 @@ def test_error_inside_a_job_leaves_its_run_failed(tmp_path):
     assert [r.info.status for r in found] == ["FAILED"]
 
 
+def _interruptible() -> None:
+    """The job's SIGINT as a terminal's Ctrl-C finds it (run in its process before it starts): a
+    shell without job control starts a background command with SIGINT ignored, its children
+    inherit that, and Python then never turns the signal into KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig,status", [(signal.SIGINT, "KILLED"), (signal.SIGTERM, "KILLED")])
 def test_interrupted_job_ends_its_run_killed(tmp_path, sig, status):
     cmd, _, db = run_command(tmp_path, "name=trk", "eval.n_envs=200", "eval.workers=1")
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_interruptible)
     try:
         deadline = time.time() + 120
         while time.time() < deadline and not has_run(db):
