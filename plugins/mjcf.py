@@ -80,8 +80,7 @@ class MjcfFile:
         actuators dropped (they would number the robot's; the object is moved by contact only).
         A copy of the spec read and prepared once for the files as they are (:func:`_prepared`):
         a world reads it at every reset, and reading and holding took a third of a reset."""
-        stamp = tuple((name, (st := os.stat(name)).st_mtime_ns, st.st_size) for name in mjcf_assets(self.path))
-        spec = _prepared(self.path, self.degree, self.held, stamp).copy()
+        spec = _prepared(self.path, self.degree, self.held, _scan(self.path)[0]).copy()
         acted = spec.joint(joint)
         acted.damping[0] = damping
         acted.frictionloss = friction
@@ -140,16 +139,23 @@ def mjcf_assets(path: Path) -> tuple[str, ...]:
     """The files an MJCF file makes MuJoCo read: itself, the files it ``<include>``s (relative to
     its folder, as MuJoCo resolves them) and every asset ``file`` (a mesh, a texture ...), relative
     to the ``<compiler>``'s ``meshdir`` / ``texturedir`` (or ``assetdir``); those that are there.
-    The answer is kept while every path it read or looked for is as it was (there or not, its time
-    and size): a world asks at every reset, and reading the files again took most of a millisecond."""
+    The answer is kept while every path it read or looked for is as it was (:func:`_scan`)."""
+    return _scan(path)[1]
+
+
+def _scan(path: Path) -> tuple[tuple[tuple[str, tuple[int, int] | None], ...], tuple[str, ...]]:
+    """The state (time and size, None: not there) of every path that finding the MJCF file's
+    assets read or looked for, and the assets (:func:`mjcf_assets`): found again only where one
+    of those states changed. A world asks at every reset (the states stamp its prepared spec),
+    and reading the files again took most of a millisecond."""
     key = path.absolute()
     scan = _SCANS.get(key)
     if scan is None or any(_state(name) != state for name, state in scan[0]):
         scan = _SCANS[key] = _scan_assets(path)
-    return scan[1]
+    return scan
 
 
-#: :func:`mjcf_assets`' answers by file: the state of every path it looked at, and the files.
+#: :func:`_scan`'s answers by file.
 _SCANS: dict[Path, tuple[tuple[tuple[str, tuple[int, int] | None], ...], tuple[str, ...]]] = {}
 
 
